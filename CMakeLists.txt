@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.25)
+project(gpsatt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GPSATT_WERROR "Treat compiler warnings as errors" OFF)
+option(GPSATT_BUILD_TESTS "Build the Catch2 tests" ON)
+option(GPSATT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunnonlinsolfixedpoint
+             sunlinsoldense sunmatrixdense)
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Warnings for everything we build; -Werror where asked (CI, the test command).
+add_library(gpsatt_warnings INTERFACE)
+target_compile_options(gpsatt_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast
+                       $<$<BOOL:${GPSATT_WERROR}>:-Werror>)
+
+# --- The boundary between truth and the software under test -------------------------------
+# gpsatt_record is the only part of models/ that the estimators may see: one header-only file,
+# models/measurement_record.hpp, the record a real receiver and sensors would output.
+add_library(gpsatt_record INTERFACE)
+target_include_directories(gpsatt_record INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(gpsatt_record INTERFACE Eigen3::Eigen)
+
+# --- Truth side ------------------------------------------------------------------------------
+add_library(gpsatt_models STATIC
+  models/attitude_sensor.cpp
+  models/controller.cpp
+  models/disturbances.cpp
+  models/random_streams.cpp
+  models/reference_profile.cpp)
+target_link_libraries(gpsatt_models PUBLIC gpsatt_record Eigen3::Eigen PRIVATE gpsatt_warnings)
+
+# --- Receiver and flight software under test ---------------------------------------------------
+# It links the record only, never gpsatt_models; the check below also fails the build if any
+# estimators/ source includes a models/ header other than the record.
+add_library(gpsatt_estimators STATIC
+  estimators/attitude_feedback.cpp)
+target_link_libraries(gpsatt_estimators PUBLIC gpsatt_record Eigen3::Eigen PRIVATE gpsatt_warnings)
+add_custom_target(gpsatt_check_estimator_includes
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckEstimatorIncludes.cmake
+  COMMENT "Checking that estimators/ includes no truth model")
+add_dependencies(gpsatt_estimators gpsatt_check_estimator_includes)
+
+# --- Engine and application --------------------------------------------------------------------
+add_library(gpsatt_sim STATIC
+  sim/closed_loop.cpp
+  sim/integrators.cpp
+  sim/output_files.cpp
+  sim/run.cpp
+  sim/scenario_loader.cpp
+  sim/statistics.cpp
+  sim/yaml_reader.cpp)
+target_link_libraries(gpsatt_sim
+  PUBLIC gpsatt_models gpsatt_estimators yaml-cpp nlohmann_json::nlohmann_json
+         SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint
+         SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
+  PRIVATE gpsatt_warnings)
+target_compile_definitions(gpsatt_sim PUBLIC GPSATT_VERSION="${PROJECT_VERSION}")
+
+add_executable(gpsatt sim/main.cpp)
+target_link_libraries(gpsatt PRIVATE gpsatt_sim CLI11::CLI11 gpsatt_warnings)
+
+if(GPSATT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,17 @@
+# Fails when a file under estimators/ includes a truth-side header: the software under test sees
+# the truth only through models/measurement_record.hpp, as a real receiver sees only its record.
+file(GLOB_RECURSE sources "${ROOT}/estimators/*.hpp" "${ROOT}/estimators/*.cpp")
+set(violations "")
+foreach(source IN LISTS sources)
+  file(STRINGS "${source}" lines REGEX "^[ \t]*#[ \t]*include")
+  foreach(line IN LISTS lines)
+    if(line MATCHES "(models|sim)/" AND NOT line MATCHES "[\"<]models/measurement_record\\.hpp[\">]")
+      file(RELATIVE_PATH rel "${ROOT}" "${source}")
+      list(APPEND violations "${rel}: ${line}")
+    endif()
+  endforeach()
+endforeach()
+if(violations)
+  list(JOIN violations "\n  " text)
+  message(FATAL_ERROR "estimators/ may include only models/measurement_record.hpp from the truth side:\n  ${text}")
+endif()

@@ -1,0 +1,63 @@
+// The whole closed loop in one place, as the paper's block diagram draws it:
+//
+//   truth (θ, ω) ──► attitude sensor ──► MeasurementRecord ──► flight software (feedback)
+//        ▲                                                               │
+//        │ u + d, held over the sample (zero-order hold)                 ▼
+//   plant propagator (CVODE / ARKODE / exact) ◄──────────── PD controller ◄── reference
+//
+// The truth side (models/) and the software under test (estimators/) meet only through the
+// MeasurementRecord. Control is a periodic discrete update at the sample epochs over the
+// continuous dynamics, which the propagator integrates between them.
+#include "sim/closed_loop.hpp"
+
+#include "models/attitude_sensor.hpp"
+#include "models/controller.hpp"
+#include "models/disturbances.hpp"
+
+namespace gpsatt {
+
+LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
+                           EpochObserver& observer) {
+  const StreamKey streams{scenario.seed, run_index};
+  const TimeNs T = scenario.sample_time_ns;
+  const std::int64_t N = scenario.epochs();
+
+  // Truth side.
+  const SingleAxisPlant plant{scenario.inertia_kgm2, scenario.disturbances.sinusoids};
+  const auto propagator = make_propagator(scenario.integrator, plant, T);
+  HeldDisturbances held_disturbances(scenario.disturbances, streams, scenario.sample_time_s);
+  AttitudeSensor attitude_sensor(scenario.feedback.sensor, streams);
+  SingleAxisState truth = scenario.initial_state;
+
+  // Software under test.
+  AttitudeFeedback feedback(scenario.feedback.rate_source, scenario.sample_time_s);
+
+  EpochRecord epoch;
+  for (std::int64_t k = 0; k <= N; ++k) {
+    const TimeNs t = k * T;
+    const double t_s = to_seconds(t);
+
+    // Sensors: the record is all the flight software sees.
+    epoch.measurements = MeasurementRecord{t, attitude_sensor.measure(truth)};
+    // Flight software.
+    epoch.feedback = feedback.update(epoch.measurements);
+    // Controller, against the reference.
+    epoch.reference = reference_at(scenario.reference, t_s);
+    epoch.control_torque_nm =
+        pd_torque_nm(scenario.controller, {epoch.feedback.theta_rad, epoch.feedback.omega_rad_s},
+                     epoch.reference);
+    // Disturbances held over the next interval (constants, random walks).
+    const double held_disturbance_nm = held_disturbances.next_interval_nm();
+
+    epoch.t_ns = t;
+    epoch.truth = truth;
+    epoch.disturbance_torque_nm = held_disturbance_nm + plant.continuous_torque_nm(t_s);
+    observer.on_epoch(epoch);
+
+    // Truth dynamics to the next epoch, the torque held.
+    if (k < N) propagator->advance(truth, epoch.control_torque_nm + held_disturbance_nm, t, t + T);
+  }
+  return {N + 1, propagator->counters()};
+}
+
+}  // namespace gpsatt

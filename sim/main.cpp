@@ -1,0 +1,85 @@
+// gpsatt: the command line.
+//
+// Exit codes: 0 success; 1 the run failed (a numerical failure, reported with its simulated
+// time); 2 bad input (scenario, --set, command line, output folder), nothing written.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "sim/integrators.hpp"
+#include "sim/run.hpp"
+#include "sim/scenario_loader.hpp"
+
+namespace {
+
+constexpr int kExitRunFailed = 1;
+constexpr int kExitBadInput = 2;
+
+std::vector<std::string> overrides_with_seed(std::vector<std::string> overrides,
+                                             const std::optional<std::uint64_t>& seed) {
+  if (seed) overrides.push_back("seed=" + std::to_string(*seed));
+  return overrides;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gpsatt: closed-loop GPS attitude determination under multipath"};
+  app.set_version_flag("--version", std::string("gpsatt ") + GPSATT_VERSION);
+  app.require_subcommand(1);
+
+  std::string scenario_path;
+  std::string out_dir;
+  std::vector<std::string> overrides;
+  std::optional<std::uint64_t> seed;
+  bool quiet = false;
+
+  CLI::App* run = app.add_subcommand("run", "Run one scenario and write its output folder");
+  run->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+  run->add_option("--out", out_dir, "Output folder (default: results/<scenario name>)");
+  run->add_option("--seed", seed, "Seed, overriding the scenario's");
+  run->add_option("--set", overrides, "Override a key: path.to.key=value (repeatable)")
+      ->allow_extra_args(false);
+  run->add_flag("--quiet,-q", quiet, "Print nothing but errors");
+
+  CLI::App* validate =
+      app.add_subcommand("validate", "Check a scenario and print it resolved, writing nothing");
+  validate->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+  validate->add_option("--set", overrides, "Override a key: path.to.key=value (repeatable)")
+      ->allow_extra_args(false);
+  validate->add_option("--seed", seed, "Seed, overriding the scenario's");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+
+  try {
+    const gpsatt::LoadedScenario loaded =
+        gpsatt::load_scenario_file(scenario_path, overrides_with_seed(overrides, seed));
+    if (validate->parsed()) {
+      std::cout << gpsatt::resolved_scenario_text(loaded.resolved);
+      std::cerr << scenario_path << ": valid\n";
+      return 0;
+    }
+    const std::filesystem::path folder = out_dir.empty()
+                                             ? gpsatt::default_output_folder(loaded.scenario)
+                                             : std::filesystem::path(out_dir);
+    const gpsatt::RunReport report = gpsatt::run_scenario(loaded, folder);
+    if (!quiet) std::cout << gpsatt::format_run_table(report);
+    return 0;
+  } catch (const gpsatt::InputError& e) {
+    std::cerr << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const gpsatt::NumericalError& e) {
+    std::fprintf(stderr, "gpsatt: run failed at t = %.9g s: %s\n", e.time_s(), e.what());
+    return kExitRunFailed;
+  } catch (const std::exception& e) {
+    std::cerr << "gpsatt: error: " << e.what() << '\n';
+    return kExitBadInput;
+  }
+}

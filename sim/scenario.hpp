@@ -1,0 +1,62 @@
+// A scenario as typed configuration: what the YAML file says, in SI units and radians.
+// The README's scenario reference lists every key with its unit, default and range.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "estimators/attitude_feedback.hpp"
+#include "models/attitude_sensor.hpp"
+#include "models/controller.hpp"
+#include "models/disturbances.hpp"
+#include "models/measurement_record.hpp"
+#include "models/reference_profile.hpp"
+#include "models/rigid_body.hpp"
+
+namespace gpsatt {
+
+struct IntegratorConfig {
+  enum class Method { adams, bdf, erk, exact };
+  enum class Formulation { deviation, restart };
+  Method method = Method::adams;
+  Formulation cvode_formulation = Formulation::deviation;
+  double rtol = 1e-10;
+  double atol = 1e-12;
+  bool initial_step_from_previous = false;  // CVODE restart: first step = the last interval's
+  long max_steps_per_sample = 5000;
+  std::string erk_table = "verner_8_5_6";
+  int erk_steps_per_sample = 1;
+};
+
+struct FeedbackConfig {
+  AttitudeSensorParams sensor;
+  RateSource rate_source = RateSource::sensor;
+};
+
+struct OutputConfig {
+  bool timeseries = true;
+  int timeseries_every = 1;  // write every n-th epoch
+};
+
+struct Scenario {
+  std::string name;
+  std::uint64_t seed = 0;
+  double duration_s = 0.0;
+  TimeNs duration_ns = 0;
+  double sample_time_s = 1.0;
+  TimeNs sample_time_ns = kNanosecondsPerSecond;
+  double metrics_skip_initial_s = 0.0;
+
+  double inertia_kgm2 = 200.0;
+  SingleAxisState initial_state;
+  PdControllerParams controller;
+  ReferenceParams reference;
+  FeedbackConfig feedback;
+  DisturbanceParams disturbances;
+  IntegratorConfig integrator;
+  OutputConfig output;
+
+  std::int64_t epochs() const { return duration_ns / sample_time_ns; }
+};
+
+}  // namespace gpsatt

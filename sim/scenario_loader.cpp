@@ -1,0 +1,297 @@
+#include "sim/scenario_loader.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+namespace gpsatt {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Applies one --set: walks (and creates) the maps along the dotted path, indexes lists by a
+// number, and puts the value (parsed as YAML, so lists and maps work too) at the end.
+void apply_override(YAML::Node& root, const std::string& argument, SourceMap& sources) {
+  const auto fail = [&](const std::string& why) {
+    throw InputError("--set '" + argument + "': error: " + why);
+  };
+  const auto equals = argument.find('=');
+  if (equals == std::string::npos || equals == 0) fail("expected path.to.key=value");
+  const std::string dotted = argument.substr(0, equals);
+  const std::string text = argument.substr(equals + 1);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    fail("the value is not valid YAML: " + e.msg);
+  }
+  if (!value.IsDefined() || (value.IsNull() && text.empty())) fail("missing value after '='");
+
+  std::vector<std::string> parts;
+  std::stringstream stream(dotted);
+  for (std::string part; std::getline(stream, part, '.');) {
+    if (part.empty()) fail("empty key in '" + dotted + "'");
+    parts.push_back(part);
+  }
+  // yaml-cpp nodes are handles: reassigning one would rebind it, so walk with reset().
+  YAML::Node current;
+  current.reset(root);
+  std::string canonical;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    const bool last = i + 1 == parts.size();
+    YAML::Node next;
+    if (current.IsSequence()) {
+      std::size_t index = 0;
+      try {
+        index = std::stoul(part);
+      } catch (const std::exception&) {
+        fail("'" + canonical + "' is a list: expected an index, got '" + part + "'");
+      }
+      if (index >= current.size()) {
+        fail("'" + canonical + "' has " + std::to_string(current.size()) + " entries, no [" + part +
+             "]");
+      }
+      canonical += "[" + part + "]";
+      if (last) {
+        current[index] = value;
+        break;
+      }
+      next.reset(current[index]);
+    } else {
+      if (current.IsDefined() && !current.IsNull() && !current.IsMap()) {
+        fail("'" + canonical + "' is a single value, it has no key '" + part + "'");
+      }
+      canonical += (canonical.empty() ? "" : ".") + part;
+      if (last) {
+        current[part] = value;
+        break;
+      }
+      if (!current[part].IsDefined() || current[part].IsNull()) {
+        current[part] = YAML::Node(YAML::NodeType::Map);
+      }
+      next.reset(current[part]);
+    }
+    current.reset(next);
+  }
+  sources.add_override(canonical, argument);
+}
+
+ReferenceParams read_reference(MapReader r) {
+  ReferenceParams p;
+  const std::string type = r.choice("type", "constant", {"constant", "step", "ramp", "sinusoid"});
+  if (type == "constant") {
+    p.kind = ReferenceParams::Kind::constant;
+    p.value_rad = r.number("value_deg", 0.0) * kDeg;
+  } else if (type == "step") {
+    p.kind = ReferenceParams::Kind::step;
+    p.value_rad = r.number("initial_deg", 0.0) * kDeg;
+    p.final_rad = r.required_number("final_deg") * kDeg;
+    p.time_s = r.required_number("time_s", Bounds::non_negative());
+  } else if (type == "ramp") {
+    p.kind = ReferenceParams::Kind::ramp;
+    p.value_rad = r.number("initial_deg", 0.0) * kDeg;
+    p.rate_rad_s = r.required_number("rate_dps") * kDeg;
+    p.start_s = r.number("start_s", 0.0, Bounds::non_negative());
+    p.stop_s = r.required_number("stop_s", Bounds::non_negative());
+    if (p.stop_s <= p.start_s) r.fail("stop_s", "must be later than start_s");
+  } else {
+    p.kind = ReferenceParams::Kind::sinusoid;
+    p.value_rad = r.number("offset_deg", 0.0) * kDeg;
+    p.amplitude_rad = r.required_number("amplitude_deg") * kDeg;
+    p.frequency_hz = r.required_number("frequency_hz", Bounds::positive());
+    p.phase_rad = r.number("phase_deg", 0.0) * kDeg;
+  }
+  r.finish();
+  return p;
+}
+
+FeedbackConfig read_feedback(MapReader r) {
+  FeedbackConfig f;
+  // 'truth': the attitude sensor (truth plus noise). Estimators join this list later.
+  r.choice("source", "truth", {"truth"});
+  f.sensor.noise_std_rad = r.number("noise_std_deg", 0.1, Bounds::non_negative()) * kDeg;
+  const std::string rate = r.choice("rate_source", "gyro", {"gyro", "finite_difference"});
+  f.rate_source = rate == "gyro" ? RateSource::sensor : RateSource::finite_difference;
+  f.sensor.has_rate = f.rate_source == RateSource::sensor;
+  f.sensor.rate_noise_std_rad_s =
+      r.number("rate_noise_std_dps", 0.0, Bounds::non_negative()) * kDeg;
+  r.finish();
+  return f;
+}
+
+DisturbanceParams read_disturbances(MapReader& top) {
+  DisturbanceParams d;
+  for (MapReader& item : top.list("disturbances")) {
+    const std::string type = item.required_choice("type", {"sinusoid", "constant", "random_walk"});
+    if (type == "sinusoid") {
+      SinusoidalTorque s;
+      s.amplitude_nm = item.number("amplitude_nm", 0.01);
+      s.angular_frequency_rad_s =
+          2.0 * std::numbers::pi * item.number("frequency_hz", 0.05, Bounds::positive());
+      s.phase_rad = item.number("phase_deg", 0.0) * kDeg;
+      d.sinusoids.push_back(s);
+    } else if (type == "constant") {
+      d.constants_nm.push_back(item.required_number("torque_nm"));
+    } else {
+      RandomWalkTorqueParams w;
+      w.initial_nm = item.number("initial_nm", 0.0);
+      w.std_nm_per_sqrt_s = item.required_number("std_nm_per_sqrt_s", Bounds::non_negative());
+      d.random_walks.push_back(w);
+    }
+    item.finish();
+  }
+  return d;
+}
+
+IntegratorConfig read_integrator(MapReader r) {
+  IntegratorConfig c;
+  const std::string method = r.choice("method", "adams", {"adams", "bdf", "erk", "exact"});
+  c.method = method == "adams" ? IntegratorConfig::Method::adams
+             : method == "bdf" ? IntegratorConfig::Method::bdf
+             : method == "erk" ? IntegratorConfig::Method::erk
+                               : IntegratorConfig::Method::exact;
+  c.rtol = r.number("rtol", c.rtol, Bounds::open(0.0, 1.0));
+  c.atol = r.number("atol", c.atol, Bounds::positive());
+  c.cvode_formulation =
+      r.choice("cvode_formulation", "deviation", {"deviation", "restart"}) == "deviation"
+          ? IntegratorConfig::Formulation::deviation
+          : IntegratorConfig::Formulation::restart;
+  c.initial_step_from_previous =
+      r.choice("initial_step", "auto", {"auto", "previous"}) == "previous";
+  c.max_steps_per_sample =
+      r.integer("max_steps_per_sample", c.max_steps_per_sample, Bounds::closed(1, 1e9));
+  c.erk_table = r.choice("erk_table", c.erk_table,
+                         {"verner_8_5_6", "fehlberg_13_7_8", "dormand_prince_7_4_5",
+                          "fehlberg_6_4_5", "cash_karp_6_4_5", "zonneveld_5_3_4"});
+  c.erk_steps_per_sample = static_cast<int>(
+      r.integer("erk_steps_per_sample", c.erk_steps_per_sample, Bounds::closed(1, 1e6)));
+  r.finish();
+  return c;
+}
+
+TimeNs whole_nanoseconds(MapReader& r, const char* key, double seconds) {
+  const double ns = seconds * 1e9;
+  const double rounded = std::round(ns);
+  if (std::abs(ns - rounded) > 1e-3 * std::max(1.0, std::abs(rounded) * 1e-12) ||
+      rounded > 9.0e18) {
+    r.fail(key, "must be a whole number of nanoseconds, got " + format_double(seconds));
+  }
+  return static_cast<TimeNs>(rounded);
+}
+
+LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& sources) {
+  LoadedScenario out;
+  out.resolved = YAML::Node(YAML::NodeType::Map);
+  Scenario& s = out.scenario;
+  MapReader top(document, "", sources, out.resolved);
+
+  s.name = top.required_text("name");
+  const std::optional<std::uint64_t> seed = top.optional_unsigned("seed");
+  s.seed = seed ? *seed : std::random_device{}();
+  out.resolved["seed"] = std::to_string(s.seed);
+  s.duration_s = top.required_number("duration_s", Bounds::positive());
+  s.sample_time_s = top.number("sample_time_s", 1.0, Bounds::positive());
+  s.duration_ns = whole_nanoseconds(top, "duration_s", s.duration_s);
+  s.sample_time_ns = whole_nanoseconds(top, "sample_time_s", s.sample_time_s);
+  if (s.sample_time_ns == 0) top.fail("sample_time_s", "must be at least 1 ns");
+  if (s.duration_ns % s.sample_time_ns != 0) {
+    top.fail("duration_s", "must be a whole number of samples (sample_time_s = " +
+                               format_double(s.sample_time_s) + ")");
+  }
+
+  {
+    MapReader r = top.map("spacecraft");
+    s.inertia_kgm2 = r.number("inertia_kgm2", 200.0, Bounds::positive());
+    s.initial_state.theta_rad = r.number("initial_theta_deg", 0.0) * kDeg;
+    s.initial_state.omega_rad_s = r.number("initial_omega_dps", 0.0) * kDeg;
+    r.finish();
+  }
+  {
+    MapReader r = top.map("controller");
+    s.controller.kp_nm_per_rad = r.number("kp_nm_per_rad", 10.0, Bounds::non_negative());
+    s.controller.kd_nms_per_rad = r.number("kd_nms_per_rad", 226.0, Bounds::non_negative());
+    s.controller.max_torque_nm = r.number("max_torque_nm", 0.0, Bounds::non_negative());
+    s.reference = read_reference(r.map("reference"));
+    s.feedback = read_feedback(r.map("feedback"));
+    r.finish();
+  }
+  s.disturbances = read_disturbances(top);
+  s.integrator = read_integrator(top.map("integrator"));
+  {
+    MapReader r = top.map("metrics");
+    s.metrics_skip_initial_s = r.number("skip_initial_s", 0.0, Bounds::non_negative());
+    r.finish();
+  }
+  {
+    MapReader r = top.map("output");
+    s.output.timeseries = r.flag("timeseries", true);
+    s.output.timeseries_every =
+        static_cast<int>(r.integer("timeseries_every", 1, Bounds::closed(1, 1e9)));
+    r.finish();
+  }
+  top.finish();
+  return out;
+}
+
+// The paper's disturbance applies when the scenario says nothing about disturbances.
+void add_default_disturbances(YAML::Node& document) {
+  if (document.IsMap() && !document["disturbances"].IsDefined()) {
+    YAML::Node paper(YAML::NodeType::Map);
+    paper["type"] = "sinusoid";
+    document["disturbances"].push_back(paper);
+  }
+}
+
+LoadedScenario load_document(YAML::Node document, const std::string& origin,
+                             const std::vector<std::string>& overrides) {
+  SourceMap sources(origin);
+  if (!document.IsDefined() || document.IsNull()) {
+    document = YAML::Node(YAML::NodeType::Map);
+  }
+  if (!document.IsMap()) {
+    throw InputError(origin + ":1:1: error: a scenario must be a map of keys");
+  }
+  add_default_disturbances(document);
+  for (const auto& argument : overrides) apply_override(document, argument, sources);
+  return read_scenario(document, sources);
+}
+
+YAML::Node parse(const std::string& text, const std::string& origin) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(origin + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": error: YAML syntax: " + e.msg);
+  }
+}
+
+}  // namespace
+
+LoadedScenario load_scenario_text(const std::string& text, const std::string& origin,
+                                  const std::vector<std::string>& overrides) {
+  return load_document(parse(text, origin), origin, overrides);
+}
+
+LoadedScenario load_scenario_file(const std::string& path,
+                                  const std::vector<std::string>& overrides) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path + ": error: cannot open the scenario file");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  if (file.bad()) throw InputError(path + ": error: cannot read the scenario file");
+  return load_scenario_text(buffer.str(), path, overrides);
+}
+
+std::string resolved_scenario_text(const YAML::Node& resolved) {
+  YAML::Emitter emitter;
+  emitter << resolved;
+  return "# Resolved scenario written by gpsatt " GPSATT_VERSION
+         ": every key with its value, defaults and seed\n"
+         "# filled in. `gpsatt run` on this file alone reproduces the run bit for bit.\n" +
+         std::string(emitter.c_str()) + "\n";
+}
+
+}  // namespace gpsatt

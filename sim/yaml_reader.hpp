@@ -1,0 +1,110 @@
+// Reading YAML into typed values with the location of every mistake.
+//
+// A MapReader is asked for each key it knows (with its default and range); what it was given
+// but never asked for is an unknown key, reported with the nearest known one. Every value
+// read, defaults included, is written into a "resolved" tree, so the resolved scenario that a
+// run writes out reproduces the run alone.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gpsatt {
+
+// Bad input: the message is complete ("file:line:column: error: ..."); the program exits 2.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Where each node of the document came from: the file, or a --set on the command line.
+class SourceMap {
+ public:
+  explicit SourceMap(std::string file) : file_(std::move(file)) {}
+  void add_override(const std::string& path, const std::string& argument) {
+    overrides_[path] = argument;
+  }
+  // "file:line:column" or "--set 'key=value'".
+  std::string locate(const std::string& path, const YAML::Mark& mark) const;
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  std::map<std::string, std::string> overrides_;
+};
+
+struct Bounds {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+
+  static Bounds any() { return {}; }
+  static Bounds positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
+  static Bounds non_negative() { return {0.0, std::numeric_limits<double>::infinity()}; }
+  static Bounds closed(double a, double b) { return {a, b, false, false}; }
+  static Bounds open(double a, double b) { return {a, b, true, true}; }
+  static Bounds at_least(double a) { return {a, std::numeric_limits<double>::infinity()}; }
+  bool contains(double v) const;
+  std::string describe() const;
+};
+
+// Shortest text that reads back as the same double (std::to_chars round-trip form).
+std::string format_double(double value);
+
+// The edit distance used to suggest the nearest valid key.
+std::size_t edit_distance(std::string_view a, std::string_view b);
+
+class MapReader {
+ public:
+  // `node` may be undefined or null (an absent optional section): it reads as an empty map.
+  MapReader(const YAML::Node& node, std::string path, const SourceMap& sources,
+            YAML::Node resolved);
+
+  double number(std::string_view key, double fallback, Bounds bounds = Bounds::any());
+  double required_number(std::string_view key, Bounds bounds = Bounds::any());
+  std::int64_t integer(std::string_view key, std::int64_t fallback, Bounds bounds = Bounds::any());
+  bool flag(std::string_view key, bool fallback);
+  std::string text(std::string_view key, std::string_view fallback);
+  std::string required_text(std::string_view key);
+  std::string choice(std::string_view key, std::string_view fallback,
+                     const std::vector<std::string>& options);
+  std::string required_choice(std::string_view key, const std::vector<std::string>& options);
+  std::optional<std::uint64_t> optional_unsigned(std::string_view key);
+
+  MapReader map(std::string_view key);
+  // An optional list of maps (absent: empty).
+  std::vector<MapReader> list(std::string_view key);
+
+  bool has(std::string_view key) const;
+  // Reports the first key that was given but never asked for. Call after every question.
+  void finish();
+
+  [[noreturn]] void fail(std::string_view key, const std::string& message) const;
+  [[noreturn]] void fail_here(const std::string& message) const;
+
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string key_path(std::string_view key) const;
+  YAML::Node scalar(std::string_view key) const;  // the key's node, checked to be a scalar
+  void record(std::string_view key, const std::string& value);
+  double parse_number(std::string_view key, const YAML::Node& node, Bounds bounds) const;
+
+  YAML::Node node_;
+  std::string path_;
+  const SourceMap* sources_;
+  YAML::Node resolved_;
+  std::vector<std::string> asked_;
+};
+
+}  // namespace gpsatt

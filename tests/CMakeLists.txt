@@ -1,0 +1,43 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# One test executable per source folder, mirroring sim/, models/, estimators/.
+add_library(gpsatt_test_main OBJECT test_main.cpp)
+target_link_libraries(gpsatt_test_main PUBLIC Catch2::Catch2)
+
+add_executable(test_models
+  models/test_disturbances.cpp
+  models/test_random_streams.cpp
+  models/test_reference_and_controller.cpp)
+target_link_libraries(test_models PRIVATE gpsatt_test_main gpsatt_models gpsatt_warnings)
+
+add_executable(test_estimators
+  estimators/test_attitude_feedback.cpp)
+target_link_libraries(test_estimators PRIVATE gpsatt_test_main gpsatt_estimators gpsatt_warnings)
+
+add_executable(test_sim
+  sim/test_closed_loop_truth.cpp
+  sim/test_scenario_loader.cpp
+  sim/test_statistics.cpp)
+target_link_libraries(test_sim PRIVATE gpsatt_test_main gpsatt_sim gpsatt_warnings)
+
+# The command line, run as a user would: exit codes, messages, files.
+add_executable(test_cli sim/test_cli.cpp)
+target_link_libraries(test_cli PRIVATE gpsatt_test_main gpsatt_warnings)
+target_compile_definitions(test_cli PRIVATE GPSATT_EXE="$<TARGET_FILE:gpsatt>"
+                                            GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_cli gpsatt)
+
+foreach(t test_models test_estimators test_sim test_cli)
+  catch_discover_tests(${t} TEST_PREFIX "${t}: ")
+endforeach()
+
+add_test(NAME estimators_include_no_truth_model
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckEstimatorIncludes.cmake)
+
+if(GPSATT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(gpsatt_bench bench/bench_closed_loop.cpp)
+  target_link_libraries(gpsatt_bench PRIVATE gpsatt_sim benchmark::benchmark)
+endif()

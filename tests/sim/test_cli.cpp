@@ -1,0 +1,189 @@
+// The gpsatt command as a user runs it: exit codes, messages, and the files it writes or not.
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+class Sandbox {
+ public:
+  Sandbox() {
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() / ("gpsatt-cli-" + std::to_string(rd()));
+    fs::create_directories(dir_);
+  }
+  ~Sandbox() {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  fs::path path(const std::string& name) const { return dir_ / name; }
+
+  Result gpsatt(const std::string& args) const {
+    const std::string command = std::string(GPSATT_EXE) + " " + args + " >" +
+                                (dir_ / "stdout").string() + " 2>" + (dir_ / "stderr").string();
+    const int status = std::system(command.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "stdout"),
+            slurp(dir_ / "stderr")};
+  }
+
+ private:
+  fs::path dir_;
+};
+
+const char* const kGood = "name: cli\nseed: 5\nduration_s: 100\n";
+
+}  // namespace
+
+TEST_CASE("bad input exits 2 with file:line:column and the key, and writes nothing") {
+  Sandbox box;
+  struct Case {
+    const char* what;
+    std::string yaml;
+    std::string args;
+    std::vector<std::string> expected;
+  };
+  const std::vector<Case> cases = {
+      {"unknown key",
+       "name: x\nduration_s: 10\nspacecraft: {inertia: 200}\n",
+       "",
+       {"bad.yaml:3:14:", "unknown key 'inertia'", "did you mean 'inertia_kgm2'"}},
+      {"wrong type",
+       "name: x\nduration_s: 10\ncontroller: {kp_nm_per_rad: stiff}\n",
+       "",
+       {"bad.yaml:3:29:", "controller.kp_nm_per_rad", "expected a number"}},
+      {"negative inertia",
+       "name: x\nduration_s: 10\nspacecraft: {inertia_kgm2: -1}\n",
+       "",
+       {"bad.yaml:3:28:", "spacecraft.inertia_kgm2", "> 0"}},
+      {"non-positive sample time",
+       "name: x\nduration_s: 10\nsample_time_s: -1\n",
+       "",
+       {"bad.yaml:3:16:", "sample_time_s", "> 0"}},
+      {"missing required key", "name: x\nseed: 1\n", "", {"bad.yaml:1:1:", "duration_s"}},
+      {"bad --set",
+       kGood,
+       "--set controller.kd_nms_per_rad=-3",
+       {"--set 'controller.kd_nms_per_rad=-3'", "controller.kd_nms_per_rad", ">= 0"}},
+      {"unknown key by --set",
+       kGood,
+       "--set integrator.rtoll=1e-9",
+       {"unknown key 'rtoll'", "did you mean 'rtol'"}},
+  };
+  for (const auto& c : cases) {
+    INFO(c.what);
+    const auto file = box.write("bad.yaml", c.yaml);
+    const auto out = box.path("out");
+    const Result r = box.gpsatt("run " + file.string() + " --out " + out.string() + " " + c.args);
+    CHECK(r.exit_code == 2);
+    for (const auto& e : c.expected) CHECK_THAT(r.err, Contains(e));
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one message
+    CHECK_FALSE(fs::exists(out));
+  }
+  SECTION("missing file") {
+    const Result r = box.gpsatt("run " + box.path("absent.yaml").string() + " --out " +
+                                box.path("out").string());
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.err, Contains("absent.yaml") && Contains("cannot open"));
+    CHECK_FALSE(fs::exists(box.path("out")));
+  }
+  SECTION("unknown option") { CHECK(box.gpsatt("run --frobnicate").exit_code == 2); }
+}
+
+TEST_CASE("a run writes the output contract, and its resolved scenario replays it byte for byte") {
+  Sandbox box;
+  const auto file = box.write("good.yaml", kGood);
+  const Result r = box.gpsatt("run " + file.string() + " --out " + box.path("a").string());
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("feedback error") && Contains("wrote"));
+  for (const char* f : {"scenario.yaml", "summary.json", "timeseries.csv"}) {
+    CHECK(fs::exists(box.path("a") / f));
+  }
+  const std::string summary = slurp(box.path("a") / "summary.json");
+  for (const char* key : {"\"schema\"", "\"metrics\"", "\"feedback\"", "\"sigma_deg\"",
+                          "\"rms_deg\"", "\"mean_deg\"", "\"max_abs_deg\""}) {
+    CHECK_THAT(summary, Contains(key));
+  }
+  const std::string csv = slurp(box.path("a") / "timeseries.csv");
+  CHECK(csv.rfind("t_s,truth_theta_deg,truth_omega_dps,", 0) == 0);
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 102);  // header + epochs 0…100
+  // No temporary file is left behind.
+  for (const auto& entry : fs::directory_iterator(box.path("a"))) {
+    CHECK(entry.path().filename().string()[0] != '.');
+  }
+
+  SECTION("same seed: byte-identical files") {
+    REQUIRE(box.gpsatt("run " + file.string() + " --out " + box.path("b").string()).exit_code == 0);
+    for (const char* f : {"scenario.yaml", "summary.json", "timeseries.csv"}) {
+      CHECK(slurp(box.path("a") / f) == slurp(box.path("b") / f));
+    }
+  }
+  SECTION("replaying the resolved scenario.yaml reproduces every file") {
+    REQUIRE(box.gpsatt("run " + (box.path("a") / "scenario.yaml").string() + " --out " +
+                       box.path("replay").string())
+                .exit_code == 0);
+    for (const char* f : {"scenario.yaml", "summary.json", "timeseries.csv"}) {
+      CHECK(slurp(box.path("a") / f) == slurp(box.path("replay") / f));
+    }
+  }
+  SECTION("another seed: other noise") {
+    REQUIRE(box.gpsatt("run " + file.string() + " --seed 6 --out " + box.path("c").string())
+                .exit_code == 0);
+    CHECK(slurp(box.path("a") / "timeseries.csv") != slurp(box.path("c") / "timeseries.csv"));
+  }
+}
+
+TEST_CASE("validate prints the resolved scenario and writes nothing") {
+  Sandbox box;
+  const auto file = box.write("good.yaml", kGood);
+  const Result r = box.gpsatt("validate " + file.string() + " --set spacecraft.inertia_kgm2=150");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("inertia_kgm2: 150") && Contains("kd_nms_per_rad: 226"));
+  CHECK_FALSE(fs::exists("results/cli"));
+}
+
+TEST_CASE("a numerical failure exits 1 with the simulated time and leaves no files") {
+  Sandbox box;
+  const auto file = box.write(
+      "fail.yaml",
+      std::string(kGood) + "integrator: {cvode_formulation: restart, max_steps_per_sample: 2}\n");
+  const Result r = box.gpsatt("run " + file.string() + " --out " + box.path("f").string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Contains("run failed at t = 0 s") && Contains("CVODE"));
+  CHECK_FALSE(fs::exists(box.path("f")));
+}
+
+TEST_CASE("the version and help options") {
+  Sandbox box;
+  const Result v = box.gpsatt("--version");
+  CHECK(v.exit_code == 0);
+  CHECK_THAT(v.out, Contains("gpsatt 0."));
+  const Result h = box.gpsatt("run --help");
+  CHECK(h.exit_code == 0);
+  CHECK_THAT(h.out, Contains("--set") && Contains("--seed") && Contains("--out"));
+}

@@ -1,0 +1,138 @@
+// The scenario language: defaults, units, overrides, the resolved form, and every class of
+// bad input with its location.
+#include <catch2/catch.hpp>
+#include <numbers>
+#include <string>
+
+#include "sim/scenario_loader.hpp"
+
+using Catch::Matchers::Contains;
+using gpsatt::InputError;
+using gpsatt::load_scenario_text;
+
+namespace {
+std::string error_of(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
+  try {
+    load_scenario_text(yaml, "s.yaml", overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST_CASE("defaults are the paper's") {
+  const auto s = load_scenario_text("name: x\nseed: 1\nduration_s: 10\n", "s.yaml").scenario;
+  CHECK(s.inertia_kgm2 == 200.0);
+  CHECK(s.sample_time_ns == 1'000'000'000);
+  CHECK(s.controller.kp_nm_per_rad == 10.0);
+  CHECK(s.controller.kd_nms_per_rad == 226.0);
+  CHECK(s.feedback.sensor.noise_std_rad == Approx(0.1 * std::numbers::pi / 180).epsilon(1e-15));
+  REQUIRE(s.disturbances.sinusoids.size() == 1);
+  CHECK(s.disturbances.sinusoids[0].amplitude_nm == 0.01);
+  CHECK(s.disturbances.sinusoids[0].angular_frequency_rad_s ==
+        Approx(2 * std::numbers::pi * 0.05).epsilon(1e-15));
+  CHECK(s.integrator.method == gpsatt::IntegratorConfig::Method::adams);
+  CHECK(s.integrator.rtol == 1e-10);
+  CHECK(s.epochs() == 10);
+}
+
+TEST_CASE("units are converted at the edge: degrees in the file, radians inside") {
+  const auto s =
+      load_scenario_text("name: x\nseed: 1\nduration_s: 10\nspacecraft: {initial_theta_deg: 90}\n",
+                         "s.yaml")
+          .scenario;
+  CHECK(s.initial_state.theta_rad == Approx(std::numbers::pi / 2).epsilon(1e-15));
+}
+
+TEST_CASE("overrides (--set) reach any key, lists included, and the resolved form records them") {
+  const auto loaded =
+      load_scenario_text("name: x\nseed: 1\nduration_s: 10\n", "s.yaml",
+                         {"spacecraft.inertia_kgm2=180", "disturbances.0.amplitude_nm=0.02",
+                          "controller.reference={type: step, final_deg: 2, time_s: 5}"});
+  CHECK(loaded.scenario.inertia_kgm2 == 180.0);
+  CHECK(loaded.scenario.disturbances.sinusoids[0].amplitude_nm == 0.02);
+  CHECK(loaded.scenario.reference.kind == gpsatt::ReferenceParams::Kind::step);
+  CHECK(loaded.resolved["spacecraft"]["inertia_kgm2"].as<double>() == 180.0);
+}
+
+TEST_CASE("the resolved scenario reads back to itself, defaults and seed included") {
+  const auto first = load_scenario_text("name: x\nduration_s: 10\n", "s.yaml");
+  const std::string text = gpsatt::resolved_scenario_text(first.resolved);
+  const auto second = load_scenario_text(text, "resolved.yaml");
+  CHECK(gpsatt::resolved_scenario_text(second.resolved) == text);
+  CHECK(second.scenario.seed == first.scenario.seed);  // a missing seed is drawn, then recorded
+  CHECK(text.find("seed: ") != std::string::npos);
+  CHECK(text.find("inertia_kgm2: 200") != std::string::npos);
+  CHECK(text.find("type: sinusoid") != std::string::npos);
+}
+
+TEST_CASE("doubles survive the resolved form bit for bit") {
+  const auto loaded = load_scenario_text("name: x\nseed: 1\nduration_s: 10\n", "s.yaml",
+                                         {"spacecraft.inertia_kgm2=200.10000000000002"});
+  const auto again = load_scenario_text(gpsatt::resolved_scenario_text(loaded.resolved), "r");
+  CHECK(again.scenario.inertia_kgm2 == loaded.scenario.inertia_kgm2);
+  CHECK(loaded.scenario.inertia_kgm2 != 200.1);
+}
+
+TEST_CASE("bad input: each class names the file, line, column and key") {
+  SECTION("unknown key, with the nearest valid key") {
+    const auto m = error_of("name: x\nduration_s: 10\nspacecraft:\n  inertia_kg: 200\n");
+    CHECK_THAT(m, Contains("s.yaml:4:3:") && Contains("unknown key 'inertia_kg'") &&
+                      Contains("did you mean 'inertia_kgm2'"));
+  }
+  SECTION("unknown top-level key") {
+    CHECK_THAT(error_of("name: x\nduration_s: 10\nsample_tme_s: 1\n"),
+               Contains("s.yaml:3:1:") && Contains("did you mean 'sample_time_s'"));
+  }
+  SECTION("wrong type") {
+    CHECK_THAT(error_of("name: x\nduration_s: ten\n"),
+               Contains("s.yaml:2:13:") && Contains("duration_s") && Contains("expected a number"));
+    CHECK_THAT(error_of("name: x\nduration_s: 10\nspacecraft: 3\n"),
+               Contains("s.yaml:3:13:") && Contains("spacecraft") && Contains("map"));
+  }
+  SECTION("out of range") {
+    CHECK_THAT(error_of("name: x\nduration_s: 10\nspacecraft: {inertia_kgm2: -200}\n"),
+               Contains("s.yaml:3:28:") && Contains("spacecraft.inertia_kgm2") && Contains("> 0"));
+    CHECK_THAT(error_of("name: x\nduration_s: 10\nsample_time_s: 0\n"),
+               Contains("s.yaml:3:16:") && Contains("sample_time_s") && Contains("> 0"));
+    CHECK_THAT(error_of("name: x\nduration_s: 10\nintegrator: {rtol: 2}\n"),
+               Contains("s.yaml:3:20:") && Contains("integrator.rtol") && Contains("(0, 1)"));
+    CHECK_THAT(error_of("name: x\nduration_s: 10.5\n"),
+               Contains("s.yaml:2:13:") && Contains("whole number of samples"));
+    CHECK_THAT(error_of("name: x\nduration_s: .nan\n"), Contains("finite"));
+  }
+  SECTION("value not among the choices") {
+    CHECK_THAT(error_of("name: x\nduration_s: 10\nintegrator: {method: euler}\n"),
+               Contains("s.yaml:3:22:") && Contains("integrator.method") && Contains("adams"));
+  }
+  SECTION("missing required key") {
+    CHECK_THAT(error_of("name: x\n"),
+               Contains("s.yaml:1:1:") && Contains("missing required key 'duration_s'"));
+    CHECK_THAT(error_of("name: x\nduration_s: 10\ncontroller: {reference: {type: step}}\n"),
+               Contains("controller.reference.final_deg") && Contains("missing"));
+  }
+  SECTION("YAML syntax") {
+    CHECK_THAT(error_of("name: x\nduration_s: [10\n"), Contains("s.yaml:") && Contains("syntax"));
+  }
+  SECTION("--set is validated the same way and names itself") {
+    CHECK_THAT(error_of("name: x\nduration_s: 10\n", {"spacecraft.inertia_kgm2=-1"}),
+               Contains("--set 'spacecraft.inertia_kgm2=-1'") && Contains("> 0"));
+    CHECK_THAT(error_of("name: x\nduration_s: 10\n", {"spacecraft.inertia=1"}),
+               Contains("unknown key 'inertia'") && Contains("did you mean 'inertia_kgm2'"));
+    CHECK_THAT(error_of("name: x\nduration_s: 10\n", {"disturbances.3.amplitude_nm=1"}),
+               Contains("has 1 entries"));
+    CHECK_THAT(error_of("name: x\nduration_s: 10\n", {"duration_s"}),
+               Contains("path.to.key=value"));
+  }
+}
+
+TEST_CASE("a missing scenario file is reported with its name") {
+  try {
+    gpsatt::load_scenario_file("/nonexistent/scenario.yaml");
+    FAIL("expected an error");
+  } catch (const InputError& e) {
+    CHECK_THAT(std::string(e.what()),
+               Contains("/nonexistent/scenario.yaml") && Contains("cannot open"));
+  }
+}
