@@ -37,6 +37,12 @@ add_library(gpsatt_models STATIC
   models/attitude_sensor.cpp
   models/controller.cpp
   models/disturbances.cpp
+  models/frames.cpp
+  models/gps/almanac.cpp
+  models/gps/gps_time.cpp
+  models/gps/orbit.cpp
+  models/gps/receiver_model.cpp
+  models/multipath.cpp
   models/random_streams.cpp
   models/reference_profile.cpp)
 target_link_libraries(gpsatt_models PUBLIC gpsatt_record Eigen3::Eigen PRIVATE gpsatt_warnings)
@@ -45,7 +51,8 @@ target_link_libraries(gpsatt_models PUBLIC gpsatt_record Eigen3::Eigen PRIVATE g
 # It links the record only, never gpsatt_models; the check below also fails the build if any
 # estimators/ source includes a models/ header other than the record.
 add_library(gpsatt_estimators STATIC
-  estimators/attitude_feedback.cpp)
+  estimators/attitude_feedback.cpp
+  estimators/gps_attitude.cpp)
 target_link_libraries(gpsatt_estimators PUBLIC gpsatt_record Eigen3::Eigen PRIVATE gpsatt_warnings)
 add_custom_target(gpsatt_check_estimator_includes
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckEstimatorIncludes.cmake
@@ -58,6 +65,7 @@ add_library(gpsatt_sim STATIC
   sim/integrators.cpp
   sim/output_files.cpp
   sim/run.cpp
+  sim/scenario_gps.cpp
   sim/scenario_loader.cpp
   sim/statistics.cpp
   sim/yaml_reader.cpp)

@@ -3,8 +3,12 @@
 // Everything the receiver and flight software learn about the world reaches them through
 // MeasurementRecord, the record a real receiver and its sensors would put out at one epoch.
 // This is the only models/ header that estimators/ may include (the build checks it).
+// Fixed capacity, so that filling it allocates nothing.
 #pragma once
 
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
 #include <cstdint>
 
 namespace gpsatt {
@@ -19,6 +23,11 @@ constexpr double to_seconds(TimeNs t) {
   return static_cast<double>(t) / static_cast<double>(kNanosecondsPerSecond);
 }
 
+// GPS L1: c / 1575.42 MHz. The record's phases are in cycles of this wavelength.
+inline constexpr double kSpeedOfLightMps = 299792458.0;
+inline constexpr double kL1FrequencyHz = 1575.42e6;
+inline constexpr double kL1WavelengthM = kSpeedOfLightMps / kL1FrequencyHz;
+
 // What the attitude sensor reports: the single-axis angle and, for sensors that have one
 // (a rate gyro), the rate. The angle is the paper's "attitude + white noise" feedback.
 struct AttitudeSensorSample {
@@ -27,9 +36,81 @@ struct AttitudeSensorSample {
   bool has_rate = false;
 };
 
+// One tracked satellite, as the two-antenna receiver reports it.
+struct GpsObservation {
+  int prn = 0;
+  // Counts the passes of this PRN: a new value means tracking restarted (new ambiguity).
+  std::uint32_t pass = 0;
+  // Line of sight (unit vector towards the satellite) in the reference frame (ENU on the
+  // ground facility, LVLH in orbit), as the receiver computes it from the almanac and its
+  // own position; and its azimuth and elevation in that frame.
+  Eigen::Vector3d line_of_sight = Eigen::Vector3d::Zero();
+  double azimuth_rad = 0.0;
+  double elevation_rad = 0.0;
+  // Differential carrier phase, antenna 1 minus antenna 2, cycles: its fractional part is
+  // measured, its integer part arbitrary but constant over the pass (but for cycle slips).
+  double differential_phase_cycles = 0.0;
+  // C/N0 at each antenna, dB-Hz, with the receiver's noise and resolution.
+  std::array<double, 2> cn0_dbhz = {0.0, 0.0};
+};
+
+inline constexpr int kMaxTrackedSatellites = 16;
+
+struct GpsMeasurements {
+  int count = 0;
+  std::array<GpsObservation, kMaxTrackedSatellites> observations;
+};
+
 struct MeasurementRecord {
   TimeNs t_ns = 0;
   AttitudeSensorSample attitude;
+  GpsMeasurements gps;
 };
+
+}  // namespace gpsatt
+
+namespace gpsatt {
+
+// The frame convention shared by the truth and the software (a property of the record, like
+// its units): the body (antenna) frame is the reference frame turned by the outer axis angle
+// θ about y after a fixed heading about z, then a fixed inner tilt about x:
+//   C_body_from_reference(θ) = R_x(inner_tilt) · R_y(θ) · R_z(heading),
+// with R_a(α) the passive (frame) rotation about axis a. Antenna boresight is body +z.
+struct AntennaMount {
+  double heading_rad = 0.0;
+  double inner_tilt_rad = 0.0;
+};
+
+inline Eigen::Matrix3d frame_rotation_x(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix3d r;
+  r << 1, 0, 0, 0, c, s, 0, -s, c;
+  return r;
+}
+inline Eigen::Matrix3d frame_rotation_y(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix3d r;
+  r << c, 0, -s, 0, 1, 0, s, 0, c;
+  return r;
+}
+inline Eigen::Matrix3d frame_rotation_z(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix3d r;
+  r << c, s, 0, -s, c, 0, 0, 0, 1;
+  return r;
+}
+
+inline Eigen::Matrix3d body_from_reference(double theta_rad, const AntennaMount& mount) {
+  return frame_rotation_x(mount.inner_tilt_rad) * frame_rotation_y(theta_rad) *
+         frame_rotation_z(mount.heading_rad);
+}
+
+// d C_body_from_reference / dθ.
+inline Eigen::Matrix3d body_from_reference_derivative(double theta_rad, const AntennaMount& mount) {
+  const double c = std::cos(theta_rad), s = std::sin(theta_rad);
+  Eigen::Matrix3d dry;
+  dry << -s, 0, -c, 0, 0, 0, c, 0, -s;
+  return frame_rotation_x(mount.inner_tilt_rad) * dry * frame_rotation_z(mount.heading_rad);
+}
 
 }  // namespace gpsatt

@@ -26,10 +26,13 @@ class RandomStream {
   // Standard normal draw. std::normal_distribution is implementation-defined across
   // standard libraries, but fixed for one build, which is what bit-for-bit replay needs.
   double normal() { return normal_(engine_); }
+  // Uniform on [0, 1).
+  double uniform() { return uniform_(engine_); }
 
  private:
   std::mt19937_64 engine_;
   std::normal_distribution<double> normal_{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
 };
 
 }  // namespace gpsatt

@@ -1,14 +1,20 @@
 // The whole closed loop in one place, as the paper's block diagram draws it:
 //
-//   truth (θ, ω) ──► attitude sensor ──► MeasurementRecord ──► flight software (feedback)
-//        ▲                                                               │
-//        │ u + d, held over the sample (zero-order hold)                 ▼
-//   plant propagator (CVODE / ARKODE / exact) ◄──────────── PD controller ◄── reference
+//   truth (θ, ω) ─┬─► attitude sensor ─────────────────┐
+//        ▲        └─► GPS receiver model (constellation, │
+//        │            antennas, multipath) ──────────────┴─► MeasurementRecord
+//        │                                                        │
+//        │                                  receiver software (ambiguities, LS attitude)
+//        │                                  flight software (feedback)
+//        │ u + d, held over the sample (zero-order hold)          ▼
+//   plant propagator (CVODE / ARKODE / exact) ◄────── PD controller ◄── reference
 //
 // The truth side (models/) and the software under test (estimators/) meet only through the
 // MeasurementRecord. Control is a periodic discrete update at the sample epochs over the
 // continuous dynamics, which the propagator integrates between them.
 #include "sim/closed_loop.hpp"
+
+#include <optional>
 
 #include "models/attitude_sensor.hpp"
 #include "models/controller.hpp"
@@ -29,20 +35,38 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
   AttitudeSensor attitude_sensor(scenario.feedback.sensor, streams);
   SingleAxisState truth = scenario.initial_state;
 
+  std::optional<GpsReceiverModel> gps_receiver;
+  if (scenario.gps.enabled) {
+    const GpsConfig& g = scenario.gps;
+    gps_receiver.emplace(g.almanac, g.start_week, g.start_tow_s, g.platform, g.antennas, g.mount,
+                         g.multipath, g.receiver, streams);
+  }
+
   // Software under test.
   AttitudeFeedback feedback(scenario.feedback.rate_source, scenario.sample_time_s);
+  std::optional<GpsAttitudeSolver> gps_software;
+  if (scenario.gps.enabled) gps_software.emplace(scenario.gps.software);
 
   EpochRecord epoch;
   for (std::int64_t k = 0; k <= N; ++k) {
     const TimeNs t = k * T;
     const double t_s = to_seconds(t);
 
-    // Sensors: the record is all the flight software sees.
-    epoch.measurements = MeasurementRecord{t, attitude_sensor.measure(truth)};
+    epoch.reference = reference_at(scenario.reference, t_s);
+    // Sensors: the record is all the software sees.
+    epoch.measurements.t_ns = t;
+    epoch.measurements.attitude = attitude_sensor.measure(truth);
+    if (gps_receiver) {
+      epoch.has_gps = true;
+      epoch.antenna_theta_rad =
+          scenario.gps.antennas_follow_reference ? epoch.reference.theta_rad : truth.theta_rad;
+      gps_receiver->measure(t_s, epoch.antenna_theta_rad, epoch.measurements.gps, epoch.gps_truth);
+      // Receiver software: ambiguities and the raw LS attitude.
+      epoch.gps_solution = gps_software->update(epoch.measurements);
+    }
     // Flight software.
     epoch.feedback = feedback.update(epoch.measurements);
     // Controller, against the reference.
-    epoch.reference = reference_at(scenario.reference, t_s);
     epoch.control_torque_nm =
         pd_torque_nm(scenario.controller, {epoch.feedback.theta_rad, epoch.feedback.omega_rad_s},
                      epoch.reference);

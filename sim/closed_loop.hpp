@@ -4,6 +4,8 @@
 #include <cstdint>
 
 #include "estimators/attitude_feedback.hpp"
+#include "estimators/gps_attitude.hpp"
+#include "models/gps/receiver_model.hpp"
 #include "models/measurement_record.hpp"
 #include "models/reference_profile.hpp"
 #include "models/rigid_body.hpp"
@@ -21,6 +23,12 @@ struct EpochRecord {
   AttitudeEstimate feedback;
   double control_torque_nm = 0.0;
   double disturbance_torque_nm = 0.0;
+  // With a GPS chain: the angle the antennas had, the truth behind each observation, and the
+  // receiver software's solution.
+  bool has_gps = false;
+  double antenna_theta_rad = 0.0;
+  GpsTruth gps_truth;
+  GpsAttitudeSolution gps_solution;
 };
 
 class EpochObserver {

@@ -1,6 +1,8 @@
 #include "sim/run.hpp"
 
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <optional>
@@ -15,22 +17,38 @@ namespace {
 
 constexpr double kToDeg = 180.0 / std::numbers::pi;
 
-// Streams timeseries.csv and accumulates the statistics of summary.json.
+// Streams timeseries.csv (and observations.csv) and accumulates the statistics of summary.json.
 class RunRecorder final : public EpochObserver {
  public:
-  RunRecorder(const Scenario& scenario, std::optional<OutputFile>& timeseries)
+  RunRecorder(const Scenario& scenario, std::optional<OutputFile>& timeseries,
+              std::optional<OutputFile>& observations)
       : timeseries_(timeseries),
+        observations_(observations),
         every_(scenario.output.timeseries_every),
-        skip_until_ns_(static_cast<TimeNs>(scenario.metrics_skip_initial_s * 1e9)) {
+        skip_until_ns_(static_cast<TimeNs>(scenario.metrics_skip_initial_s * 1e9)),
+        gps_(scenario.gps.enabled) {
     if (timeseries_) {
       timeseries_->write(
           "t_s,truth_theta_deg,truth_omega_dps,reference_theta_deg,feedback_theta_deg,"
-          "feedback_omega_dps,control_torque_nm,disturbance_torque_nm\n");
+          "feedback_omega_dps,control_torque_nm,disturbance_torque_nm");
+      if (gps_) {
+        timeseries_->write(
+            ",truth_antenna_theta_deg,raw_theta_deg,raw_valid,raw_status,adop,gps_tracked,"
+            "gps_used,line_bias_mm");
+      }
+      timeseries_->write("\n");
+    }
+    if (observations_) {
+      observations_->write(
+          "t_s,prn,azimuth_deg,elevation_deg,differential_phase_cycles,cn0_antenna1_dbhz,"
+          "cn0_antenna2_dbhz,fixed,software_integer,truth_geometric_cycles,truth_multipath_deg,"
+          "truth_noise_deg,truth_integer,truth_phase_error_deg\n");
     }
   }
 
   void on_epoch(const EpochRecord& e) override {
     if (timeseries_ && epoch_index_ % every_ == 0) write_row(e);
+    if (observations_ && epoch_index_ % every_ == 0) write_observations(e);
     ++epoch_index_;
     if (e.t_ns < skip_until_ns_) return;
     feedback_error_deg.add((e.feedback.theta_rad - e.truth.theta_rad) * kToDeg);
@@ -38,6 +56,7 @@ class RunRecorder final : public EpochObserver {
     truth_theta_deg.add(e.truth.theta_rad * kToDeg);
     truth_omega_dps.add(e.truth.omega_rad_s * kToDeg);
     control_torque_nm.add(e.control_torque_nm);
+    if (e.has_gps) accumulate_gps(e);
   }
 
   RunningStatistics feedback_error_deg;
@@ -45,29 +64,145 @@ class RunRecorder final : public EpochObserver {
   RunningStatistics truth_theta_deg;
   RunningStatistics truth_omega_dps;
   RunningStatistics control_torque_nm;
+  // GPS chain.
+  RunningStatistics raw_error_deg;
+  RunningStatistics phase_error_deg;
+  std::array<RunningStatistics, 33> phase_error_by_prn_deg;
+  RunningStatistics truth_phase_noise_deg;
+  RunningStatistics truth_phase_multipath_deg;
+  RunningStatistics adop;
+  RunningStatistics tracked;
+  RunningStatistics used;
+  std::int64_t gps_epochs = 0;
+  std::int64_t valid_epochs = 0;
+  std::int64_t cold_searches = 0;
+  std::int64_t fixed_observations = 0;
+  std::int64_t wrong_fixes = 0;
+  std::int64_t epochs_with_five = 0;
+  std::int64_t epochs_with_five_correct = 0;
+  std::array<std::int64_t, 5> status_counts{};
 
  private:
+  void accumulate_gps(const EpochRecord& e) {
+    const GpsAttitudeSolution& sol = e.gps_solution;
+    const GpsTruth& truth = e.gps_truth;
+    ++gps_epochs;
+    ++status_counts[static_cast<std::size_t>(sol.status)];
+    tracked.add(truth.count);
+    cold_searches += sol.cold_search ? 1 : 0;
+    // A fix is right when it differs from the truth integer by the same whole number as the
+    // bias the software applies differs from the true bias.
+    int wrong_here = 0;
+    for (int j = 0; j < truth.count; ++j) {
+      const auto& tr = truth.observations[static_cast<std::size_t>(j)];
+      truth_phase_noise_deg.add(tr.noise_cycles * 360.0);
+      truth_phase_multipath_deg.add(tr.multipath_cycles * 360.0);
+      if (!sol.fixed[static_cast<std::size_t>(j)]) continue;
+      ++fixed_observations;
+      const auto offset =
+          static_cast<std::int64_t>(std::nearbyint(sol.line_bias_cycles - tr.bias_cycles));
+      if (sol.integer[static_cast<std::size_t>(j)] != tr.integer + offset) ++wrong_here;
+      const double error =
+          (sol.corrected_phase_cycles[static_cast<std::size_t>(j)] - tr.geometric_cycles) * 360.0;
+      if (sol.valid) {
+        phase_error_deg.add(error);
+        phase_error_by_prn_deg[static_cast<std::size_t>(tr.prn)].add(error);
+      }
+    }
+    wrong_fixes += wrong_here;
+    if (truth.count >= 5) {
+      ++epochs_with_five;
+      if (sol.valid && wrong_here == 0 && sol.satellites_used == truth.count)
+        ++epochs_with_five_correct;
+    }
+    if (!sol.valid) return;
+    ++valid_epochs;
+    raw_error_deg.add(std::remainder(sol.theta_rad - e.antenna_theta_rad, 2 * std::numbers::pi) *
+                      kToDeg);
+    adop.add(sol.adop);
+    used.add(sol.satellites_used);
+  }
+
+  void add(double v) {
+    if (!line_.empty() && line_.back() != '\n') line_ += ',';
+    line_ += format_double(v);
+  }
+  void add_text(const char* text) {
+    if (!line_.empty() && line_.back() != '\n') line_ += ',';
+    line_ += text;
+  }
+
   void write_row(const EpochRecord& e) {
     line_.clear();
-    const double values[] = {to_seconds(e.t_ns),
-                             e.truth.theta_rad * kToDeg,
-                             e.truth.omega_rad_s * kToDeg,
-                             e.reference.theta_rad * kToDeg,
-                             e.feedback.theta_rad * kToDeg,
-                             e.feedback.omega_rad_s * kToDeg,
-                             e.control_torque_nm,
-                             e.disturbance_torque_nm};
-    for (const double v : values) {
-      if (!line_.empty()) line_ += ',';
-      line_ += format_double(v);
+    add(to_seconds(e.t_ns));
+    add(e.truth.theta_rad * kToDeg);
+    add(e.truth.omega_rad_s * kToDeg);
+    add(e.reference.theta_rad * kToDeg);
+    add(e.feedback.theta_rad * kToDeg);
+    add(e.feedback.omega_rad_s * kToDeg);
+    add(e.control_torque_nm);
+    add(e.disturbance_torque_nm);
+    if (gps_) {
+      const GpsAttitudeSolution& sol = e.gps_solution;
+      add(e.antenna_theta_rad * kToDeg);
+      if (sol.valid)
+        add(sol.theta_rad * kToDeg);
+      else
+        add_text("");
+      add_text(sol.valid ? "1" : "0");
+      add_text(to_string(sol.status));
+      if (sol.valid)
+        add(sol.adop);
+      else
+        add_text("");
+      add(e.gps_truth.count);
+      add(sol.satellites_used);
+      add(sol.line_bias_cycles * kL1WavelengthM * 1e3);
     }
     line_ += '\n';
     timeseries_->write(line_);
   }
 
+  void write_observations(const EpochRecord& e) {
+    line_.clear();
+    const double t = to_seconds(e.t_ns);
+    for (int j = 0; j < e.measurements.gps.count; ++j) {
+      const auto& o = e.measurements.gps.observations[static_cast<std::size_t>(j)];
+      const auto& tr = e.gps_truth.observations[static_cast<std::size_t>(j)];
+      const bool fixed = e.gps_solution.fixed[static_cast<std::size_t>(j)];
+      add(t);
+      add(o.prn);
+      add(o.azimuth_rad * kToDeg);
+      add(o.elevation_rad * kToDeg);
+      add(o.differential_phase_cycles);
+      add(o.cn0_dbhz[0]);
+      add(o.cn0_dbhz[1]);
+      add_text(fixed ? "1" : "0");
+      if (fixed)
+        add(static_cast<double>(e.gps_solution.integer[static_cast<std::size_t>(j)]));
+      else
+        add_text("");
+      add(tr.geometric_cycles);
+      add(tr.multipath_cycles * 360.0);
+      add(tr.noise_cycles * 360.0);
+      add(static_cast<double>(tr.integer));
+      if (fixed) {
+        add((e.gps_solution.corrected_phase_cycles[static_cast<std::size_t>(j)] -
+             tr.geometric_cycles) *
+            360.0);
+      } else {
+        add_text("");
+      }
+      line_ += '\n';
+    }
+    observations_->write(line_);
+  }
+
   std::optional<OutputFile>& timeseries_;
+  std::optional<OutputFile>& observations_;
   std::int64_t every_;
   TimeNs skip_until_ns_;
+  bool gps_;
   std::int64_t epoch_index_ = 0;
   std::string line_;
 };
@@ -119,7 +254,9 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
 
   std::optional<OutputFile> timeseries;
   if (s.output.timeseries) timeseries.emplace(folder, "timeseries.csv");
-  RunRecorder recorder(s, timeseries);
+  std::optional<OutputFile> observations;
+  if (s.gps.enabled && s.output.observations) observations.emplace(folder, "observations.csv");
+  RunRecorder recorder(s, timeseries, observations);
 
   const auto start = std::chrono::steady_clock::now();
   const LoopResult loop = run_closed_loop(s, 0, recorder);
@@ -140,6 +277,41 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
                            {"steps", loop.integrator.steps},
                            {"rhs_evaluations", loop.integrator.rhs_evaluations}};
   summary["metrics"]["feedback"] = recorder.feedback_error_deg.to_json("deg");
+  if (s.gps.enabled) {
+    summary["metrics"]["raw"] = recorder.raw_error_deg.to_json("deg");
+    nlohmann::ordered_json phase = recorder.phase_error_deg.to_json("deg");
+    for (int prn = 1; prn <= 32; ++prn) {
+      const auto& stats = recorder.phase_error_by_prn_deg[static_cast<std::size_t>(prn)];
+      if (stats.count() > 0) phase["per_prn"][std::to_string(prn)] = stats.to_json("deg");
+    }
+    summary["metrics"]["phase"] = phase;
+    nlohmann::ordered_json gps;
+    gps["constellation"] = s.gps.almanac.source;
+    gps["satellites_in_almanac"] = s.gps.almanac.satellites.size();
+    gps["epochs"] = recorder.gps_epochs;
+    gps["valid_epochs"] = recorder.valid_epochs;
+    gps["availability"] = recorder.gps_epochs > 0 ? static_cast<double>(recorder.valid_epochs) /
+                                                        static_cast<double>(recorder.gps_epochs)
+                                                  : 0.0;
+    for (std::size_t k = 0; k < recorder.status_counts.size(); ++k) {
+      gps["status_epochs"][to_string(static_cast<SolutionStatus>(k))] = recorder.status_counts[k];
+    }
+    gps["tracked_mean"] = recorder.tracked.mean();
+    gps["used_mean"] = recorder.used.mean();
+    gps["adop_mean"] = recorder.adop.mean();
+    gps["adop_max"] = recorder.adop.max_abs();
+    gps["cold_searches"] = recorder.cold_searches;
+    gps["fixed_observations"] = recorder.fixed_observations;
+    gps["wrong_fixes"] = recorder.wrong_fixes;
+    gps["epochs_with_5_or_more"] = recorder.epochs_with_five;
+    gps["ambiguity_success_rate_5_or_more"] =
+        recorder.epochs_with_five > 0 ? static_cast<double>(recorder.epochs_with_five_correct) /
+                                            static_cast<double>(recorder.epochs_with_five)
+                                      : 0.0;
+    summary["gps"] = gps;
+    summary["truth"]["phase_noise"] = recorder.truth_phase_noise_deg.to_json("deg");
+    summary["truth"]["phase_multipath"] = recorder.truth_phase_multipath_deg.to_json("deg");
+  }
   summary["truth"]["pointing_error"] = recorder.pointing_error_deg.to_json("deg");
   summary["truth"]["theta"] = recorder.truth_theta_deg.to_json("deg");
   summary["truth"]["omega"] = recorder.truth_omega_dps.to_json("dps");
@@ -147,11 +319,13 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
 
   // Only now, the run complete, do the files take their names.
   if (timeseries) timeseries->commit();
+  if (observations) observations->commit();
   write_file_atomically(folder, "summary.json", summary.dump(2) + "\n");
   write_file_atomically(folder, "scenario.yaml", resolved_scenario_text(loaded.resolved));
   guard.commit();
   std::vector<std::string> files = {"scenario.yaml", "summary.json"};
   if (s.output.timeseries) files.emplace_back("timeseries.csv");
+  if (observations) files.emplace_back("observations.csv");
   return {folder, summary, wall_s, files};
 }
 
@@ -176,6 +350,12 @@ std::string format_run_table(const RunReport& report) {
     out << line;
   };
   row("feedback error", j["metrics"]["feedback"], "deg");
+  if (j["metrics"].contains("raw")) {
+    row("raw LS attitude error", j["metrics"]["raw"], "deg");
+    row("diff. phase error", j["metrics"]["phase"], "deg");
+    row("  of which noise", j["truth"]["phase_noise"], "deg");
+    row("  of which multipath", j["truth"]["phase_multipath"], "deg");
+  }
   row("pointing error (truth)", j["truth"]["pointing_error"], "deg");
   row("rate (truth)", j["truth"]["omega"], "dps");
   row("control torque", j["truth"]["control_torque"], "nm");
@@ -183,6 +363,18 @@ std::string format_run_table(const RunReport& report) {
   std::snprintf(line, sizeof line, "wall time %.3f s (%.3g simulated s per wall s)\n",
                 report.wall_time_s, report.wall_time_s > 0 ? simulated / report.wall_time_s : 0.0);
   out << line;
+  if (j.contains("gps")) {
+    const auto& g = j["gps"];
+    std::snprintf(line, sizeof line,
+                  "GPS: %.1f tracked, %.1f used, ADOP %.2f, availability %.4f, %lld wrong fixes "
+                  "of %lld, %lld cold searches\n",
+                  g["tracked_mean"].get<double>(), g["used_mean"].get<double>(),
+                  g["adop_mean"].get<double>(), g["availability"].get<double>(),
+                  static_cast<long long>(g["wrong_fixes"].get<std::int64_t>()),
+                  static_cast<long long>(g["fixed_observations"].get<std::int64_t>()),
+                  static_cast<long long>(g["cold_searches"].get<std::int64_t>()));
+    out << line;
+  }
   out << "wrote " << report.folder.string() << "/:";
   for (const auto& file : report.files) out << ' ' << file;
   out << '\n';

@@ -6,10 +6,15 @@
 #include <string>
 
 #include "estimators/attitude_feedback.hpp"
+#include "estimators/gps_attitude.hpp"
+#include "models/antenna.hpp"
 #include "models/attitude_sensor.hpp"
 #include "models/controller.hpp"
 #include "models/disturbances.hpp"
+#include "models/gps/almanac.hpp"
+#include "models/gps/receiver_model.hpp"
 #include "models/measurement_record.hpp"
+#include "models/multipath.hpp"
 #include "models/reference_profile.hpp"
 #include "models/rigid_body.hpp"
 
@@ -36,6 +41,24 @@ struct FeedbackConfig {
 struct OutputConfig {
   bool timeseries = true;
   int timeseries_every = 1;  // write every n-th epoch
+  bool observations = true;  // observations.csv, with a GPS chain
+};
+
+// The GPS world (truth side) and the receiver software's configuration.
+struct GpsConfig {
+  bool enabled = false;
+  Almanac almanac;
+  int start_week = 0;
+  double start_tow_s = 0.0;
+  PlatformParams platform;
+  // The antennas turn with the truth angle (a spacecraft), or follow the reference profile
+  // exactly (a position-controlled tilt table).
+  bool antennas_follow_reference = false;
+  AntennaParams antennas;
+  AntennaMount mount;
+  MultipathParams multipath;
+  ReceiverModelParams receiver;
+  GpsAttitudeConfig software;
 };
 
 struct Scenario {
@@ -54,6 +77,7 @@ struct Scenario {
   FeedbackConfig feedback;
   DisturbanceParams disturbances;
   IntegratorConfig integrator;
+  GpsConfig gps;
   OutputConfig output;
 
   std::int64_t epochs() const { return duration_ns / sample_time_ns; }

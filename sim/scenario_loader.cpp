@@ -6,6 +6,8 @@
 #include <random>
 #include <sstream>
 
+#include "sim/scenario_gps.hpp"
+
 namespace gpsatt {
 namespace {
 
@@ -220,6 +222,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   }
   s.disturbances = read_disturbances(top);
   s.integrator = read_integrator(top.map("integrator"));
+  read_gps_sections(top, s.gps);
   {
     MapReader r = top.map("metrics");
     s.metrics_skip_initial_s = r.number("skip_initial_s", 0.0, Bounds::non_negative());
@@ -230,6 +233,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
     s.output.timeseries = r.flag("timeseries", true);
     s.output.timeseries_every =
         static_cast<int>(r.integer("timeseries_every", 1, Bounds::closed(1, 1e9)));
+    if (s.gps.enabled) s.output.observations = r.flag("observations", true);
     r.finish();
   }
   top.finish();

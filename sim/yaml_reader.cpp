@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 namespace gpsatt {
@@ -41,6 +42,14 @@ std::string SourceMap::locate(const std::string& path, const YAML::Mark& mark) c
   }
   if (mark.is_null()) return file_;
   return file_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+}
+
+std::string SourceMap::base_directory() const {
+  const std::filesystem::path file(file_);
+  if (file_.empty() || file_.front() == '<' || !file.has_parent_path()) {
+    return std::filesystem::current_path().string();
+  }
+  return std::filesystem::absolute(file.parent_path()).string();
 }
 
 bool Bounds::contains(double v) const {
@@ -196,6 +205,40 @@ std::optional<std::uint64_t> MapReader::optional_unsigned(std::string_view key) 
   }
   record(key, std::to_string(value));
   return value;
+}
+
+std::array<double, 3> MapReader::vector3(std::string_view key, std::array<double, 3> fallback) {
+  asked_.emplace_back(key);
+  std::array<double, 3> value = fallback;
+  if (has(key)) {
+    const YAML::Node& n = node_;
+    const YAML::Node list = n[std::string(key)];
+    if (!list.IsSequence() || list.size() != 3) {
+      fail(key, "expected a list of three numbers [x, y, z], got " + node_kind(list));
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!list[i].IsScalar()) fail(key, "expected a list of three numbers");
+      value[i] = parse_number(key, list[i], Bounds::any());
+    }
+  }
+  YAML::Node out(YAML::NodeType::Sequence);
+  out.SetStyle(YAML::EmitterStyle::Flow);
+  for (const double v : value) out.push_back(format_double(v));
+  resolved_[std::string(key)] = out;
+  return value;
+}
+
+std::string MapReader::required_path(std::string_view key) {
+  asked_.emplace_back(key);
+  if (!has(key)) fail(key, "missing required key '" + std::string(key) + "' (a file name)");
+  const std::string given = scalar(key).Scalar();
+  if (given.empty()) fail(key, "must not be empty");
+  std::filesystem::path path(given);
+  if (path.is_relative()) path = std::filesystem::path(sources_->base_directory()) / path;
+  const std::string absolute = path.lexically_normal().string();
+  if (!std::filesystem::is_regular_file(absolute)) fail(key, "no such file: " + absolute);
+  record(key, absolute);
+  return absolute;
 }
 
 bool MapReader::flag(std::string_view key, bool fallback) {

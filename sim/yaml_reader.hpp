@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -36,6 +37,8 @@ class SourceMap {
   // "file:line:column" or "--set 'key=value'".
   std::string locate(const std::string& path, const YAML::Mark& mark) const;
   const std::string& file() const { return file_; }
+  // The folder relative file names in the scenario are taken from.
+  std::string base_directory() const;
 
  private:
   std::string file_;
@@ -80,6 +83,10 @@ class MapReader {
                      const std::vector<std::string>& options);
   std::string required_choice(std::string_view key, const std::vector<std::string>& options);
   std::optional<std::uint64_t> optional_unsigned(std::string_view key);
+  // A list of three numbers, e.g. a position [x, y, z].
+  std::array<double, 3> vector3(std::string_view key, std::array<double, 3> fallback);
+  // A file name, relative to the scenario file's folder; recorded as an absolute path.
+  std::string required_path(std::string_view key);
 
   MapReader map(std::string_view key);
   // An optional list of maps (absent: empty).

@@ -1,0 +1,390 @@
+#include "estimators/gps_attitude.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace gpsatt {
+namespace {
+
+double wrap_cycles(double x) { return x - std::nearbyint(x); }
+
+// pred(θ) = A cos θ + B sin θ + C: the phase b(θ)·s/λ for one line of sight, with the mount
+// folded in (b_ref(θ) = R_z(h)ᵀ R_y(θ)ᵀ R_x(φ)ᵀ b_body).
+struct PhaseModel {
+  double a, b, c;
+  double at(double cos_t, double sin_t) const { return a * cos_t + b * sin_t + c; }
+  double rate(double cos_t, double sin_t) const { return -a * sin_t + b * cos_t; }
+};
+
+PhaseModel phase_model(const Eigen::Vector3d& s_reference, const Eigen::Vector3d& w,
+                       const AntennaMount& mount) {
+  const Eigen::Vector3d s = frame_rotation_z(mount.heading_rad) * s_reference;
+  return {(s.x() * w.x() + s.z() * w.z()) / kL1WavelengthM,
+          (s.x() * w.z() - s.z() * w.x()) / kL1WavelengthM, s.y() * w.y() / kL1WavelengthM};
+}
+
+}  // namespace
+
+const char* to_string(SolutionStatus status) {
+  switch (status) {
+    case SolutionStatus::ok:
+      return "ok";
+    case SolutionStatus::surveying:
+      return "surveying";
+    case SolutionStatus::too_few_satellites:
+      return "too_few_satellites";
+    case SolutionStatus::ambiguity_unresolved:
+      return "ambiguity_unresolved";
+    case SolutionStatus::singular_geometry:
+      return "singular_geometry";
+  }
+  return "?";
+}
+
+GpsAttitudeSolver::GpsAttitudeSolver(const GpsAttitudeConfig& config)
+    : config_(config), baseline_length_(config.baseline_body.norm()) {}
+
+Eigen::Vector3d GpsAttitudeSolver::baseline_reference(double theta) const {
+  return body_from_reference(theta, config_.mount).transpose() * config_.baseline_body;
+}
+
+void GpsAttitudeSolver::survey(const MeasurementRecord& record) {
+  const Eigen::Vector3d b = baseline_reference(config_.survey_theta_rad);
+  for (int j = 0; j < record.gps.count; ++j) {
+    const GpsObservation& o = record.gps.observations[static_cast<std::size_t>(j)];
+    const double r = o.differential_phase_cycles - b.dot(o.line_of_sight) / kL1WavelengthM;
+    survey_sum_ += std::polar(1.0, 2.0 * std::numbers::pi * r);
+    ++survey_samples_;
+  }
+  if (survey_samples_ > 0) surveyed_bias_cycles_ = std::arg(survey_sum_) / (2.0 * std::numbers::pi);
+}
+
+bool GpsAttitudeSolver::cold_search(const GpsMeasurements& gps, double bias, double& theta) {
+  const int n = gps.count;
+  if (n < config_.ambiguity.min_satellites) return false;
+  const Eigen::Vector3d w =
+      frame_rotation_x(config_.mount.inner_tilt_rad).transpose() * config_.baseline_body;
+  std::array<PhaseModel, kMaxTrackedSatellites> model;
+  std::array<double, kMaxTrackedSatellites> y;
+  for (int j = 0; j < n; ++j) {
+    const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
+    model[static_cast<std::size_t>(j)] = phase_model(o.line_of_sight, w, config_.mount);
+    y[static_cast<std::size_t>(j)] = o.differential_phase_cycles - bias;
+  }
+  const auto cost_at = [&](double t) {
+    const double c = std::cos(t), s = std::sin(t);
+    double cost = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const double r =
+          wrap_cycles(y[static_cast<std::size_t>(j)] - model[static_cast<std::size_t>(j)].at(c, s));
+      cost += r * r;
+    }
+    return cost;
+  };
+  // Gauss–Newton on the wrapped residuals from a grid minimum.
+  const auto refine = [&](double t) {
+    for (int iteration = 0; iteration < 8; ++iteration) {
+      const double c = std::cos(t), s = std::sin(t);
+      double hr = 0.0, hh = 0.0;
+      for (int j = 0; j < n; ++j) {
+        const auto& m = model[static_cast<std::size_t>(j)];
+        const double r = wrap_cycles(y[static_cast<std::size_t>(j)] - m.at(c, s));
+        const double g = m.rate(c, s);
+        hr += g * r;
+        hh += g * g;
+      }
+      if (hh <= 0.0) break;
+      const double step = hr / hh;
+      t += step;
+      if (std::abs(step) < 1e-12) break;
+    }
+    return t;
+  };
+  const int cells =
+      static_cast<int>(std::ceil(2.0 * std::numbers::pi / config_.ambiguity.grid_step_rad));
+  const double step = 2.0 * std::numbers::pi / cells;
+  // The two lowest local minima of the cost on the circular grid.
+  double previous = cost_at(-std::numbers::pi - step);
+  double current = cost_at(-std::numbers::pi);
+  double best_cost = std::numeric_limits<double>::infinity(), second_cost = best_cost;
+  double best_theta = 0.0, second_theta = 0.0;
+  for (int k = 0; k < cells; ++k) {
+    const double t = -std::numbers::pi + k * step;
+    const double next = cost_at(t + step);
+    if (current <= previous && current <= next) {
+      const double refined_theta = refine(t);
+      const double refined = cost_at(refined_theta);
+      if (std::abs(std::remainder(refined_theta - best_theta, 2 * std::numbers::pi)) < 0.5 * step &&
+          best_cost < std::numeric_limits<double>::infinity()) {
+        best_cost = std::min(best_cost, refined);  // the same minimum, reached twice
+      } else if (refined < best_cost) {
+        second_cost = best_cost;
+        second_theta = best_theta;
+        best_cost = refined;
+        best_theta = refined_theta;
+      } else if (refined < second_cost &&
+                 std::abs(std::remainder(refined_theta - best_theta, 2 * std::numbers::pi)) >=
+                     0.5 * step) {
+        second_cost = refined;
+        second_theta = refined_theta;
+      }
+    }
+    previous = current;
+    current = next;
+  }
+  (void)second_theta;
+  const double rms = std::sqrt(best_cost / n);
+  if (rms > config_.ambiguity.max_residual_rms_cycles) return false;
+  if (second_cost < config_.ambiguity.ratio_threshold * std::max(best_cost, 1e-300)) return false;
+  theta = best_theta;
+  const double c = std::cos(theta), s = std::sin(theta);
+  for (int j = 0; j < n; ++j) {
+    const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
+    Fix& fix = fixes_[static_cast<std::size_t>(o.prn)];
+    fix.fixed = true;
+    fix.pass = o.pass;
+    fix.integer = static_cast<std::int64_t>(std::nearbyint(
+        model[static_cast<std::size_t>(j)].at(c, s) - y[static_cast<std::size_t>(j)]));
+  }
+  return true;
+}
+
+bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bias, double& theta) {
+  const Eigen::Vector3d w =
+      frame_rotation_x(config_.mount.inner_tilt_rad).transpose() * config_.baseline_body;
+  const bool with_bias = config_.estimate_line_bias;
+  double extra_bias = 0.0;
+  Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+  int used = 0;
+  for (int iteration = 0; iteration < 12; ++iteration) {
+    const double c = std::cos(theta), s = std::sin(theta);
+    normal.setZero();
+    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+    used = 0;
+    for (int j = 0; j < gps.count; ++j) {
+      if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
+      const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
+      const PhaseModel m = phase_model(o.line_of_sight, w, config_.mount);
+      const double r =
+          solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] - extra_bias - m.at(c, s);
+      const Eigen::Vector2d h(m.rate(c, s), 1.0);
+      normal += h * h.transpose();
+      rhs += h * r;
+      ++used;
+    }
+    if (!with_bias) {
+      normal(0, 1) = normal(1, 0) = 0.0;
+      normal(1, 1) = 1.0;
+      rhs(1) = 0.0;
+    }
+    if (used < (with_bias ? 2 : 1) || std::abs(normal.determinant()) < 1e-12) return false;
+    const Eigen::Vector2d delta = normal.ldlt().solve(rhs);
+    theta += delta(0);
+    extra_bias += delta(1);
+    if (std::abs(delta(0)) < 1e-14) break;
+  }
+  const Eigen::Matrix2d covariance = normal.inverse();
+  solution_.adop = baseline_length_ / kL1WavelengthM * std::sqrt(std::max(covariance(0, 0), 0.0));
+  solution_.satellites_used = used;
+  solution_.line_bias_cycles = bias + extra_bias;
+  // Residuals with the final estimate.
+  const double c = std::cos(theta), s = std::sin(theta);
+  double sum_sq = 0.0;
+  for (int j = 0; j < gps.count; ++j) {
+    if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
+    const PhaseModel m =
+        phase_model(gps.observations[static_cast<std::size_t>(j)].line_of_sight, w, config_.mount);
+    solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] -= extra_bias;
+    const double r = solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] - m.at(c, s);
+    sum_sq += r * r;
+  }
+  solution_.residual_rms_cycles = std::sqrt(sum_sq / used);
+  theta = std::remainder(theta, 2.0 * std::numbers::pi);
+  return std::isfinite(theta);
+}
+
+bool GpsAttitudeSolver::solve_three_dimensional(const GpsMeasurements& gps, double bias,
+                                                double& theta) {
+  const bool with_bias = config_.estimate_line_bias;
+  Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
+  int used = 0;
+  for (int j = 0; j < gps.count; ++j) {
+    if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
+    const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
+    Eigen::Vector4d h;
+    h << o.line_of_sight / kL1WavelengthM, with_bias ? 1.0 : 0.0;
+    normal += h * h.transpose();
+    rhs += h * solution_.corrected_phase_cycles[static_cast<std::size_t>(j)];
+    ++used;
+  }
+  if (!with_bias) normal(3, 3) = 1.0;
+  if (used < (with_bias ? 4 : 3)) return false;
+  const Eigen::FullPivLU<Eigen::Matrix4d> lu(normal);
+  if (lu.rcond() < 1e-12) return false;
+  const Eigen::Vector4d x = lu.solve(rhs);
+  const Eigen::Matrix4d covariance = lu.inverse();
+  const Eigen::Vector3d b = x.head<3>();
+  // θ from b: in the table-base frame b_tab = R_y(θ)ᵀ w, so θ = arg(w_x + i w_z) − arg(b_x + i
+  // b_z).
+  const Eigen::Vector3d w =
+      frame_rotation_x(config_.mount.inner_tilt_rad).transpose() * config_.baseline_body;
+  const Eigen::Vector3d b_tab = frame_rotation_z(config_.mount.heading_rad) * b;
+  theta = std::remainder(std::atan2(w.z(), w.x()) - std::atan2(b_tab.z(), b_tab.x()),
+                         2.0 * std::numbers::pi);
+  const double rho2 = b_tab.x() * b_tab.x() + b_tab.z() * b_tab.z();
+  const Eigen::Vector3d dtheta_dbtab(b_tab.z() / rho2, 0.0, -b_tab.x() / rho2);
+  const Eigen::Vector3d dtheta_db =
+      frame_rotation_z(config_.mount.heading_rad).transpose() * dtheta_dbtab;
+  solution_.adop =
+      baseline_length_ / kL1WavelengthM *
+      std::sqrt(std::max(dtheta_db.dot(covariance.topLeftCorner<3, 3>() * dtheta_db), 0.0));
+  solution_.satellites_used = used;
+  solution_.line_bias_cycles = bias + (with_bias ? x(3) : 0.0);
+  double sum_sq = 0.0;
+  for (int j = 0; j < gps.count; ++j) {
+    if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
+    const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
+    if (with_bias) solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] -= x(3);
+    const double r = solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] -
+                     b.dot(o.line_of_sight) / kL1WavelengthM;
+    sum_sq += r * r;
+  }
+  solution_.residual_rms_cycles = std::sqrt(sum_sq / used);
+  return std::isfinite(theta);
+}
+
+const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& record) {
+  const GpsMeasurements& gps = record.gps;
+  const double t_s = to_seconds(record.t_ns);
+  const int n = gps.count;
+  solution_.valid = false;
+  solution_.cold_search = false;
+  solution_.satellites_used = 0;
+  solution_.fixed.fill(false);
+  solution_.integer.fill(0);
+  solution_.corrected_phase_cycles.fill(0.0);
+
+  double bias = 0.0;
+  bool surveying = false;
+  switch (config_.line_bias_mode) {
+    case LineBiasMode::none:
+      break;
+    case LineBiasMode::known:
+      bias = config_.known_line_bias_cycles;
+      break;
+    case LineBiasMode::self_survey:
+      surveying = t_s < config_.survey_duration_s;
+      if (surveying) survey(record);
+      bias = surveyed_bias_cycles_;
+      break;
+  }
+  solution_.line_bias_cycles = bias;
+
+  // Fixes of satellites no longer tracked, or tracked in a new pass, are gone.
+  std::array<bool, 33> present{};
+  for (int j = 0; j < n; ++j)
+    present[static_cast<std::size_t>(gps.observations[static_cast<std::size_t>(j)].prn)] = true;
+  for (std::size_t prn = 0; prn < fixes_.size(); ++prn) {
+    if (!present[prn]) fixes_[prn].fixed = false;
+  }
+  const int needed = (config_.three_dimensional ? 3 : 1) + (config_.estimate_line_bias ? 1 : 0);
+  if (n < std::max(needed, 2)) {
+    solution_.status = SolutionStatus::too_few_satellites;
+    return solution_;
+  }
+
+  const auto load_fixes = [&]() {
+    int fixed = 0;
+    for (int j = 0; j < n; ++j) {
+      const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
+      const Fix& fix = fixes_[static_cast<std::size_t>(o.prn)];
+      const bool ok = fix.fixed && fix.pass == o.pass;
+      solution_.fixed[static_cast<std::size_t>(j)] = ok;
+      solution_.integer[static_cast<std::size_t>(j)] = ok ? fix.integer : 0;
+      solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] =
+          o.differential_phase_cycles + static_cast<double>(fix.integer) - bias;
+      fixed += ok ? 1 : 0;
+    }
+    return fixed;
+  };
+  const auto solve = [&](double& theta) {
+    return config_.three_dimensional ? solve_three_dimensional(gps, bias, theta)
+                                     : solve_single_axis(gps, bias, theta);
+  };
+
+  if (config_.ambiguity.search_every_epoch) {
+    for (Fix& f : fixes_) f.fixed = false;
+  }
+  double theta = have_theta_ ? last_theta_ : 0.0;
+  int fixed = load_fixes();
+  bool solved = fixed >= needed && solve(theta);
+  if (solved) {
+    // Slips: a fixed residual beyond the threshold loses its fix.
+    const Eigen::Vector3d b = baseline_reference(theta);
+    bool dropped = false;
+    for (int j = 0; j < n; ++j) {
+      if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
+      const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
+      const double r = solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] -
+                       b.dot(o.line_of_sight) / kL1WavelengthM;
+      if (std::abs(r) > config_.ambiguity.slip_threshold_cycles) {
+        fixes_[static_cast<std::size_t>(o.prn)].fixed = false;
+        dropped = true;
+      }
+    }
+    if (dropped) {
+      fixed = load_fixes();
+      solved = fixed >= std::max(needed, 2) && solve(theta);
+    }
+  }
+  if (!solved || fixed < std::max(needed, 2)) {
+    // Cold start: the full single-axis search.
+    solution_.cold_search = true;
+    double searched = 0.0;
+    if (!cold_search(gps, bias, searched)) {
+      solution_.status = SolutionStatus::ambiguity_unresolved;
+      return solution_;
+    }
+    theta = searched;
+    fixed = load_fixes();
+    solved = solve(theta);
+  } else {
+    // Satellites without a fix join from the current attitude when they fit it well.
+    const Eigen::Vector3d b = baseline_reference(theta);
+    bool added = false;
+    for (int j = 0; j < n; ++j) {
+      if (solution_.fixed[static_cast<std::size_t>(j)]) continue;
+      const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
+      const double predicted = b.dot(o.line_of_sight) / kL1WavelengthM;
+      const double y = o.differential_phase_cycles - solution_.line_bias_cycles;
+      const double m = std::nearbyint(predicted - y);
+      if (std::abs(y + m - predicted) < config_.ambiguity.new_fix_threshold_cycles) {
+        fixes_[static_cast<std::size_t>(o.prn)] = {true, o.pass, static_cast<std::int64_t>(m)};
+        added = true;
+      }
+    }
+    if (added) {
+      fixed = load_fixes();
+      solved = solve(theta);
+    }
+  }
+  if (!solved) {
+    solution_.status = SolutionStatus::singular_geometry;
+    return solution_;
+  }
+  solution_.theta_rad = theta;
+  if (solution_.adop > config_.max_adop || !std::isfinite(solution_.adop)) {
+    solution_.status = SolutionStatus::singular_geometry;
+    return solution_;
+  }
+  solution_.valid = true;
+  solution_.status = surveying ? SolutionStatus::surveying : SolutionStatus::ok;
+  have_theta_ = true;
+  last_theta_ = theta;
+  return solution_;
+}
+
+}  // namespace gpsatt

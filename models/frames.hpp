@@ -1,0 +1,41 @@
+// Frames and platforms: WGS-84 geodetic to ECEF, the local ENU frame, a circular LEO orbit
+// with its LVLH frame, and the Earth's shadow on a line of sight.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace gpsatt {
+
+Eigen::Vector3d geodetic_to_ecef(double latitude_rad, double longitude_rad, double height_m);
+// Rows: east, north, up, in ECEF.
+Eigen::Matrix3d enu_from_ecef(double latitude_rad, double longitude_rad);
+
+// Where the antennas are and how the reference frame of the record is oriented, at one time.
+struct PlatformState {
+  Eigen::Vector3d receiver_ecef = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d reference_from_ecef = Eigen::Matrix3d::Identity();
+};
+
+struct GroundSiteParams {
+  double latitude_rad = 0.0;
+  double longitude_rad = 0.0;
+  double height_m = 0.0;
+};
+
+// Circular orbit: `raan_rad` is the ECEF longitude of the ascending node at scenario time 0
+// (the inertial frame is the ECEF frame at t = 0); no J2 precession.
+struct CircularOrbitParams {
+  double altitude_m = 800e3;
+  double inclination_rad = 0.0;
+  double raan_rad = 0.0;
+  double argument_of_latitude_rad = 0.0;  // at t = 0
+};
+
+// LVLH reference frame: x along track, y orbit normal, z zenith (radial out). The body turns
+// by θ about y, the orbit normal.
+PlatformState circular_orbit_state(const CircularOrbitParams& orbit, double t_s);
+
+// True if the Earth (radius + `margin_m`, a sphere) lies between the two points.
+bool earth_blocks(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double margin_m);
+
+}  // namespace gpsatt

@@ -1,0 +1,216 @@
+#include "models/gps/receiver_model.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace gpsatt {
+namespace {
+
+std::string prn_name(int prn) { return (prn < 10 ? "prn0" : "prn") + std::to_string(prn); }
+
+}  // namespace
+
+GpsReceiverModel::GpsReceiverModel(const Almanac& almanac, int start_week, double start_tow_s,
+                                   const PlatformParams& platform, const AntennaParams& antennas,
+                                   const AntennaMount& mount, const MultipathParams& multipath,
+                                   const ReceiverModelParams& receiver, StreamKey streams)
+    : platform_(platform),
+      antennas_(antennas),
+      mount_(mount),
+      multipath_(multipath),
+      receiver_(receiver),
+      baseline_body_(antennas.baseline_body()),
+      attitude_ar1_(multipath.attitude_ar1.size(), 0.0),
+      noise_stream_(streams, "receiver.phase_noise"),
+      cn0_streams_{RandomStream(streams, "receiver.cn0_noise.antenna1"),
+                   RandomStream(streams, "receiver.cn0_noise.antenna2")},
+      slip_stream_(streams, "receiver.cycle_slips"),
+      ambiguity_stream_(streams, "receiver.ambiguity") {
+  for (const AlmanacEntry& entry : almanac.satellites) {
+    if (entry.health == 0) orbits_.emplace_back(entry, start_week, start_tow_s);
+  }
+  for (Channel& c : channels_) c.phase_ar1.assign(multipath.phase_ar1.size(), 0.0);
+  for (std::size_t g = 0; g < multipath.phase_ar1.size(); ++g) {
+    std::vector<RandomStream> per_prn;
+    per_prn.reserve(33);
+    for (int prn = 0; prn <= 32; ++prn) {
+      per_prn.emplace_back(streams,
+                           "multipath.phase_ar1." + std::to_string(g) + "." + prn_name(prn));
+    }
+    phase_ar1_streams_.push_back(std::move(per_prn));
+  }
+  for (std::size_t g = 0; g < multipath.attitude_ar1.size(); ++g) {
+    attitude_ar1_streams_.emplace_back(streams, "multipath.attitude_ar1." + std::to_string(g));
+  }
+}
+
+PlatformState GpsReceiverModel::platform_state(double t_s) const {
+  if (platform_.kind == PlatformParams::Kind::leo) {
+    return circular_orbit_state(platform_.orbit, t_s);
+  }
+  PlatformState state;
+  state.receiver_ecef = geodetic_to_ecef(platform_.site.latitude_rad, platform_.site.longitude_rad,
+                                         platform_.site.height_m + platform_.table_height_m);
+  state.reference_from_ecef =
+      enu_from_ecef(platform_.site.latitude_rad, platform_.site.longitude_rad);
+  return state;
+}
+
+void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_reference,
+                                          const Eigen::Vector3d& s_reference,
+                                          const Eigen::Vector3d& s_body,
+                                          double& differential_cycles,
+                                          std::array<double, 2>& amplitude) const {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  const double direct_gain = antennas_.amplitude_gain(s_body.z());
+  // Site-frame coordinates of the antennas: the table centre above the site origin (ground),
+  // or the spacecraft's centre (LEO), plus the body position turned into the reference frame.
+  const Eigen::Vector3d origin(
+      0.0, 0.0, platform_.kind == PlatformParams::Kind::ground ? platform_.table_height_m : 0.0);
+  std::array<double, 2> psi{};
+  for (int a = 0; a < 2; ++a) {
+    const Eigen::Vector3d& p_body = antennas_.position_body[static_cast<std::size_t>(a)];
+    const Eigen::Vector3d p_site = origin + body_from_reference.transpose() * p_body;
+    std::complex<double> sum(0.0, 0.0);
+    const auto add = [&](const ReflectedRay& ray, double coefficient, double phase,
+                         bool site_frame) {
+      if (!ray.exists) return;
+      const Eigen::Vector3d arrival_body =
+          site_frame ? Eigen::Vector3d(body_from_reference * ray.arrival) : ray.arrival;
+      const double alpha = coefficient * antennas_.amplitude_gain(arrival_body.z()) / direct_gain;
+      const double beta = two_pi * ray.extra_path_m / kL1WavelengthM + phase;
+      sum += std::polar(alpha, beta);
+    };
+    for (const PlaneReflector& plane : multipath_.planes) {
+      const bool site = plane.frame == ReflectorFrame::site;
+      add(plane_reflection(plane, site ? p_site : p_body, site ? s_reference : s_body),
+          plane.coefficient, plane.phase_rad, site);
+    }
+    for (const PointScatterer& point : multipath_.points) {
+      const bool site = point.frame == ReflectorFrame::site;
+      add(point_scattering(point, site ? p_site : p_body, site ? s_reference : s_body),
+          point.coefficient, point.phase_rad, site);
+    }
+    const CompositeSignal c = composite(sum);
+    psi[static_cast<std::size_t>(a)] = c.phase_error_rad;
+    amplitude[static_cast<std::size_t>(a)] = c.amplitude_factor;
+  }
+  differential_cycles = (psi[0] - psi[1]) / two_pi;
+}
+
+void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& out,
+                               GpsTruth& truth) {
+  const PlatformState platform = platform_state(t_s);
+  const Eigen::Matrix3d c_br = body_from_reference(theta_rad, mount_);
+  const Eigen::Vector3d baseline_reference = c_br.transpose() * baseline_body_;
+  const Eigen::Vector3d baseline_rate =
+      body_from_reference_derivative(theta_rad, mount_).transpose() * baseline_body_;
+  const double noise_cycles = receiver_.phase_noise_std_m / kL1WavelengthM;
+  const double bias_cycles = antennas_.line_bias_m / kL1WavelengthM;
+  const double sin_mask = std::sin(antennas_.elevation_mask_rad);
+
+  // Attitude-level generators: one common rotation error of the baseline.
+  double attitude_error = 0.0;
+  for (std::size_t g = 0; g < attitude_ar1_.size(); ++g) {
+    const Ar1Params& p = multipath_.attitude_ar1[g];
+    if (first_epoch_) {
+      attitude_ar1_[g] = p.b / std::sqrt(1.0 - p.a * p.a) * attitude_ar1_streams_[g].normal();
+    } else {
+      attitude_ar1_[g] = p.a * attitude_ar1_[g] + p.b * attitude_ar1_streams_[g].normal();
+    }
+    attitude_error += attitude_ar1_[g];
+  }
+  for (const RecordedStream& r : multipath_.recorded) attitude_error += r.at(t_s);
+  first_epoch_ = false;
+  truth.attitude_multipath_rad = attitude_error;
+
+  int count = 0;
+  int used_channels = 0;
+  for (const Channel& c : channels_) used_channels += c.tracked ? 1 : 0;
+  for (GpsSatelliteOrbit& orbit : orbits_) {
+    const Eigen::Vector3d satellite = orbit.position_ecef(t_s);
+    Channel& channel = channels_[static_cast<std::size_t>(orbit.prn())];
+    const Eigen::Vector3d los_ecef = (satellite - platform.receiver_ecef).normalized();
+    const Eigen::Vector3d s_ref = platform.reference_from_ecef * los_ecef;
+    const Eigen::Vector3d s_body = c_br * s_ref;
+    bool visible = s_body.z() >= sin_mask;
+    if (visible && platform_.kind == PlatformParams::Kind::leo) {
+      visible = !earth_blocks(platform.receiver_ecef, satellite, platform_.earth_margin_m);
+    }
+    if (!visible) {
+      if (channel.tracked) --used_channels;
+      channel.tracked = false;
+      continue;
+    }
+    const double geometric = baseline_reference.dot(s_ref) / kL1WavelengthM;
+    if (!channel.tracked) {
+      if (used_channels >= receiver_.channels || count >= kMaxTrackedSatellites) continue;
+      // A new pass: a new arbitrary integer, and the coloured generators start stationary.
+      channel.tracked = true;
+      ++channel.pass;
+      ++used_channels;
+      channel.integer = static_cast<std::int64_t>(std::floor(geometric)) +
+                        static_cast<std::int64_t>(std::lround(3.0 * ambiguity_stream_.normal()));
+      for (std::size_t g = 0; g < channel.phase_ar1.size(); ++g) {
+        const Ar1Params& p = multipath_.phase_ar1[g];
+        channel.phase_ar1[g] =
+            p.b / std::sqrt(1.0 - p.a * p.a) *
+            phase_ar1_streams_[g][static_cast<std::size_t>(orbit.prn())].normal();
+      }
+    } else {
+      for (std::size_t g = 0; g < channel.phase_ar1.size(); ++g) {
+        const Ar1Params& p = multipath_.phase_ar1[g];
+        channel.phase_ar1[g] =
+            p.a * channel.phase_ar1[g] +
+            p.b * phase_ar1_streams_[g][static_cast<std::size_t>(orbit.prn())].normal();
+      }
+    }
+    if (receiver_.cycle_slip_probability > 0.0) {
+      const double u = slip_stream_.uniform();
+      if (u < receiver_.cycle_slip_probability) {
+        channel.integer += u < 0.5 * receiver_.cycle_slip_probability ? 1 : -1;
+      }
+    }
+
+    double multipath_cycles = 0.0;
+    std::array<double, 2> amplitude = {1.0, 1.0};
+    if (!multipath_.planes.empty() || !multipath_.points.empty()) {
+      physical_multipath(c_br, s_ref, s_body, multipath_cycles, amplitude);
+    }
+    for (const double x : channel.phase_ar1) multipath_cycles += x;
+    multipath_cycles += baseline_rate.dot(s_ref) * attitude_error / kL1WavelengthM;
+    const double noise = noise_cycles * noise_stream_.normal();
+
+    GpsObservation& o = out.observations[static_cast<std::size_t>(count)];
+    o.prn = orbit.prn();
+    o.pass = channel.pass;
+    o.line_of_sight = s_ref;
+    o.azimuth_rad = std::atan2(s_ref.x(), s_ref.y());
+    o.elevation_rad = std::asin(std::clamp(s_ref.z(), -1.0, 1.0));
+    o.differential_phase_cycles =
+        geometric + multipath_cycles + noise + bias_cycles - static_cast<double>(channel.integer);
+    const double gain_db = antennas_.gain_db(s_body.z());
+    for (std::size_t a = 0; a < 2; ++a) {
+      const double cn0 = antennas_.cn0_zenith_dbhz + gain_db + 20.0 * std::log10(amplitude[a]) +
+                         receiver_.cn0_noise_std_db * cn0_streams_[a].normal();
+      o.cn0_dbhz[a] =
+          receiver_.cn0_resolution_db > 0.0
+              ? std::round(cn0 / receiver_.cn0_resolution_db) * receiver_.cn0_resolution_db
+              : cn0;
+    }
+    GpsTruthObservation& tr = truth.observations[static_cast<std::size_t>(count)];
+    tr.prn = orbit.prn();
+    tr.geometric_cycles = geometric;
+    tr.multipath_cycles = multipath_cycles;
+    tr.noise_cycles = noise;
+    tr.bias_cycles = bias_cycles;
+    tr.integer = channel.integer;
+    tr.line_of_sight_body = s_body;
+    ++count;
+  }
+  out.count = count;
+  truth.count = count;
+}
+
+}  // namespace gpsatt

@@ -1,0 +1,98 @@
+// The receiver measurement model: what a two-antenna GPS receiver reports each epoch, from the
+// truth (constellation, platform, attitude, multipath), and the truth behind each report.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "models/antenna.hpp"
+#include "models/frames.hpp"
+#include "models/gps/almanac.hpp"
+#include "models/gps/orbit.hpp"
+#include "models/measurement_record.hpp"
+#include "models/multipath.hpp"
+#include "models/random_streams.hpp"
+
+namespace gpsatt {
+
+struct PlatformParams {
+  enum class Kind { ground, leo };
+  Kind kind = Kind::leo;
+  GroundSiteParams site;
+  double table_height_m = 1.3;  // ground: the antenna plane above the site origin
+  CircularOrbitParams orbit;
+  double earth_margin_m = 100e3;  // LEO: rays passing lower than this above the Earth are blocked
+};
+
+struct ReceiverModelParams {
+  double phase_noise_std_m = 2.5e-3;  // white, on the differential phase (1σ)
+  double cn0_noise_std_db = 0.3;
+  double cn0_resolution_db = 0.25;
+  double cycle_slip_probability = 0.0;  // per epoch and satellite, ±1 cycle, not flagged
+  int channels = 12;
+};
+
+// The truth behind one observation, in cycles. The reported phase is
+// geometric + multipath + noise + bias − integer.
+struct GpsTruthObservation {
+  int prn = 0;
+  double geometric_cycles = 0.0;  // b·s / λ with the true baseline
+  double multipath_cycles = 0.0;  // all generators
+  double noise_cycles = 0.0;
+  double bias_cycles = 0.0;
+  std::int64_t integer = 0;
+  Eigen::Vector3d line_of_sight_body = Eigen::Vector3d::Zero();
+};
+
+struct GpsTruth {
+  int count = 0;
+  std::array<GpsTruthObservation, kMaxTrackedSatellites> observations;
+  double attitude_multipath_rad = 0.0;  // attitude-level generators
+};
+
+class GpsReceiverModel {
+ public:
+  GpsReceiverModel(const Almanac& almanac, int start_week, double start_tow_s,
+                   const PlatformParams& platform, const AntennaParams& antennas,
+                   const AntennaMount& mount, const MultipathParams& multipath,
+                   const ReceiverModelParams& receiver, StreamKey streams);
+
+  // Fills `out` (and `truth`, index for index) for scenario time t and truth angle θ.
+  void measure(double t_s, double theta_rad, GpsMeasurements& out, GpsTruth& truth);
+
+  PlatformState platform_state(double t_s) const;
+
+ private:
+  struct Channel {
+    bool tracked = false;
+    std::uint32_t pass = 0;
+    std::int64_t integer = 0;
+    std::vector<double> phase_ar1;  // one state per phase-level generator, cycles
+  };
+
+  // Differential multipath phase (cycles) and amplitude factors at the two antennas.
+  void physical_multipath(const Eigen::Matrix3d& body_from_reference,
+                          const Eigen::Vector3d& s_reference, const Eigen::Vector3d& s_body,
+                          double& differential_cycles, std::array<double, 2>& amplitude) const;
+
+  std::vector<GpsSatelliteOrbit> orbits_;
+  PlatformParams platform_;
+  AntennaParams antennas_;
+  AntennaMount mount_;
+  MultipathParams multipath_;
+  ReceiverModelParams receiver_;
+  Eigen::Vector3d baseline_body_;
+  std::array<Channel, 33> channels_;  // by PRN
+  std::vector<double> attitude_ar1_;
+  RandomStream noise_stream_;
+  std::array<RandomStream, 2> cn0_streams_;
+  RandomStream slip_stream_;
+  RandomStream ambiguity_stream_;
+  std::vector<std::vector<RandomStream>> phase_ar1_streams_;  // [generator][prn]
+  std::vector<RandomStream> attitude_ar1_streams_;
+  bool first_epoch_ = true;
+};
+
+}  // namespace gpsatt

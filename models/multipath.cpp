@@ -1,0 +1,116 @@
+#include "models/multipath.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "models/gps/almanac.hpp"
+
+namespace gpsatt {
+
+ReflectedRay plane_reflection(const PlaneReflector& plane, const Eigen::Vector3d& antenna,
+                              const Eigen::Vector3d& s) {
+  ReflectedRay ray;
+  const double height = (antenna - plane.center).dot(plane.normal);
+  const double ns = plane.normal.dot(s);
+  if (height <= 0.0 || ns <= 0.0) return ray;
+  const Eigen::Vector3d arrival = s - 2.0 * ns * plane.normal;
+  const Eigen::Vector3d specular = antenna + (height / ns) * arrival - plane.center;
+  const Eigen::Vector3d axis_v = plane.normal.cross(plane.axis_u);
+  if (std::abs(specular.dot(plane.axis_u)) > plane.half_u_m ||
+      std::abs(specular.dot(axis_v)) > plane.half_v_m) {
+    return ray;
+  }
+  ray.exists = true;
+  ray.extra_path_m = 2.0 * height * ns;
+  ray.arrival = arrival;
+  return ray;
+}
+
+ReflectedRay point_scattering(const PointScatterer& point, const Eigen::Vector3d& antenna,
+                              const Eigen::Vector3d& s) {
+  ReflectedRay ray;
+  const Eigen::Vector3d to_point = point.position - antenna;
+  const double distance = to_point.norm();
+  if (distance <= 0.0) return ray;
+  ray.exists = true;
+  ray.extra_path_m = distance - to_point.dot(s);
+  ray.arrival = to_point / distance;
+  return ray;
+}
+
+CompositeSignal composite(std::complex<double> sum) {
+  const std::complex<double> total = 1.0 + sum;
+  return {std::atan2(total.imag(), total.real()), std::abs(total)};
+}
+
+double RecordedStream::at(double t) const {
+  double ts = t * time_scale;
+  const double span = t_s.back() - t_s.front();
+  if (wrap && span > 0.0) {
+    ts = t_s.front() + std::fmod(ts - t_s.front(), span);
+    if (ts < t_s.front()) ts += span;
+  }
+  if (ts <= t_s.front()) return error_rad.front();
+  if (ts >= t_s.back()) return error_rad.back();
+  const auto upper = std::upper_bound(t_s.begin(), t_s.end(), ts);
+  const std::size_t i = static_cast<std::size_t>(upper - t_s.begin());
+  const double w = (ts - t_s[i - 1]) / (t_s[i] - t_s[i - 1]);
+  return error_rad[i - 1] + w * (error_rad[i] - error_rad[i - 1]);
+}
+
+RecordedStream parse_recorded_stream(const std::string& text, const std::string& origin,
+                                     double time_scale, bool wrap) {
+  RecordedStream stream;
+  stream.path = origin;
+  stream.time_scale = time_scale;
+  stream.wrap = wrap;
+  std::istringstream in(text);
+  std::string line;
+  int number = 0;
+  const auto fail = [&](const std::string& why) {
+    throw DataFileError(origin + ":" + std::to_string(number) + ": error: " + why);
+  };
+  const auto parse = [&](std::string field, const char* what) {
+    while (!field.empty() && (field.back() == '\r' || field.back() == ' ')) field.pop_back();
+    while (!field.empty() && field.front() == ' ') field.erase(0, 1);
+    double v = 0.0;
+    const auto r = std::from_chars(field.data(), field.data() + field.size(), v);
+    if (r.ec != std::errc() || r.ptr != field.data() + field.size() || field.empty()) {
+      fail(std::string(what) + ": expected a number, got '" + field + "'");
+    }
+    if (!std::isfinite(v)) fail(std::string(what) + ": not a finite number");
+    return v;
+  };
+  constexpr double deg = 3.14159265358979323846 / 180.0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line == "\r") continue;
+    if (number == 1) {
+      if (line.rfind("t_s,error_deg", 0) != 0) fail("the header must be 't_s,error_deg'");
+      continue;
+    }
+    const auto comma = line.find(',');
+    if (comma == std::string::npos) fail("expected 't_s,error_deg'");
+    const double t = parse(line.substr(0, comma), "t_s");
+    const double e = parse(line.substr(comma + 1), "error_deg");
+    if (!stream.t_s.empty() && t <= stream.t_s.back()) fail("times must increase");
+    stream.t_s.push_back(t);
+    stream.error_rad.push_back(e * deg);
+  }
+  if (stream.t_s.size() < 2) fail("at least two samples are needed");
+  return stream;
+}
+
+RecordedStream read_recorded_stream(const std::string& path, double time_scale, bool wrap) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw DataFileError(path + ": error: cannot open the recorded error stream");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  return parse_recorded_stream(buffer.str(), path, time_scale, wrap);
+}
+
+}  // namespace gpsatt

@@ -1,0 +1,95 @@
+// Multipath generators, composable: each adds its part to the differential phase (and, the
+// physical one, to the amplitudes) of every tracked satellite.
+//
+//  physical     specular reflection from finite planes and point scatterers fixed in the
+//               site or the body frame (image method), per antenna and per satellite;
+//  phase_ar1    the paper's first-order generator G_mp(z) = b / (z − a), one per satellite,
+//               on the differential phase;
+//  attitude_ar1 the same on the attitude: the phase error a rotation x_mp of the baseline
+//               would cause, so the LS attitude error is x_mp;
+//  recorded     an error stream from a CSV file (t_s, error_deg), on the attitude, played
+//               with a time-scale factor (the paper reused ground data in orbit, × 14).
+#pragma once
+
+#include <Eigen/Core>
+#include <complex>
+#include <string>
+#include <vector>
+
+namespace gpsatt {
+
+enum class ReflectorFrame { site, body };
+
+// A finite plane: the rectangle centre ± half_u·u ± half_v·v, with unit normal n = u × v
+// pointing to the side that reflects.
+struct PlaneReflector {
+  ReflectorFrame frame = ReflectorFrame::site;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d axis_u = Eigen::Vector3d::UnitX();
+  double half_u_m = 1.0;
+  double half_v_m = 1.0;
+  double coefficient = 0.1;                   // reflected amplitude over incident
+  double phase_rad = 3.14159265358979323846;  // phase of the reflection
+};
+
+struct PointScatterer {
+  ReflectorFrame frame = ReflectorFrame::site;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double coefficient = 0.05;
+  double phase_rad = 0.0;
+};
+
+// One reflected ray at one antenna: extra path δ and arrival direction (unit, from the
+// antenna towards where the ray comes from), or nothing.
+struct ReflectedRay {
+  bool exists = false;
+  double extra_path_m = 0.0;
+  Eigen::Vector3d arrival = Eigen::Vector3d::Zero();
+};
+
+// Image method: δ = 2 h (n·s), h = (p − q)·n the antenna's height over the plane, valid where
+// the satellite is on the antenna's side and the specular point p + (h / n·s) s_r lies on the
+// rectangle; s_r = s − 2 (s·n) n.
+ReflectedRay plane_reflection(const PlaneReflector& plane, const Eigen::Vector3d& antenna,
+                              const Eigen::Vector3d& line_of_sight);
+// δ = |p − r| − (r − p)·s, arriving from r.
+ReflectedRay point_scattering(const PointScatterer& point, const Eigen::Vector3d& antenna,
+                              const Eigen::Vector3d& line_of_sight);
+
+// Composite of the direct signal and the reflections Σ α_i e^{jβ_i}: phase error
+// ψ = arg(1 + Σ) and amplitude factor |1 + Σ|.
+struct CompositeSignal {
+  double phase_error_rad = 0.0;
+  double amplitude_factor = 1.0;
+};
+CompositeSignal composite(std::complex<double> reflections_sum);
+
+struct Ar1Params {
+  double a = 0.98;
+  double b = 0.0;  // innovation scale: cycles (phase) or rad (attitude)
+};
+
+struct RecordedStream {
+  std::string path;
+  std::vector<double> t_s;
+  std::vector<double> error_rad;
+  double time_scale = 1.0;
+  bool wrap = true;
+  double at(double t_s) const;
+};
+
+// Reads "t_s,error_deg" (a header line, then increasing times). Throws DataFileError.
+RecordedStream read_recorded_stream(const std::string& path, double time_scale, bool wrap);
+RecordedStream parse_recorded_stream(const std::string& text, const std::string& origin,
+                                     double time_scale, bool wrap);
+
+struct MultipathParams {
+  std::vector<PlaneReflector> planes;
+  std::vector<PointScatterer> points;
+  std::vector<Ar1Params> phase_ar1;
+  std::vector<Ar1Params> attitude_ar1;
+  std::vector<RecordedStream> recorded;
+};
+
+}  // namespace gpsatt

@@ -1,0 +1,291 @@
+#include "sim/scenario_gps.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "models/gps/gps_time.hpp"
+
+namespace gpsatt {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Eigen::Vector3d to_vector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+Eigen::Vector3d unit_vector(MapReader& r, const char* key, std::array<double, 3> fallback) {
+  const Eigen::Vector3d v = to_vector(r.vector3(key, fallback));
+  if (v.norm() < 1e-9) r.fail(key, "must not be the zero vector");
+  return v.normalized();
+}
+
+ReflectorFrame read_frame(MapReader& r, const char* fallback) {
+  return r.choice("frame", fallback, {"site", "body"}) == "site" ? ReflectorFrame::site
+                                                                 : ReflectorFrame::body;
+}
+
+void read_multipath(MapReader& top, MultipathParams& m) {
+  for (MapReader& item : top.list("multipath")) {
+    const std::string type = item.required_choice(
+        "type", {"preset", "plane", "point", "phase_ar1", "attitude_ar1", "recorded"});
+    if (type == "preset") {
+      const std::string name = item.required_choice("name", {"estec_facility", "leo_spacecraft"});
+      const MultipathParams preset =
+          name == "estec_facility" ? estec_facility_reflectors() : leo_spacecraft_reflectors();
+      m.planes.insert(m.planes.end(), preset.planes.begin(), preset.planes.end());
+      m.points.insert(m.points.end(), preset.points.begin(), preset.points.end());
+    } else if (type == "plane") {
+      PlaneReflector p;
+      p.frame = read_frame(item, "site");
+      p.center = to_vector(item.vector3("center_m", {0, 0, 0}));
+      p.normal = unit_vector(item, "normal", {0, 0, 1});
+      const Eigen::Vector3d u = unit_vector(item, "axis_u", {1, 0, 0});
+      if (std::abs(u.dot(p.normal)) > 1e-6) item.fail("axis_u", "must be perpendicular to normal");
+      p.axis_u = u;
+      p.half_u_m = item.number("half_u_m", 1.0, Bounds::positive());
+      p.half_v_m = item.number("half_v_m", 1.0, Bounds::positive());
+      p.coefficient = item.number("coefficient", 0.1, Bounds::closed(0.0, 1.0));
+      p.phase_rad = item.number("phase_deg", 180.0) * kDeg;
+      m.planes.push_back(p);
+    } else if (type == "point") {
+      PointScatterer p;
+      p.frame = read_frame(item, "site");
+      p.position = to_vector(item.vector3("position_m", {1, 0, 0}));
+      p.coefficient = item.number("coefficient", 0.05, Bounds::closed(0.0, 1.0));
+      p.phase_rad = item.number("phase_deg", 0.0) * kDeg;
+      m.points.push_back(p);
+    } else if (type == "phase_ar1") {
+      // b in degrees of differential phase; the model works in cycles.
+      Ar1Params p;
+      p.a = item.number("a_mp", 0.98, Bounds::open(-1.0, 1.0));
+      p.b = item.number("b_mp_deg", 1.0, Bounds::non_negative()) / 360.0;
+      m.phase_ar1.push_back(p);
+    } else if (type == "attitude_ar1") {
+      Ar1Params p;
+      p.a = item.number("a_mp", 0.98, Bounds::open(-1.0, 1.0));
+      p.b = item.number("b_mp_deg", 0.044, Bounds::non_negative()) * kDeg;
+      m.attitude_ar1.push_back(p);
+    } else {
+      const std::string path = item.required_path("file");
+      const double scale = item.number("time_scale", 1.0, Bounds::positive());
+      const bool wrap = item.flag("wrap", true);
+      try {
+        m.recorded.push_back(read_recorded_stream(path, scale, wrap));
+      } catch (const DataFileError& e) {
+        throw InputError(e.what());
+      }
+    }
+    item.finish();
+  }
+}
+
+}  // namespace
+
+// The paper's facility (ENU site frame, origin on the roof below the table, antennas 1.3 m up):
+// a wall 7.5 m to the east, the parapet 2.2 m to the south and 0.95 m high (below the antenna
+// plane), a lightning rod about 0.6 m outside the radome, and the metallic motor casing under
+// the antenna support (body frame). Coefficients are chosen so that the differential-phase
+// error is about the paper's 10.8 deg (1σ) with 2.5 mm receiver noise.
+MultipathParams estec_facility_reflectors() {
+  MultipathParams m;
+  PlaneReflector wall;
+  wall.center = {7.5, 0.0, 3.0};
+  wall.normal = {-1.0, 0.0, 0.0};
+  wall.axis_u = {0.0, 1.0, 0.0};
+  wall.half_u_m = 15.0;
+  wall.half_v_m = 3.0;
+  wall.coefficient = 0.45;
+  m.planes.push_back(wall);
+  PlaneReflector parapet;
+  parapet.center = {0.0, -2.2, 0.475};
+  parapet.normal = {0.0, 1.0, 0.0};
+  parapet.axis_u = {1.0, 0.0, 0.0};
+  parapet.half_u_m = 15.0;
+  parapet.half_v_m = 0.475;
+  parapet.coefficient = 0.5;
+  m.planes.push_back(parapet);
+  PlaneReflector casing;
+  casing.frame = ReflectorFrame::body;
+  casing.center = {0.0, 0.0, -0.35};
+  casing.normal = {0.0, 0.0, 1.0};
+  casing.axis_u = {1.0, 0.0, 0.0};
+  casing.half_u_m = 0.3;
+  casing.half_v_m = 0.3;
+  casing.coefficient = 0.6;
+  m.planes.push_back(casing);
+  PointScatterer rod;
+  rod.position = {-1.4, 0.3, 1.9};
+  rod.coefficient = 0.25;
+  m.points.push_back(rod);
+  return m;
+}
+
+// A spacecraft (body frame, antennas on the zenith face at z = 0): a solar-panel plane beside
+// the antennas, a little below them, and a boom tip above and to the side.
+MultipathParams leo_spacecraft_reflectors() {
+  MultipathParams m;
+  PlaneReflector panel;
+  panel.frame = ReflectorFrame::body;
+  panel.center = {0.0, 1.6, -0.3};
+  panel.normal = {0.0, 0.0, 1.0};
+  panel.axis_u = {1.0, 0.0, 0.0};
+  panel.half_u_m = 0.8;
+  panel.half_v_m = 1.0;
+  panel.coefficient = 0.5;
+  m.planes.push_back(panel);
+  PointScatterer boom;
+  boom.frame = ReflectorFrame::body;
+  boom.position = {0.3, -0.9, 1.2};
+  boom.coefficient = 0.3;
+  m.points.push_back(boom);
+  return m;
+}
+
+void read_gps_sections(MapReader& top, GpsConfig& g) {
+  if (!top.has("gps")) {
+    for (const char* key : {"multipath", "receiver"}) {
+      if (top.has(key)) top.fail(key, "needs a 'gps' section (the GPS chain is off without it)");
+    }
+    return;
+  }
+  g.enabled = true;
+  MapReader gps = top.map("gps");
+
+  // Time of scenario t = 0.
+  {
+    MapReader start = gps.map("start");
+    if (start.has("date")) {
+      const std::string date = start.text("date", "");
+      const auto t = gps_time_from_utc(date);
+      if (!t) start.fail("date", "expected a UTC date YYYY-MM-DDTHH:MM:SS from 1980-01-06 on");
+      g.start_week = t->week;
+      g.start_tow_s = t->seconds_of_week;
+    } else {
+      g.start_week = static_cast<int>(start.integer("week", 2086, Bounds::closed(0, 1e5)));
+      g.start_tow_s = start.number("tow_s", 0.0, Bounds{0.0, 604800.0, false, true});
+    }
+    start.finish();
+  }
+  {
+    MapReader c = gps.map("constellation");
+    const std::string source = c.choice("source", "builtin", {"builtin", "yuma", "sem"});
+    if (source == "builtin") {
+      g.almanac = walker_constellation(g.start_week, g.start_tow_s);
+    } else {
+      const std::string path = c.required_path("file");
+      try {
+        g.almanac = source == "yuma" ? read_yuma_almanac(path) : read_sem_almanac(path);
+      } catch (const DataFileError& e) {
+        throw InputError(e.what());
+      }
+      resolve_almanac_weeks(g.almanac, g.start_week);
+      for (const AlmanacEntry& e : g.almanac.satellites) {
+        const double weeks = (g.start_week - e.week) + (g.start_tow_s - e.toa_s) / 604800.0;
+        if (std::abs(weeks) > 26.0) {
+          throw InputError(path + ":" + std::to_string(e.line) + ": error: the almanac (PRN " +
+                           std::to_string(e.prn) + ", week " + std::to_string(e.week) + ") is " +
+                           format_double(std::round(weeks)) +
+                           " weeks from gps.start: cannot resolve its week; check gps.start");
+        }
+      }
+    }
+    c.finish();
+  }
+  {
+    MapReader p = gps.map("platform");
+    const std::string type = p.choice("type", "leo", {"leo", "ground"});
+    g.antennas_follow_reference = p.choice("attitude", type == "ground" ? "reference" : "truth",
+                                           {"truth", "reference"}) == "reference";
+    if (type == "ground") {
+      g.platform.kind = PlatformParams::Kind::ground;
+      // The ESTEC GPS test facility, Noordwijk.
+      g.platform.site.latitude_rad =
+          p.number("latitude_deg", 52.2183, Bounds::closed(-90, 90)) * kDeg;
+      g.platform.site.longitude_rad =
+          p.number("longitude_deg", 4.4203, Bounds::closed(-180, 360)) * kDeg;
+      g.platform.site.height_m = p.number("height_m", 45.0, Bounds::closed(-500, 1e5));
+      g.platform.table_height_m = p.number("table_height_m", 1.3, Bounds::closed(0, 1000));
+      g.mount.heading_rad = p.number("heading_deg", 0.0) * kDeg;
+      g.mount.inner_tilt_rad = p.number("inner_tilt_deg", 0.0) * kDeg;
+    } else {
+      g.platform.kind = PlatformParams::Kind::leo;
+      g.platform.orbit.altitude_m =
+          p.number("altitude_km", 800.0, Bounds::closed(150, 20000)) * 1e3;
+      g.platform.orbit.inclination_rad =
+          p.number("inclination_deg", 98.6, Bounds::closed(0, 180)) * kDeg;
+      g.platform.orbit.raan_rad = p.number("raan_deg", 0.0) * kDeg;
+      g.platform.orbit.argument_of_latitude_rad = p.number("argument_of_latitude_deg", 0.0) * kDeg;
+      g.platform.earth_margin_m = p.number("earth_margin_km", 100.0, Bounds::non_negative()) * 1e3;
+    }
+    p.finish();
+  }
+  {
+    MapReader a = gps.map("antennas");
+    g.antennas.position_body[0] = to_vector(a.vector3("antenna1_m", {0.5, 0.0, 0.0}));
+    g.antennas.position_body[1] = to_vector(a.vector3("antenna2_m", {-0.5, 0.0, 0.0}));
+    if (g.antennas.baseline_body().norm() < 1e-3)
+      a.fail("antenna2_m", "the baseline must be longer than 1 mm");
+    g.antennas.elevation_mask_rad =
+        a.number("elevation_mask_deg", 10.0, Bounds::closed(-10, 89)) * kDeg;
+    g.antennas.cn0_zenith_dbhz = a.number("cn0_zenith_dbhz", 50.0, Bounds::closed(20, 70));
+    g.antennas.gain_roll_off_db = a.number("gain_roll_off_db", 10.0, Bounds::closed(0, 40));
+    g.antennas.line_bias_m = a.number("line_bias_mm", 0.0) * 1e-3;
+    a.finish();
+  }
+  gps.finish();
+
+  read_multipath(top, g.multipath);
+
+  MapReader r = top.map("receiver");
+  g.receiver.phase_noise_std_m = r.number("phase_noise_std_mm", 2.5, Bounds::non_negative()) * 1e-3;
+  g.receiver.cn0_noise_std_db = r.number("cn0_noise_std_db", 0.3, Bounds::non_negative());
+  g.receiver.cn0_resolution_db = r.number("cn0_resolution_db", 0.25, Bounds::non_negative());
+  g.receiver.cycle_slip_probability = r.number("cycle_slip_probability", 0.0, Bounds::closed(0, 1));
+  g.receiver.channels =
+      static_cast<int>(r.integer("channels", 12, Bounds::closed(1, kMaxTrackedSatellites)));
+  {
+    MapReader s = r.map("software");
+    GpsAttitudeConfig& c = g.software;
+    // The software's nominal geometry: by default the antennas' and the platform's.
+    c.baseline_body = to_vector(
+        s.vector3("baseline_m", {g.antennas.baseline_body().x(), g.antennas.baseline_body().y(),
+                                 g.antennas.baseline_body().z()}));
+    if (c.baseline_body.norm() < 1e-3) s.fail("baseline_m", "must be longer than 1 mm");
+    c.mount = g.mount;
+    c.three_dimensional =
+        s.choice("solution", "single_axis", {"single_axis", "baseline_3d"}) == "baseline_3d";
+    c.estimate_line_bias = s.flag("estimate_line_bias", false);
+    c.max_adop = s.number("max_adop", 20.0, Bounds::positive());
+    {
+      MapReader b = s.map("line_bias");
+      const std::string mode =
+          b.choice("mode", g.platform.kind == PlatformParams::Kind::ground ? "self_survey" : "none",
+                   {"none", "known", "self_survey"});
+      c.line_bias_mode = mode == "none"    ? LineBiasMode::none
+                         : mode == "known" ? LineBiasMode::known
+                                           : LineBiasMode::self_survey;
+      c.known_line_bias_cycles = b.number("known_mm", 0.0) * 1e-3 / kL1WavelengthM;
+      c.survey_duration_s = b.number("survey_duration_s", 3600.0, Bounds::non_negative());
+      c.survey_theta_rad = b.number("survey_attitude_deg", 0.0) * kDeg;
+      b.finish();
+    }
+    {
+      MapReader a = s.map("ambiguity");
+      AmbiguityConfig& m = c.ambiguity;
+      m.search_every_epoch = a.flag("search_every_epoch", false);
+      m.grid_step_rad = a.number("grid_step_deg", 0.25, Bounds::closed(0.01, 5.0)) * kDeg;
+      m.max_residual_rms_cycles =
+          a.number("max_residual_rms_cycles", 0.1, Bounds::closed(0.001, 0.5));
+      m.ratio_threshold = a.number("ratio_threshold", 3.0, Bounds::at_least(1.0));
+      m.min_satellites = static_cast<int>(
+          a.integer("min_satellites", 4, Bounds::closed(2, kMaxTrackedSatellites)));
+      m.slip_threshold_cycles = a.number("slip_threshold_cycles", 0.25, Bounds::closed(0.01, 0.5));
+      m.new_fix_threshold_cycles =
+          a.number("new_fix_threshold_cycles", 0.15, Bounds::closed(0.01, 0.5));
+      a.finish();
+    }
+    s.finish();
+  }
+  r.finish();
+}
+
+}  // namespace gpsatt
