@@ -12,7 +12,11 @@ AttitudeSensorSample AttitudeSensor::measure(const SingleAxisState& truth) {
   sample.theta_rad = truth.theta_rad + params_.noise_std_rad * angle_noise_.normal();
   sample.has_rate = params_.has_rate;
   if (params_.has_rate) {
-    sample.omega_rad_s = truth.omega_rad_s + params_.rate_noise_std_rad_s * rate_noise_.normal();
+    // The rate stream is its own: skipping its draws when it is silent changes no other.
+    sample.omega_rad_s = truth.omega_rad_s;
+    if (params_.rate_noise_std_rad_s > 0.0) {
+      sample.omega_rad_s += params_.rate_noise_std_rad_s * rate_noise_.normal();
+    }
   }
   return sample;
 }

@@ -14,7 +14,9 @@
 // continuous dynamics, which the propagator integrates between them.
 #include "sim/closed_loop.hpp"
 
+#include <cmath>
 #include <optional>
+#include <string>
 
 #include "models/attitude_sensor.hpp"
 #include "models/controller.hpp"
@@ -79,7 +81,16 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
     observer.on_epoch(epoch);
 
     // Truth dynamics to the next epoch, the torque held.
-    if (k < N) propagator->advance(truth, epoch.control_torque_nm + held_disturbance_nm, t, t + T);
+    if (k == N) break;
+    propagator->advance(truth, epoch.control_torque_nm + held_disturbance_nm, t, t + T);
+    // A fixed-step or exact path does not fail by itself when the loop diverges: stop here,
+    // with the time, rather than write NaN.
+    if (!std::isfinite(truth.theta_rad) || !std::isfinite(truth.omega_rad_s) ||
+        std::abs(truth.theta_rad) > 1e6) {
+      throw NumericalError(t_s, "the truth state diverged (θ = " + std::to_string(truth.theta_rad) +
+                                    " rad) in the step from this time; the loop is unstable for "
+                                    "these parameters");
+    }
   }
   return {N + 1, propagator->counters()};
 }

@@ -136,8 +136,12 @@ class SundialsPropagator : public PlantPropagator {
 //   handed out (someone changed the truth), it re-anchors and restarts.
 class CvodePropagator final : public SundialsPropagator {
  public:
-  CvodePropagator(const IntegratorConfig& config, const SingleAxisPlant& plant)
-      : SundialsPropagator(plant), config_(config) {
+  CvodePropagator(const IntegratorConfig& config, const SingleAxisPlant& plant,
+                  TimeNs sample_time_ns)
+      : SundialsPropagator(plant),
+        config_(config),
+        sample_time_ns_(sample_time_ns),
+        sample_time_s_(to_seconds(sample_time_ns)) {
     const bool adams = config.method == IntegratorConfig::Method::adams;
     y_.reset(N_VNew_Serial(2, context_));
     memory_.reset(CVodeCreate(adams ? CV_ADAMS : CV_BDF, context_));
@@ -145,8 +149,9 @@ class CvodePropagator final : public SundialsPropagator {
     N_VConst(0.0, y_.get());
     void* mem = memory_.get();
     const bool deviation = config.cvode_formulation == IntegratorConfig::Formulation::deviation;
-    check(CVodeInit(mem, deviation ? rhs_deviation : rhs, 0.0, y_.get()), "CVodeInit");
-    check(CVodeSetErrHandlerFn(mem, capture_error, this), "CVodeSetErrHandlerFn");
+    check(CVodeInit(mem, deviation ? rhs_deviation : rhs_restart, 0.0, y_.get()), "CVodeInit");
+    check(CVodeSetErrHandlerFn(mem, capture_error, static_cast<SundialsPropagator*>(this)),
+          "CVodeSetErrHandlerFn");
     check(CVodeSetUserData(mem, this), "CVodeSetUserData");
     if (deviation) {
       check(CVodeWFtolerances(mem, error_weights), "CVodeWFtolerances");
@@ -154,6 +159,9 @@ class CvodePropagator final : public SundialsPropagator {
       check(CVodeSStolerances(mem, config.rtol, config.atol), "CVodeSStolerances");
     }
     check(CVodeSetMaxNumSteps(mem, config.max_steps_per_sample), "CVodeSetMaxNumSteps");
+    if (config.cvode_max_step_samples > 0.0) {
+      check(CVodeSetMaxStep(mem, config.cvode_max_step_samples), "CVodeSetMaxStep");
+    }
     if (adams) {
       // Non-stiff: fixed-point iteration needs neither a Jacobian nor a linear solver.
       nonlinear_solver_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, context_));
@@ -168,8 +176,11 @@ class CvodePropagator final : public SundialsPropagator {
 
   void advance(SingleAxisState& x, double held_torque_nm, TimeNs t0, TimeNs t1) override {
     void* mem = memory_.get();
-    const double t0_s = to_seconds(t0);
-    const double t1_s = to_seconds(t1);
+    // CVODE's clock counts samples (σ = t / T): the samples fall on whole numbers, exact in
+    // binary, so steps of T/2 end exactly on them and no sliver of a step is left before the
+    // stop time (such slivers, from steps that miss the stop by rounding, cost accuracy).
+    const double s0 = static_cast<double>(t0) / static_cast<double>(sample_time_ns_);
+    const double s1 = static_cast<double>(t1) / static_cast<double>(sample_time_ns_);
     double* y = N_VGetArrayPointer(y_.get());
     held_torque_nm_ = held_torque_nm;
     last_error_.clear();
@@ -178,9 +189,9 @@ class CvodePropagator final : public SundialsPropagator {
       y[0] = x.theta_rad;
       y[1] = x.omega_rad_s;
       // The held torque jumps here: restart the multistep method from this sample.
-      flag = CVodeReInit(mem, t0_s, y_.get());
-      if (flag == CV_SUCCESS && config_.initial_step_from_previous && first_step_s_ > 0.0) {
-        flag = CVodeSetInitStep(mem, std::min(first_step_s_, t1_s - t0_s));
+      flag = CVodeReInit(mem, s0, y_.get());
+      if (flag == CV_SUCCESS && config_.initial_step_from_previous && first_step_ > 0.0) {
+        flag = CVodeSetInitStep(mem, std::min(first_step_, s1 - s0));
       }
     } else {
       const bool continuing = started_ && t0 == handed_out_t_ &&
@@ -190,28 +201,27 @@ class CvodePropagator final : public SundialsPropagator {
         nominal_ = x;
         y[0] = 0.0;
         y[1] = 0.0;
-        flag = CVodeReInit(mem, t0_s, y_.get());
+        flag = CVodeReInit(mem, s0, y_.get());
       }
-      interval_start_s_ = t0_s;
+      interval_start_ = s0;
       nominal_acceleration_ = held_torque_nm / plant_.inertia_kgm2;
     }
-    if (flag == CV_SUCCESS) flag = CVodeSetStopTime(mem, t1_s);
+    if (flag == CV_SUCCESS) flag = CVodeSetStopTime(mem, s1);
     long steps_before = 0;
     CVodeGetNumSteps(mem, &steps_before);
-    realtype t_reached = t0_s;
-    if (flag == CV_SUCCESS) flag = CVode(mem, t1_s, y_.get(), &t_reached, CV_NORMAL);
-    if (flag < 0) fail(t0_s, "CVODE", flag);
+    realtype reached = s0;
+    if (flag == CV_SUCCESS) flag = CVode(mem, s1, y_.get(), &reached, CV_NORMAL);
+    if (flag < 0) fail(to_seconds(t0), "CVODE", flag);
     long steps_after = 0;
     CVodeGetNumSteps(mem, &steps_after);
     counters_.steps += steps_after - steps_before;
 
     if (config_.cvode_formulation == IntegratorConfig::Formulation::restart) {
-      CVodeGetActualInitStep(mem, &first_step_s_);
+      CVodeGetActualInitStep(mem, &first_step_);
       x.theta_rad = y[0];
       x.omega_rad_s = y[1];
     } else {
-      const double tau = t1_s - t0_s;
-      nominal_ = nominal_at(tau);
+      nominal_ = nominal_at((s1 - s0) * sample_time_s_);
       x.theta_rad = nominal_.theta_rad + y[0];
       x.omega_rad_s = nominal_.omega_rad_s + y[1];
       started_ = true;
@@ -221,44 +231,62 @@ class CvodePropagator final : public SundialsPropagator {
   }
 
  private:
-  // The motion under the held torque alone, τ after the interval's start.
+  // The motion under the held torque alone, τ seconds after the interval's start.
   SingleAxisState nominal_at(double tau) const {
-    return {
-        nominal_.theta_rad + nominal_.omega_rad_s * tau + 0.5 * nominal_acceleration_ * tau * tau,
-        nominal_.omega_rad_s + nominal_acceleration_ * tau};
+    return {nominal_.theta_rad + nominal_.omega_rad_s * tau +
+                0.5 * nominal_acceleration_ * tau * tau,
+            nominal_.omega_rad_s + nominal_acceleration_ * tau};
   }
 
-  static int rhs_deviation(realtype t, N_Vector yv, N_Vector ydot, void* user_data) {
+  // dx/dσ = T f(σ T, x).
+  static int rhs_restart(realtype sigma, N_Vector yv, N_Vector ydot, void* user_data) {
     auto* self = static_cast<CvodePropagator*>(user_data);
-    const double* y = N_VGetArrayPointer(yv);
     double* dy = N_VGetArrayPointer(ydot);
-    const double tau = t - self->interval_start_s_;
-    const SingleAxisState z = self->nominal_at(tau);
-    const double x[2] = {z.theta_rad + y[0], z.omega_rad_s + y[1]};
-    double f[2];
-    self->plant_.derivative(t, self->held_torque_nm_, x, f);
-    dy[0] = f[0] - z.omega_rad_s;
-    dy[1] = f[1] - self->nominal_acceleration_;
+    self->plant_.derivative(sigma * self->sample_time_s_, self->held_torque_nm_,
+                            N_VGetArrayPointer(yv), dy);
+    dy[0] *= self->sample_time_s_;
+    dy[1] *= self->sample_time_s_;
     ++self->counters_.rhs_evaluations;
     return 0;
   }
 
-  // Error weights on the truth x = z + y, not on the deviation alone.
+  // dy/dσ = T (f(t, z + y) − ż).
+  static int rhs_deviation(realtype sigma, N_Vector yv, N_Vector ydot, void* user_data) {
+    auto* self = static_cast<CvodePropagator*>(user_data);
+    const double* y = N_VGetArrayPointer(yv);
+    double* dy = N_VGetArrayPointer(ydot);
+    const double T = self->sample_time_s_;
+    const double tau = (sigma - self->interval_start_) * T;
+    const SingleAxisState z = self->nominal_at(tau);
+    const double x[2] = {z.theta_rad + y[0], z.omega_rad_s + y[1]};
+    double f[2];
+    self->plant_.derivative(sigma * T, self->held_torque_nm_, x, f);
+    dy[0] = T * (f[0] - z.omega_rad_s);
+    dy[1] = T * (f[1] - self->nominal_acceleration_);
+    ++self->counters_.rhs_evaluations;
+    return 0;
+  }
+
+  // Error weights on the truth x = z + y at the current step, not on the deviation alone.
   static int error_weights(N_Vector yv, N_Vector ewt, void* user_data) {
     auto* self = static_cast<CvodePropagator*>(user_data);
     const double* y = N_VGetArrayPointer(yv);
     double* w = N_VGetArrayPointer(ewt);
-    const double x[2] = {self->nominal_.theta_rad + y[0], self->nominal_.omega_rad_s + y[1]};
+    realtype sigma = self->interval_start_;
+    CVodeGetCurrentTime(self->memory_.get(), &sigma);
+    const SingleAxisState z = self->nominal_at((sigma - self->interval_start_) * self->sample_time_s_);
+    const double x[2] = {z.theta_rad + y[0], z.omega_rad_s + y[1]};
     for (int i = 0; i < 2; ++i) {
       w[i] = 1.0 / (self->config_.rtol * std::abs(x[i]) + self->config_.atol);
     }
     return 0;
   }
 
-  static int jacobian(realtype, N_Vector, N_Vector, SUNMatrix J, void*, N_Vector, N_Vector,
-                      N_Vector) {
+  // Both formulations: ∂(dy/dσ)/∂y = T [0 1; 0 0] (the torque is held, the plant linear).
+  static int jacobian(realtype, N_Vector, N_Vector, SUNMatrix J, void* user_data, N_Vector,
+                      N_Vector, N_Vector) {
     SUNMatZero(J);
-    SUNDenseMatrix_Data(J)[2] = 1.0;  // column-major: d(θ̇)/dω; d(ω̇)/dx = 0 (torque is held)
+    SUNDenseMatrix_Data(J)[2] = static_cast<CvodePropagator*>(user_data)->sample_time_s_;
     return 0;
   }
 
@@ -267,11 +295,13 @@ class CvodePropagator final : public SundialsPropagator {
   }
 
   IntegratorConfig config_;
-  double first_step_s_ = 0.0;  // restart: the previous interval's first step
-  bool started_ = false;       // deviation: state of the continuing integration
+  TimeNs sample_time_ns_;
+  double sample_time_s_;
+  double first_step_ = 0.0;  // restart: the previous interval's first step, in samples
+  bool started_ = false;     // deviation: state of the continuing integration
   SingleAxisState nominal_;
   double nominal_acceleration_ = 0.0;
-  double interval_start_s_ = 0.0;
+  double interval_start_ = 0.0;  // σ at the interval's start
   SingleAxisState handed_out_;
   TimeNs handed_out_t_ = 0;
   // Declaration order is destruction order reversed: the solver memory goes first.
@@ -306,8 +336,9 @@ class ErkPropagator final : public SundialsPropagator {
     memory_.reset(ERKStepCreate(rhs, 0.0, y_.get(), context_));
     if (!y_ || !memory_) throw std::runtime_error("ARKODE: out of memory");
     void* mem = memory_.get();
-    check(ERKStepSetErrHandlerFn(mem, capture_error, this), "ERKStepSetErrHandlerFn");
-    check(ERKStepSetUserData(mem, this), "ERKStepSetUserData");
+    check(ERKStepSetErrHandlerFn(mem, capture_error, static_cast<SundialsPropagator*>(this)),
+          "ERKStepSetErrHandlerFn");
+    check(ERKStepSetUserData(mem, static_cast<SundialsPropagator*>(this)), "ERKStepSetUserData");
     check(ERKStepSetTableNum(mem, erk_table_id(config.erk_table)), "ERKStepSetTableNum");
     // Every step ends on its stop time, so nothing is ever interpolated; the Lagrange
     // interpolant, unlike the default Hermite one, costs no right-hand side per step (8, not 12,
@@ -329,12 +360,17 @@ class ErkPropagator final : public SundialsPropagator {
       // One step per evolve, reset before each: SUNDIALS 6.4.1 wrongly reuses the last stage
       // of the previous step for some tables (llnl/sundials#311).
       int flag = ERKStepReset(mem, ta, y_.get());
-      if (flag == ARK_SUCCESS) flag = ERKStepSetFixedStep(mem, tb - ta);
+      if (flag == ARK_SUCCESS && tb - ta != step_s_) {
+        step_s_ = tb - ta;
+        flag = ERKStepSetFixedStep(mem, step_s_);
+      }
       if (flag == ARK_SUCCESS) flag = ERKStepSetStopTime(mem, tb);
       long steps_before = 0;
       ERKStepGetNumSteps(mem, &steps_before);
       realtype t_reached = ta;
-      if (flag == ARK_SUCCESS) flag = ERKStepEvolve(mem, tb, y_.get(), &t_reached, ARK_NORMAL);
+      // One step of h = tb − ta ends on tb (the stop time): nothing to interpolate.
+      if (flag == ARK_SUCCESS) flag = ERKStepEvolve(mem, tb, y_.get(), &t_reached, ARK_ONE_STEP);
+      if (flag >= 0 && t_reached != tb) fail(ta, "ARKODE ERKStep (the step missed the sample)", flag);
       if (flag < 0) fail(ta, "ARKODE ERKStep", flag);
       long steps_after = 0;
       ERKStepGetNumSteps(mem, &steps_after);
@@ -350,6 +386,7 @@ class ErkPropagator final : public SundialsPropagator {
   }
 
   int steps_per_sample_;
+  double step_s_ = 0.0;
   sundials::Context context_;
   sundials::Vector y_;
   sundials::ErkStepMemory memory_;
@@ -367,7 +404,7 @@ std::unique_ptr<PlantPropagator> make_propagator(const IntegratorConfig& config,
       return std::make_unique<ErkPropagator>(config, plant);
     case IntegratorConfig::Method::adams:
     case IntegratorConfig::Method::bdf:
-      return std::make_unique<CvodePropagator>(config, plant);
+      return std::make_unique<CvodePropagator>(config, plant, sample_time_ns);
   }
   throw std::invalid_argument("unknown integrator method");
 }

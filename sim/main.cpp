@@ -1,7 +1,8 @@
 // gpsatt: the command line.
 //
 // Exit codes: 0 success; 1 the run failed (a numerical failure, reported with its simulated
-// time); 2 bad input (scenario, --set, command line, output folder), nothing written.
+// time, or a file that could not be written); 2 bad input (scenario, --set, command line, an
+// output folder that cannot be made or written), nothing written.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "sim/integrators.hpp"
+#include "sim/output_files.hpp"
 #include "sim/run.hpp"
 #include "sim/scenario_loader.hpp"
 
@@ -17,9 +19,10 @@ namespace {
 constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
 
+// --seed N is --set seed=N, so it is validated like the scenario's own key.
 std::vector<std::string> overrides_with_seed(std::vector<std::string> overrides,
-                                             const std::optional<std::uint64_t>& seed) {
-  if (seed) overrides.push_back("seed=" + std::to_string(*seed));
+                                             const std::string& seed) {
+  if (!seed.empty()) overrides.push_back("seed=" + seed);
   return overrides;
 }
 
@@ -33,7 +36,7 @@ int main(int argc, char** argv) {
   std::string scenario_path;
   std::string out_dir;
   std::vector<std::string> overrides;
-  std::optional<std::uint64_t> seed;
+  std::string seed;
   bool quiet = false;
 
   CLI::App* run = app.add_subcommand("run", "Run one scenario and write its output folder");
@@ -78,8 +81,11 @@ int main(int argc, char** argv) {
   } catch (const gpsatt::NumericalError& e) {
     std::fprintf(stderr, "gpsatt: run failed at t = %.9g s: %s\n", e.time_s(), e.what());
     return kExitRunFailed;
-  } catch (const std::exception& e) {
+  } catch (const gpsatt::OutputError& e) {
     std::cerr << "gpsatt: error: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "gpsatt: run failed: " << e.what() << '\n';
+    return kExitRunFailed;
   }
 }

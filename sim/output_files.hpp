@@ -5,10 +5,18 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace gpsatt {
+
+// The output folder cannot be made or written: bad input (exit 2), found before any work.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class OutputFile {
  public:
@@ -18,21 +26,42 @@ class OutputFile {
   OutputFile& operator=(const OutputFile&) = delete;
 
   void write(std::string_view text);
-  // Flushes, checks every write succeeded, renames to the final name. Throws on failure.
-  void commit();
+  // Flushes, closes and checks every write succeeded (throws std::runtime_error otherwise).
+  void finish();
+  // Renames the finished file to its final name.
+  void publish();
+  void commit() {
+    finish();
+    publish();
+  }
 
  private:
   std::filesystem::path final_path_;
   std::filesystem::path temporary_path_;
   std::FILE* file_ = nullptr;
   bool failed_ = false;
+  bool finished_ = false;
 };
 
 // Writes a whole file atomically.
 void write_file_atomically(const std::filesystem::path& folder, const std::string& name,
                            std::string_view text);
 
-// Creates the folder (and parents) and checks it is writable; throws with a clear message.
-void prepare_output_folder(const std::filesystem::path& folder);
+// Creates the folder (and parents) and checks it is writable; throws OutputError. On a failed
+// run, release() is not called and the destructor removes every folder it created, if empty.
+class OutputFolder {
+ public:
+  explicit OutputFolder(const std::filesystem::path& folder);
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+  const std::filesystem::path& path() const { return folder_; }
+  void keep() { keep_ = true; }
+
+ private:
+  std::filesystem::path folder_;
+  std::vector<std::filesystem::path> created_;  // deepest last
+  bool keep_ = false;
+};
 
 }  // namespace gpsatt

@@ -227,30 +227,9 @@ std::filesystem::path default_output_folder(const Scenario& scenario) {
   return std::filesystem::path("results") / scenario.name;
 }
 
-namespace {
-// Removes the output folder on a failed run if this run created it and it is still empty.
-class FolderGuard {
- public:
-  explicit FolderGuard(std::filesystem::path folder)
-      : folder_(std::move(folder)), existed_(std::filesystem::exists(folder_)) {}
-  ~FolderGuard() {
-    if (committed_ || existed_) return;
-    std::error_code ignored;
-    if (std::filesystem::is_empty(folder_, ignored)) std::filesystem::remove(folder_, ignored);
-  }
-  void commit() { committed_ = true; }
-
- private:
-  std::filesystem::path folder_;
-  bool existed_;
-  bool committed_ = false;
-};
-}  // namespace
-
 RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path& folder) {
   const Scenario& s = loaded.scenario;
-  FolderGuard guard(folder);
-  prepare_output_folder(folder);
+  OutputFolder output(folder);
 
   std::optional<OutputFile> timeseries;
   if (s.output.timeseries) timeseries.emplace(folder, "timeseries.csv");
@@ -317,12 +296,26 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
   summary["truth"]["omega"] = recorder.truth_omega_dps.to_json("dps");
   summary["truth"]["control_torque"] = recorder.control_torque_nm.to_json("nm");
 
-  // Only now, the run complete, do the files take their names.
-  if (timeseries) timeseries->commit();
-  if (observations) observations->commit();
-  write_file_atomically(folder, "summary.json", summary.dump(2) + "\n");
-  write_file_atomically(folder, "scenario.yaml", resolved_scenario_text(loaded.resolved));
-  guard.commit();
+  // Only now, the run complete and every file written, do the files take their names; the
+  // summary last. Files of an earlier run that this one does not write are removed.
+  OutputFile summary_file(folder, "summary.json");
+  summary_file.write(summary.dump(2) + "\n");
+  OutputFile scenario_file(folder, "scenario.yaml");
+  scenario_file.write(resolved_scenario_text(loaded.resolved));
+  for (OutputFile* f : {&scenario_file, &summary_file}) f->finish();
+  if (timeseries) timeseries->finish();
+  if (observations) observations->finish();
+  for (const char* stale : {"timeseries.csv", "observations.csv"}) {
+    const bool written = (std::string(stale) == "timeseries.csv" && timeseries) ||
+                         (std::string(stale) == "observations.csv" && observations);
+    std::error_code ignored;
+    if (!written) std::filesystem::remove(folder / stale, ignored);
+  }
+  if (timeseries) timeseries->publish();
+  if (observations) observations->publish();
+  scenario_file.publish();
+  summary_file.publish();
+  output.keep();
   std::vector<std::string> files = {"scenario.yaml", "summary.json"};
   if (s.output.timeseries) files.emplace_back("timeseries.csv");
   if (observations) files.emplace_back("observations.csv");

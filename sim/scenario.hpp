@@ -29,6 +29,7 @@ struct IntegratorConfig {
   double atol = 1e-12;
   bool initial_step_from_previous = false;  // CVODE restart: first step = the last interval's
   long max_steps_per_sample = 5000;
+  double cvode_max_step_samples = 0.5;  // CVODE's largest step, in samples; 0: no limit
   std::string erk_table = "verner_8_5_6";
   int erk_steps_per_sample = 1;
 };

@@ -165,6 +165,8 @@ IntegratorConfig read_integrator(MapReader r) {
       r.choice("initial_step", "auto", {"auto", "previous"}) == "previous";
   c.max_steps_per_sample =
       r.integer("max_steps_per_sample", c.max_steps_per_sample, Bounds::closed(1, 1e9));
+  c.cvode_max_step_samples =
+      r.number("cvode_max_step_samples", c.cvode_max_step_samples, Bounds::closed(0.0, 1e6));
   c.erk_table = r.choice("erk_table", c.erk_table,
                          {"verner_8_5_6", "fehlberg_13_7_8", "dormand_prince_7_4_5",
                           "fehlberg_6_4_5", "cash_karp_6_4_5", "zonneveld_5_3_4"});
@@ -177,8 +179,8 @@ IntegratorConfig read_integrator(MapReader r) {
 TimeNs whole_nanoseconds(MapReader& r, const char* key, double seconds) {
   const double ns = seconds * 1e9;
   const double rounded = std::round(ns);
-  if (std::abs(ns - rounded) > 1e-3 * std::max(1.0, std::abs(rounded) * 1e-12) ||
-      rounded > 9.0e18) {
+  if (rounded > 9.0e18) r.fail(key, "must be at most 9e9 s (time is kept in int64 nanoseconds)");
+  if (std::abs(ns - rounded) > 1e-3 * std::max(1.0, std::abs(rounded) * 1e-12)) {
     r.fail(key, "must be a whole number of nanoseconds, got " + format_double(seconds));
   }
   return static_cast<TimeNs>(rounded);
@@ -191,6 +193,12 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   MapReader top(document, "", sources, out.resolved);
 
   s.name = top.required_text("name");
+  // The name becomes the default output folder under results/: a plain file name only.
+  if (s.name == "." || s.name == ".." ||
+      s.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") !=
+          std::string::npos) {
+    top.fail("name", "must be a plain name of letters, digits, '.', '_' and '-', got '" + s.name + "'");
+  }
   const std::optional<std::uint64_t> seed = top.optional_unsigned("seed");
   s.seed = seed ? *seed : std::random_device{}();
   out.resolved["seed"] = std::to_string(s.seed);
@@ -225,7 +233,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   read_gps_sections(top, s.gps);
   {
     MapReader r = top.map("metrics");
-    s.metrics_skip_initial_s = r.number("skip_initial_s", 0.0, Bounds::non_negative());
+    s.metrics_skip_initial_s = r.number("skip_initial_s", 0.0, Bounds{0.0, s.duration_s, false, true});
     r.finish();
   }
   {
@@ -253,7 +261,7 @@ LoadedScenario load_document(YAML::Node document, const std::string& origin,
                              const std::vector<std::string>& overrides) {
   SourceMap sources(origin);
   if (!document.IsDefined() || document.IsNull()) {
-    document = YAML::Node(YAML::NodeType::Map);
+    throw InputError(origin + ":1:1: error: the scenario is empty (it needs at least name and duration_s)");
   }
   if (!document.IsMap()) {
     throw InputError(origin + ":1:1: error: a scenario must be a map of keys");
@@ -265,7 +273,13 @@ LoadedScenario load_document(YAML::Node document, const std::string& origin,
 
 YAML::Node parse(const std::string& text, const std::string& origin) {
   try {
-    return YAML::Load(text);
+    std::vector<YAML::Node> documents = YAML::LoadAll(text);
+    if (documents.size() > 1) {
+      const YAML::Mark m = documents[1].Mark();
+      throw InputError(origin + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) +
+                       ": error: a scenario file holds one YAML document, this is a second one");
+    }
+    return documents.empty() ? YAML::Node() : documents.front();
   } catch (const YAML::ParserException& e) {
     throw InputError(origin + ":" + std::to_string(e.mark.line + 1) + ":" +
                      std::to_string(e.mark.column + 1) + ": error: YAML syntax: " + e.msg);

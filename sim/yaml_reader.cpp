@@ -40,7 +40,18 @@ std::string SourceMap::locate(const std::string& path, const YAML::Mark& mark) c
       return "--set '" + argument + "'";
     }
   }
-  if (mark.is_null()) return file_;
+  if (mark.is_null()) {
+    // A node made by a --set (or a default next to one) has no mark: name the --set whose
+    // parent section holds it.
+    for (const auto& [overridden, argument] : overrides_) {
+      const auto cut = overridden.find_last_of(".[");
+      const std::string parent = cut == std::string::npos ? "" : overridden.substr(0, cut);
+      if (parent.empty() || path.starts_with(parent + ".") || path.starts_with(parent + "[")) {
+        return "--set '" + argument + "'";
+      }
+    }
+    return file_ + ":1:1";
+  }
   return file_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
 
@@ -142,6 +153,7 @@ void MapReader::record(std::string_view key, const std::string& value) {
 }
 
 double MapReader::parse_number(std::string_view key, const YAML::Node& node, Bounds bounds) const {
+  if (node.Tag() == "!") fail(key, "expected a number, got the quoted text '" + node.Scalar() + "'");
   std::string text = node.Scalar();
   const std::string folded = lower(text);
   if (folded == ".nan" || folded == "nan" || folded.find(".inf") != std::string::npos ||
@@ -151,6 +163,9 @@ double MapReader::parse_number(std::string_view key, const YAML::Node& node, Bou
   if (!text.empty() && text[0] == '+') text.erase(0, 1);
   double value = 0.0;
   const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (result.ec == std::errc::result_out_of_range) {
+    fail(key, "the number " + node.Scalar() + " is out of the range of a double");
+  }
   if (result.ec != std::errc() || result.ptr != text.data() + text.size()) {
     fail(key, "expected a number, got '" + node.Scalar() + "'");
   }
@@ -347,8 +362,15 @@ std::vector<MapReader> MapReader::list(std::string_view key) {
 
 void MapReader::finish() {
   if (!node_.IsMap()) return;
+  std::map<std::string, YAML::Mark> seen;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.Scalar();
+    const auto [first, inserted] = seen.emplace(key, it->first.Mark());
+    if (!inserted) {
+      throw InputError(sources_->locate(key_path(key), it->first.Mark()) + ": error: key '" + key +
+                       "' given twice" + (path_.empty() ? "" : " in " + path_) +
+                       " (first at line " + std::to_string(first->second.line + 1) + ")");
+    }
     if (std::find(asked_.begin(), asked_.end(), key) != asked_.end()) continue;
     std::string nearest;
     std::size_t best = std::string::npos;

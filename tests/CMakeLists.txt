@@ -36,8 +36,14 @@ add_test(NAME estimators_include_no_truth_model
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckEstimatorIncludes.cmake)
 
+# Benchmarks need Google Benchmark (libbenchmark-dev, installed by scripts/setup); a plain
+# build without it skips them.
 if(GPSATT_BUILD_BENCHMARKS)
-  find_package(benchmark REQUIRED)
-  add_executable(gpsatt_bench bench/bench_closed_loop.cpp)
-  target_link_libraries(gpsatt_bench PRIVATE gpsatt_sim benchmark::benchmark)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_executable(gpsatt_bench bench/bench_closed_loop.cpp)
+    target_link_libraries(gpsatt_bench PRIVATE gpsatt_sim benchmark::benchmark)
+  else()
+    message(STATUS "Google Benchmark not found: gpsatt_bench is not built")
+  endif()
 endif()

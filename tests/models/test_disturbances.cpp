@@ -8,13 +8,6 @@
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
-TEST_CASE("the sinusoidal torque is a·sin(2π f t + φ)") {
-  const gpsatt::SinusoidalTorque d{0.01, 2.0 * std::numbers::pi * 0.05, 0.3};
-  for (double t : {0.0, 1.0, 5.0, 86399.0}) {
-    CHECK_THAT(d.at(t), WithinAbs(0.01 * std::sin(2.0 * std::numbers::pi * 0.05 * t + 0.3), 1e-15));
-  }
-}
-
 TEST_CASE("the plant derivative is (ω, (held + Σ sinusoids) / J)") {
   gpsatt::SingleAxisPlant plant{200.0, {{0.01, 1.0, 0.0}, {0.02, 2.0, 0.5}}};
   const double x[2] = {0.1, -0.2};

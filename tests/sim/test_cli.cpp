@@ -178,6 +178,41 @@ TEST_CASE("a numerical failure exits 1 with the simulated time and leaves no fil
   CHECK_FALSE(fs::exists(box.path("f")));
 }
 
+TEST_CASE("a diverging loop exits 1 with the time instead of writing NaN") {
+  Sandbox box;
+  const auto file = box.write(
+      "nan.yaml", std::string(kGood) +
+                      "spacecraft: {inertia_kgm2: 1.0e-9}\nintegrator: {method: erk}\n");
+  const Result r = box.gpsatt("run " + file.string() + " --out " + box.path("n").string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Contains("run failed at t = ") && Contains("diverged"));
+  CHECK_FALSE(fs::exists(box.path("n")));
+}
+
+TEST_CASE("output options: every n-th epoch; a rerun without time series leaves none behind") {
+  Sandbox box;
+  const auto file = box.write("good.yaml", kGood);
+  REQUIRE(box.gpsatt("run " + file.string() + " --out " + box.path("o").string() +
+                     " --set output.timeseries_every=10")
+              .exit_code == 0);
+  const std::string csv = slurp(box.path("o") / "timeseries.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 12);  // header + epochs 0, 10, …, 100
+  REQUIRE(box.gpsatt("run " + file.string() + " --out " + box.path("o").string() +
+                     " --set output.timeseries=false")
+              .exit_code == 0);
+  CHECK_FALSE(fs::exists(box.path("o") / "timeseries.csv"));
+  CHECK(fs::exists(box.path("o") / "summary.json"));
+}
+
+TEST_CASE("a nested output folder that a failed run created is removed whole") {
+  Sandbox box;
+  const auto file = box.write(
+      "fail.yaml", std::string(kGood) +
+                       "integrator: {cvode_formulation: restart, max_steps_per_sample: 2}\n");
+  CHECK(box.gpsatt("run " + file.string() + " --out " + box.path("deep/a/b").string()).exit_code == 1);
+  CHECK_FALSE(fs::exists(box.path("deep")));
+}
+
 TEST_CASE("the version and help options") {
   Sandbox box;
   const Result v = box.gpsatt("--version");

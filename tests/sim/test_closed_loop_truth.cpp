@@ -16,12 +16,23 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-struct Capture final : gpsatt::EpochObserver {
-  std::vector<gpsatt::EpochRecord> epochs;
-  void on_epoch(const gpsatt::EpochRecord& e) override { epochs.push_back(e); }
+// What the tests look at of each epoch (an EpochRecord also carries the GPS arrays).
+struct Epoch {
+  gpsatt::TimeNs t_ns;
+  gpsatt::SingleAxisState truth;
+  gpsatt::ReferenceSample reference;
+  gpsatt::AttitudeEstimate feedback;
+  double control_torque_nm;
 };
 
-std::vector<gpsatt::EpochRecord> run(const std::string& yaml,
+struct Capture final : gpsatt::EpochObserver {
+  std::vector<Epoch> epochs;
+  void on_epoch(const gpsatt::EpochRecord& e) override {
+    epochs.push_back({e.t_ns, e.truth, e.reference, e.feedback, e.control_torque_nm});
+  }
+};
+
+std::vector<Epoch> run(const std::string& yaml,
                                      const std::vector<std::string>& overrides = {}) {
   const auto loaded = gpsatt::load_scenario_text(yaml, "<test>", overrides);
   Capture capture;
@@ -29,8 +40,7 @@ std::vector<gpsatt::EpochRecord> run(const std::string& yaml,
   return capture.epochs;
 }
 
-double max_theta_difference(const std::vector<gpsatt::EpochRecord>& a,
-                            const std::vector<gpsatt::EpochRecord>& b) {
+double max_theta_difference(const std::vector<Epoch>& a, const std::vector<Epoch>& b) {
   REQUIRE(a.size() == b.size());
   double worst = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -69,6 +79,65 @@ TEST_CASE("every integration path agrees with the exact discretization over 10,0
     INFO("max |Δθ| = " << d << " rad");
     CHECK(d < 1e-10);
   }
+}
+
+TEST_CASE("the default CVODE path agrees with the exact discretization over 24 h") {
+  // Two disturbance phases: the deviation grows fastest at phase 0 and slowest at 90 deg.
+  for (const char* phase : {"0", "90"}) {
+    const std::vector<std::string> base = {"duration_s=86400",
+                                           std::string("disturbances.0.phase_deg=") + phase};
+    auto exact_overrides = base;
+    exact_overrides.push_back("integrator.method=exact");
+    const double d = max_theta_difference(run(kPaperLoop, base), run(kPaperLoop, exact_overrides));
+    INFO("phase " << phase << " deg: max |Δθ| = " << d << " rad");
+    CHECK(d < 1e-9);
+  }
+}
+
+TEST_CASE("every disturbance, reference and feedback option integrates like the exact path") {
+  // Constant and random-walk torques (held), a sinusoidal reference with its rate fed forward,
+  // and either finite-difference rate feedback or a gyro with a torque limit that is reached.
+  // (Finite differences and the limit together make the loop chatter on the limit, where it
+  // amplifies any difference: that pair is a property of the loop, not of the integration.)
+  const std::string yaml =
+      "name: options\nseed: 9\nduration_s: 2000\n"
+      "controller:\n"
+      "  reference: {type: sinusoid, amplitude_deg: 2, frequency_hz: 0.002, phase_deg: 10}\n"
+      "disturbances:\n  - {type: sinusoid, amplitude_nm: 0.01, frequency_hz: 0.05}\n"
+      "  - {type: constant, torque_nm: 0.002}\n"
+      "  - {type: random_walk, std_nm_per_sqrt_s: 1e-5}\n";
+  for (const std::vector<std::string>& loop :
+       {std::vector<std::string>{"controller.feedback.rate_source=finite_difference"},
+        std::vector<std::string>{"controller.max_torque_nm=0.02"}}) {
+    auto exact_overrides = loop;
+    exact_overrides.push_back("integrator.method=exact");
+    const auto exact = run(yaml, exact_overrides);
+    int saturated = 0;
+    for (const auto& e : exact) saturated += std::abs(e.control_torque_nm) == 0.02 ? 1 : 0;
+    if (loop.front().starts_with("controller.max")) CHECK(saturated > 100);
+    for (const char* path : {"integrator.method=adams", "integrator.cvode_formulation=restart",
+                             "integrator.initial_step=previous", "integrator.method=erk"}) {
+      auto overrides = loop;
+      overrides.push_back(path);
+      if (std::string(path).starts_with("integrator.initial")) {
+        overrides.push_back("integrator.cvode_formulation=restart");
+      }
+      const double d = max_theta_difference(run(yaml, overrides), exact);
+      INFO(loop.front() << ", " << path << ": max |Δθ| = " << d << " rad");
+      CHECK(d < 1e-9);
+    }
+  }
+}
+
+TEST_CASE("a ramp reference is tracked after the slew") {
+  // A type-1 loop (PD on a double integrator) with the rate fed forward follows a ramp with a
+  // lag that vanishes once the ramp stops; 600 s later the slow pole (0.955/s) has decayed.
+  const auto epochs =
+      run("name: ramp\nseed: 1\nduration_s: 900\n"
+          "controller: {reference: {type: ramp, rate_dps: 0.1, start_s: 10, stop_s: 110},"
+          " feedback: {noise_std_deg: 0}}\ndisturbances: []\n");
+  CHECK(std::abs(epochs.back().truth.theta_rad - 10.0 * kDeg) < 1e-9);
+  CHECK(std::abs(epochs[60].reference.omega_rad_s - 0.1 * kDeg) < 1e-15);
 }
 
 TEST_CASE("a reference step gives the sampled loop's analytic response") {
@@ -143,8 +212,11 @@ TEST_CASE("the disturbance response matches the loop's frequency response at 0.0
     const double phase = std::atan2(2.0 / n * c, 2.0 / n * s);
     INFO(method << ": amplitude " << amplitude << " rad, frequency response "
                 << expected_amplitude);
+    // The issue's requirement, 1 %; and what the 1e-9 rad agreement of the integration implies
+    // for an amplitude of about 5e-4 rad: 2e-6 relative, 2e-6 rad of phase (1e-5 allowed).
     CHECK(std::abs(amplitude / expected_amplitude - 1.0) < 0.01);
-    CHECK(std::abs(std::remainder(phase - std::arg(x_theta), 2 * std::numbers::pi)) < 0.01);
+    CHECK(std::abs(amplitude / expected_amplitude - 1.0) < 1e-5);
+    CHECK(std::abs(std::remainder(phase - std::arg(x_theta), 2 * std::numbers::pi)) < 1e-5);
   }
 }
 

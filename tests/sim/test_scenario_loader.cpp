@@ -112,6 +112,29 @@ TEST_CASE("bad input: each class names the file, line, column and key") {
     CHECK_THAT(error_of("name: x\nduration_s: 10\ncontroller: {reference: {type: step}}\n"),
                Contains("controller.reference.final_deg") && Contains("missing"));
   }
+  SECTION("duplicate key") {
+    CHECK_THAT(error_of("name: x\nduration_s: 10\nspacecraft: {inertia_kgm2: 1, inertia_kgm2: 3}\n"),
+               Contains("s.yaml:3:31:") && Contains("given twice") && Contains("first at line 3"));
+    CHECK_THAT(error_of("name: x\nduration_s: 10\nname: y\n"),
+               Contains("s.yaml:3:1:") && Contains("'name' given twice"));
+  }
+  SECTION("a name that is not a plain file name") {
+    for (const char* name : {"..", "a/b", "/tmp/x", "x y"}) {
+      CHECK_THAT(error_of(std::string("name: '") + name + "'\nduration_s: 10\n"),
+                 Contains("s.yaml:1:7:") && Contains("plain name"));
+    }
+  }
+  SECTION("quoted numbers, huge numbers, skip beyond the end") {
+    CHECK_THAT(error_of("name: x\nduration_s: '10'\n"), Contains("quoted"));
+    CHECK_THAT(error_of("name: x\nduration_s: 1e400\n"), Contains("out of the range"));
+    CHECK_THAT(error_of("name: x\nduration_s: 10\nmetrics: {skip_initial_s: 10}\n"),
+               Contains("metrics.skip_initial_s") && Contains("[0, 10)"));
+  }
+  SECTION("empty file, second document") {
+    CHECK_THAT(error_of(""), Contains("s.yaml:1:1:") && Contains("empty"));
+    CHECK_THAT(error_of("name: x\nduration_s: 10\n---\nname: y\n"),
+               Contains("s.yaml:4:1:") && Contains("second"));
+  }
   SECTION("YAML syntax") {
     CHECK_THAT(error_of("name: x\nduration_s: [10\n"), Contains("s.yaml:") && Contains("syntax"));
   }
