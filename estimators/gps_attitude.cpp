@@ -11,16 +11,12 @@ namespace {
 double wrap_cycles(double x) { return x - std::nearbyint(x); }
 
 // pred(θ) = A cos θ + B sin θ + C: the phase b(θ)·s/λ for one line of sight, with the mount
-// folded in (b_ref(θ) = R_z(h)ᵀ R_y(θ)ᵀ R_x(φ)ᵀ b_body).
-struct PhaseModel {
-  double a, b, c;
-  double at(double cos_t, double sin_t) const { return a * cos_t + b * sin_t + c; }
-  double rate(double cos_t, double sin_t) const { return -a * sin_t + b * cos_t; }
-};
+// folded in (b_ref(θ) = R_z(h)ᵀ R_y(θ)ᵀ w, w = R_x(φ)ᵀ b_body).
+using PhaseModel = GpsAttitudeSolver::PhaseModel;
 
 PhaseModel phase_model(const Eigen::Vector3d& s_reference, const Eigen::Vector3d& w,
-                       const AntennaMount& mount) {
-  const Eigen::Vector3d s = frame_rotation_z(mount.heading_rad) * s_reference;
+                       const Eigen::Matrix3d& heading) {
+  const Eigen::Vector3d s = heading * s_reference;
   return {(s.x() * w.x() + s.z() * w.z()) / kL1WavelengthM,
           (s.x() * w.z() - s.z() * w.x()) / kL1WavelengthM, s.y() * w.y() / kL1WavelengthM};
 }
@@ -44,17 +40,16 @@ const char* to_string(SolutionStatus status) {
 }
 
 GpsAttitudeSolver::GpsAttitudeSolver(const GpsAttitudeConfig& config)
-    : config_(config), baseline_length_(config.baseline_body.norm()) {}
-
-Eigen::Vector3d GpsAttitudeSolver::baseline_reference(double theta) const {
-  return body_from_reference(theta, config_.mount).transpose() * config_.baseline_body;
-}
+    : config_(config),
+      baseline_length_(config.baseline_body.norm()),
+      heading_(frame_rotation_z(config.mount.heading_rad)),
+      w_(frame_rotation_x(config.mount.inner_tilt_rad).transpose() * config.baseline_body) {}
 
 void GpsAttitudeSolver::survey(const MeasurementRecord& record) {
-  const Eigen::Vector3d b = baseline_reference(config_.survey_theta_rad);
+  const double c = std::cos(config_.survey_theta_rad), s = std::sin(config_.survey_theta_rad);
   for (int j = 0; j < record.gps.count; ++j) {
     const GpsObservation& o = record.gps.observations[static_cast<std::size_t>(j)];
-    const double r = o.differential_phase_cycles - b.dot(o.line_of_sight) / kL1WavelengthM;
+    const double r = o.differential_phase_cycles - models_[static_cast<std::size_t>(j)].at(c, s);
     survey_sum_ += std::polar(1.0, 2.0 * std::numbers::pi * r);
     ++survey_samples_;
   }
@@ -64,14 +59,11 @@ void GpsAttitudeSolver::survey(const MeasurementRecord& record) {
 bool GpsAttitudeSolver::cold_search(const GpsMeasurements& gps, double bias, double& theta) {
   const int n = gps.count;
   if (n < config_.ambiguity.min_satellites) return false;
-  const Eigen::Vector3d w =
-      frame_rotation_x(config_.mount.inner_tilt_rad).transpose() * config_.baseline_body;
-  std::array<PhaseModel, kMaxTrackedSatellites> model;
+  const auto& model = models_;
   std::array<double, kMaxTrackedSatellites> y;
   for (int j = 0; j < n; ++j) {
-    const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
-    model[static_cast<std::size_t>(j)] = phase_model(o.line_of_sight, w, config_.mount);
-    y[static_cast<std::size_t>(j)] = o.differential_phase_cycles - bias;
+    y[static_cast<std::size_t>(j)] =
+        gps.observations[static_cast<std::size_t>(j)].differential_phase_cycles - bias;
   }
   const auto cost_at = [&](double t) {
     const double c = std::cos(t), s = std::sin(t);
@@ -102,39 +94,45 @@ bool GpsAttitudeSolver::cold_search(const GpsMeasurements& gps, double bias, dou
     }
     return t;
   };
-  const int cells =
-      static_cast<int>(std::ceil(2.0 * std::numbers::pi / config_.ambiguity.grid_step_rad));
-  const double step = 2.0 * std::numbers::pi / cells;
-  // The two lowest local minima of the cost on the circular grid.
-  double previous = cost_at(-std::numbers::pi - step);
-  double current = cost_at(-std::numbers::pi);
+  // The window of the search: the whole circle, or the a-priori attitude ± half width.
+  const bool whole_circle = config_.ambiguity.search_half_width_rad >= std::numbers::pi;
+  const double center = whole_circle ? 0.0 : config_.ambiguity.search_center_rad;
+  const double half_width =
+      whole_circle ? std::numbers::pi : config_.ambiguity.search_half_width_rad;
+  const int cells = static_cast<int>(std::ceil(2.0 * half_width / config_.ambiguity.grid_step_rad));
+  const double step = 2.0 * half_width / cells;
+  const double first = center - half_width;
+  const auto in_window = [&](double t) {
+    return whole_circle || std::abs(std::remainder(t - center, 2 * std::numbers::pi)) <= half_width;
+  };
+  // The two lowest local minima of the cost on the grid (circular for the whole circle).
+  double previous = cost_at(first - step);
+  double current = cost_at(first);
   double best_cost = std::numeric_limits<double>::infinity(), second_cost = best_cost;
-  double best_theta = 0.0, second_theta = 0.0;
-  for (int k = 0; k < cells; ++k) {
-    const double t = -std::numbers::pi + k * step;
+  double best_theta = 0.0;
+  const auto same = [&](double a, double b) {
+    return std::abs(std::remainder(a - b, 2 * std::numbers::pi)) < 0.5 * step;
+  };
+  for (int k = 0; k < cells + (whole_circle ? 0 : 1); ++k) {
+    const double t = first + k * step;
     const double next = cost_at(t + step);
     if (current <= previous && current <= next) {
       const double refined_theta = refine(t);
-      const double refined = cost_at(refined_theta);
-      if (std::abs(std::remainder(refined_theta - best_theta, 2 * std::numbers::pi)) < 0.5 * step &&
-          best_cost < std::numeric_limits<double>::infinity()) {
+      const double refined = in_window(refined_theta) ? cost_at(refined_theta) : current;
+      const double at = in_window(refined_theta) ? refined_theta : t;
+      if (best_cost < std::numeric_limits<double>::infinity() && same(at, best_theta)) {
         best_cost = std::min(best_cost, refined);  // the same minimum, reached twice
       } else if (refined < best_cost) {
         second_cost = best_cost;
-        second_theta = best_theta;
         best_cost = refined;
-        best_theta = refined_theta;
-      } else if (refined < second_cost &&
-                 std::abs(std::remainder(refined_theta - best_theta, 2 * std::numbers::pi)) >=
-                     0.5 * step) {
+        best_theta = at;
+      } else if (refined < second_cost) {
         second_cost = refined;
-        second_theta = refined_theta;
       }
     }
     previous = current;
     current = next;
   }
-  (void)second_theta;
   const double rms = std::sqrt(best_cost / n);
   if (rms > config_.ambiguity.max_residual_rms_cycles) return false;
   if (second_cost < config_.ambiguity.ratio_threshold * std::max(best_cost, 1e-300)) return false;
@@ -152,21 +150,19 @@ bool GpsAttitudeSolver::cold_search(const GpsMeasurements& gps, double bias, dou
 }
 
 bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bias, double& theta) {
-  const Eigen::Vector3d w =
-      frame_rotation_x(config_.mount.inner_tilt_rad).transpose() * config_.baseline_body;
   const bool with_bias = config_.estimate_line_bias;
   double extra_bias = 0.0;
   Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
   int used = 0;
-  for (int iteration = 0; iteration < 12; ++iteration) {
+  // Gauss–Newton from the previous attitude: quadratic convergence, two or three iterations.
+  for (int iteration = 0; iteration < 10; ++iteration) {
     const double c = std::cos(theta), s = std::sin(theta);
     normal.setZero();
     Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
     used = 0;
     for (int j = 0; j < gps.count; ++j) {
       if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
-      const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
-      const PhaseModel m = phase_model(o.line_of_sight, w, config_.mount);
+      const PhaseModel& m = models_[static_cast<std::size_t>(j)];
       const double r =
           solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] - extra_bias - m.at(c, s);
       const Eigen::Vector2d h(m.rate(c, s), 1.0);
@@ -180,10 +176,10 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
       rhs(1) = 0.0;
     }
     if (used < (with_bias ? 2 : 1) || std::abs(normal.determinant()) < 1e-12) return false;
-    const Eigen::Vector2d delta = normal.ldlt().solve(rhs);
+    const Eigen::Vector2d delta = normal.inverse() * rhs;
     theta += delta(0);
     extra_bias += delta(1);
-    if (std::abs(delta(0)) < 1e-14) break;
+    if (std::abs(delta(0)) < 1e-13) break;
   }
   const Eigen::Matrix2d covariance = normal.inverse();
   solution_.adop = baseline_length_ / kL1WavelengthM * std::sqrt(std::max(covariance(0, 0), 0.0));
@@ -194,10 +190,9 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
   double sum_sq = 0.0;
   for (int j = 0; j < gps.count; ++j) {
     if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
-    const PhaseModel m =
-        phase_model(gps.observations[static_cast<std::size_t>(j)].line_of_sight, w, config_.mount);
     solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] -= extra_bias;
-    const double r = solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] - m.at(c, s);
+    const double r = solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] -
+                     models_[static_cast<std::size_t>(j)].at(c, s);
     sum_sq += r * r;
   }
   solution_.residual_rms_cycles = std::sqrt(sum_sq / used);
@@ -229,15 +224,13 @@ bool GpsAttitudeSolver::solve_three_dimensional(const GpsMeasurements& gps, doub
   const Eigen::Vector3d b = x.head<3>();
   // θ from b: in the table-base frame b_tab = R_y(θ)ᵀ w, so θ = arg(w_x + i w_z) − arg(b_x + i
   // b_z).
-  const Eigen::Vector3d w =
-      frame_rotation_x(config_.mount.inner_tilt_rad).transpose() * config_.baseline_body;
-  const Eigen::Vector3d b_tab = frame_rotation_z(config_.mount.heading_rad) * b;
+  const Eigen::Vector3d& w = w_;
+  const Eigen::Vector3d b_tab = heading_ * b;
   theta = std::remainder(std::atan2(w.z(), w.x()) - std::atan2(b_tab.z(), b_tab.x()),
                          2.0 * std::numbers::pi);
   const double rho2 = b_tab.x() * b_tab.x() + b_tab.z() * b_tab.z();
   const Eigen::Vector3d dtheta_dbtab(b_tab.z() / rho2, 0.0, -b_tab.x() / rho2);
-  const Eigen::Vector3d dtheta_db =
-      frame_rotation_z(config_.mount.heading_rad).transpose() * dtheta_dbtab;
+  const Eigen::Vector3d dtheta_db = heading_.transpose() * dtheta_dbtab;
   solution_.adop =
       baseline_length_ / kL1WavelengthM *
       std::sqrt(std::max(dtheta_db.dot(covariance.topLeftCorner<3, 3>() * dtheta_db), 0.0));
@@ -266,6 +259,10 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
   solution_.fixed.fill(false);
   solution_.integer.fill(0);
   solution_.corrected_phase_cycles.fill(0.0);
+  for (int j = 0; j < n; ++j) {
+    models_[static_cast<std::size_t>(j)] =
+        phase_model(gps.observations[static_cast<std::size_t>(j)].line_of_sight, w_, heading_);
+  }
 
   double bias = 0.0;
   bool surveying = false;
@@ -323,13 +320,13 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
   bool solved = fixed >= needed && solve(theta);
   if (solved) {
     // Slips: a fixed residual beyond the threshold loses its fix.
-    const Eigen::Vector3d b = baseline_reference(theta);
+    const double c = std::cos(theta), s = std::sin(theta);
     bool dropped = false;
     for (int j = 0; j < n; ++j) {
       if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
       const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
       const double r = solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] -
-                       b.dot(o.line_of_sight) / kL1WavelengthM;
+                       models_[static_cast<std::size_t>(j)].at(c, s);
       if (std::abs(r) > config_.ambiguity.slip_threshold_cycles) {
         fixes_[static_cast<std::size_t>(o.prn)].fixed = false;
         dropped = true;
@@ -353,12 +350,12 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
     solved = solve(theta);
   } else {
     // Satellites without a fix join from the current attitude when they fit it well.
-    const Eigen::Vector3d b = baseline_reference(theta);
+    const double c = std::cos(theta), s = std::sin(theta);
     bool added = false;
     for (int j = 0; j < n; ++j) {
       if (solution_.fixed[static_cast<std::size_t>(j)]) continue;
       const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
-      const double predicted = b.dot(o.line_of_sight) / kL1WavelengthM;
+      const double predicted = models_[static_cast<std::size_t>(j)].at(c, s);
       const double y = o.differential_phase_cycles - solution_.line_bias_cycles;
       const double m = std::nearbyint(predicted - y);
       if (std::abs(y + m - predicted) < config_.ambiguity.new_fix_threshold_cycles) {

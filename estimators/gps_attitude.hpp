@@ -28,6 +28,9 @@ namespace gpsatt {
 
 struct AmbiguityConfig {
   bool search_every_epoch = false;  // true: cold start each epoch (to measure success rates)
+  // The a-priori attitude and the half width of the search about it (π: the whole circle).
+  double search_center_rad = 0.0;
+  double search_half_width_rad = 15.0 * 3.14159265358979323846 / 180.0;
   double grid_step_rad = 0.25 * 3.14159265358979323846 / 180.0;
   double max_residual_rms_cycles = 0.1;
   double ratio_threshold = 3.0;  // second-best cost over best cost
@@ -81,14 +84,19 @@ class GpsAttitudeSolver {
   explicit GpsAttitudeSolver(const GpsAttitudeConfig& config);
   const GpsAttitudeSolution& update(const MeasurementRecord& record);
 
+  // The predicted phase of one satellite as a function of θ: a cos θ + b sin θ + c (cycles).
+  struct PhaseModel {
+    double a = 0.0, b = 0.0, c = 0.0;
+    double at(double cos_t, double sin_t) const { return a * cos_t + b * sin_t + c; }
+    double rate(double cos_t, double sin_t) const { return -a * sin_t + b * cos_t; }
+  };
+
  private:
   struct Fix {
     bool fixed = false;
     std::uint32_t pass = 0;
     std::int64_t integer = 0;
   };
-  Eigen::Vector3d baseline_reference(double theta) const;
-  Eigen::Vector3d baseline_reference_rate(double theta) const;
   bool cold_search(const GpsMeasurements& gps, double bias, double& theta);
   bool solve_single_axis(const GpsMeasurements& gps, double bias, double& theta);
   bool solve_three_dimensional(const GpsMeasurements& gps, double bias, double& theta);
@@ -96,7 +104,10 @@ class GpsAttitudeSolver {
 
   GpsAttitudeConfig config_;
   double baseline_length_;
-  std::array<Fix, 33> fixes_{};  // by PRN
+  Eigen::Matrix3d heading_;                                 // R_z(heading)
+  Eigen::Vector3d w_;                                       // R_x(inner tilt)ᵀ b_body
+  std::array<PhaseModel, kMaxTrackedSatellites> models_{};  // this epoch's, index for index
+  std::array<Fix, 33> fixes_{};                             // by PRN
   GpsAttitudeSolution solution_;
   bool have_theta_ = false;
   double last_theta_ = 0.0;

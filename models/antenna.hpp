@@ -22,7 +22,7 @@ struct AntennaParams {
   double gain_db(double sin_elevation) const { return -gain_roll_off_db * (1.0 - sin_elevation); }
   // Amplitude gain (linear), for a direction with the given sine of elevation above the plane.
   double amplitude_gain(double sin_elevation) const {
-    return std::pow(10.0, gain_db(sin_elevation) / 20.0);
+    return std::exp(gain_db(sin_elevation) * (2.302585092994046 / 20.0));  // 10^(G/20)
   }
 };
 

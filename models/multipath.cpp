@@ -44,7 +44,9 @@ ReflectedRay point_scattering(const PointScatterer& point, const Eigen::Vector3d
 
 CompositeSignal composite(std::complex<double> sum) {
   const std::complex<double> total = 1.0 + sum;
-  return {std::atan2(total.imag(), total.real()), std::abs(total)};
+  // √(re² + im²) rather than std::abs (hypot): no overflow is possible near 1, and it is faster.
+  return {std::atan2(total.imag(), total.real()),
+          std::sqrt(total.real() * total.real() + total.imag() * total.imag())};
 }
 
 double RecordedStream::at(double t) const {

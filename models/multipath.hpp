@@ -12,9 +12,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <complex>
 #include <string>
 #include <vector>
+
+#include "models/random_streams.hpp"
 
 namespace gpsatt {
 
@@ -68,6 +71,26 @@ CompositeSignal composite(std::complex<double> reflections_sum);
 struct Ar1Params {
   double a = 0.98;
   double b = 0.0;  // innovation scale: cycles (phase) or rad (attitude)
+};
+
+// x(k+1) = a x(k) + b e(k), e ~ N(0, 1): white noise through G_mp(z) = b / (z − a).
+// start() draws x from the stationary distribution, σ = b / √(1 − a²).
+class Ar1Process {
+ public:
+  explicit Ar1Process(const Ar1Params& p) : p_(p) {}
+  double start(RandomStream& stream) {
+    x_ = p_.b / std::sqrt(1.0 - p_.a * p_.a) * stream.normal();
+    return x_;
+  }
+  double step(RandomStream& stream) {
+    x_ = p_.a * x_ + p_.b * stream.normal();
+    return x_;
+  }
+  double value() const { return x_; }
+
+ private:
+  Ar1Params p_;
+  double x_ = 0.0;
 };
 
 struct RecordedStream {

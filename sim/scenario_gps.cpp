@@ -93,7 +93,7 @@ MultipathParams estec_facility_reflectors() {
   wall.axis_u = {0.0, 1.0, 0.0};
   wall.half_u_m = 15.0;
   wall.half_v_m = 3.0;
-  wall.coefficient = 0.45;
+  wall.coefficient = 0.25;
   m.planes.push_back(wall);
   PlaneReflector parapet;
   parapet.center = {0.0, -2.2, 0.475};
@@ -101,7 +101,7 @@ MultipathParams estec_facility_reflectors() {
   parapet.axis_u = {1.0, 0.0, 0.0};
   parapet.half_u_m = 15.0;
   parapet.half_v_m = 0.475;
-  parapet.coefficient = 0.5;
+  parapet.coefficient = 0.28;
   m.planes.push_back(parapet);
   PlaneReflector casing;
   casing.frame = ReflectorFrame::body;
@@ -110,11 +110,11 @@ MultipathParams estec_facility_reflectors() {
   casing.axis_u = {1.0, 0.0, 0.0};
   casing.half_u_m = 0.3;
   casing.half_v_m = 0.3;
-  casing.coefficient = 0.6;
+  casing.coefficient = 0.34;
   m.planes.push_back(casing);
   PointScatterer rod;
   rod.position = {-1.4, 0.3, 1.9};
-  rod.coefficient = 0.25;
+  rod.coefficient = 0.14;
   m.points.push_back(rod);
   return m;
 }
@@ -130,12 +130,12 @@ MultipathParams leo_spacecraft_reflectors() {
   panel.axis_u = {1.0, 0.0, 0.0};
   panel.half_u_m = 0.8;
   panel.half_v_m = 1.0;
-  panel.coefficient = 0.5;
+  panel.coefficient = 0.25;
   m.planes.push_back(panel);
   PointScatterer boom;
   boom.frame = ReflectorFrame::body;
   boom.position = {0.3, -0.9, 1.2};
-  boom.coefficient = 0.3;
+  boom.coefficient = 0.15;
   m.points.push_back(boom);
   return m;
 }
@@ -273,6 +273,9 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       AmbiguityConfig& m = c.ambiguity;
       m.search_every_epoch = a.flag("search_every_epoch", false);
       m.grid_step_rad = a.number("grid_step_deg", 0.25, Bounds::closed(0.01, 5.0)) * kDeg;
+      m.search_center_rad = a.number("search_center_deg", 0.0) * kDeg;
+      m.search_half_width_rad =
+          a.number("search_half_width_deg", 15.0, Bounds::closed(0.5, 180.0)) * kDeg;
       m.max_residual_rms_cycles =
           a.number("max_residual_rms_cycles", 0.1, Bounds::closed(0.001, 0.5));
       m.ratio_threshold = a.number("ratio_threshold", 3.0, Bounds::at_least(1.0));

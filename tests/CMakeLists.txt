@@ -7,19 +7,28 @@ target_link_libraries(gpsatt_test_main PUBLIC Catch2::Catch2)
 
 add_executable(test_models
   models/test_disturbances.cpp
+  models/test_frames.cpp
+  models/test_gps_almanac.cpp
+  models/test_multipath.cpp
   models/test_random_streams.cpp
   models/test_reference_and_controller.cpp)
 target_link_libraries(test_models PRIVATE gpsatt_test_main gpsatt_models gpsatt_warnings)
+# Shared reference data beside the checkout (CI has it; a user's fresh clone may not).
+target_compile_definitions(test_models PRIVATE
+  GPSATT_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 
 add_executable(test_estimators
-  estimators/test_attitude_feedback.cpp)
+  estimators/test_attitude_feedback.cpp
+  estimators/test_gps_attitude.cpp)
 target_link_libraries(test_estimators PRIVATE gpsatt_test_main gpsatt_estimators gpsatt_warnings)
 
 add_executable(test_sim
   sim/test_closed_loop_truth.cpp
+  sim/test_gps_chain.cpp
   sim/test_scenario_loader.cpp
   sim/test_statistics.cpp)
 target_link_libraries(test_sim PRIVATE gpsatt_test_main gpsatt_sim gpsatt_warnings)
+target_compile_definitions(test_sim PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The command line, run as a user would: exit codes, messages, files.
 add_executable(test_cli sim/test_cli.cpp)
@@ -43,6 +52,8 @@ if(GPSATT_BUILD_BENCHMARKS)
   if(benchmark_FOUND)
     add_executable(gpsatt_bench bench/bench_closed_loop.cpp)
     target_link_libraries(gpsatt_bench PRIVATE gpsatt_sim benchmark::benchmark)
+    target_compile_definitions(gpsatt_bench PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                    GPSATT_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
   else()
     message(STATUS "Google Benchmark not found: gpsatt_bench is not built")
   endif()

@@ -6,14 +6,18 @@
 
 namespace gpsatt {
 
-double solve_kepler(double mean_anomaly, double e) {
-  double E = mean_anomaly;
+double solve_kepler_from(double mean_anomaly, double e, double start) {
+  double E = start;
   for (int i = 0; i < 30; ++i) {
     const double step = (E - e * std::sin(E) - mean_anomaly) / (1.0 - e * std::cos(E));
     E -= step;
     if (std::abs(step) < 1e-15) break;
   }
   return E;
+}
+
+double solve_kepler(double mean_anomaly, double e) {
+  return solve_kepler_from(mean_anomaly, e, mean_anomaly);
 }
 
 GpsSatelliteOrbit::GpsSatelliteOrbit(const AlmanacEntry& entry, int start_week, double start_tow_s)
@@ -45,9 +49,16 @@ Eigen::Vector3d GpsSatelliteOrbit::position_ecef(double t_s) {
     const double s = std::sin(guess), c = std::cos(guess);
     const double delta = -(guess - e_ * s - mean_anomaly) / (1.0 - e_ * c);
     E = guess + delta;
-    // sin, cos of E from those of the guess: |delta| ~ 1e-10, so the δ² terms are the last.
-    sin_e = s + delta * c - 0.5 * delta * delta * s;
-    cos_e = c - delta * s - 0.5 * delta * delta * c;
+    if (std::abs(delta) < 1e-6) {
+      // sin, cos of E from those of the guess: |δ| < 1e-6, the δ³ terms are below 1e-19.
+      sin_e = s + delta * c - 0.5 * delta * delta * s;
+      cos_e = c - delta * s - 0.5 * delta * delta * c;
+    } else {
+      // A long jump in time: the start was poor, so Newton goes on to convergence.
+      E = solve_kepler_from(mean_anomaly, e_, E);
+      sin_e = std::sin(E);
+      cos_e = std::cos(E);
+    }
   } else {
     E = solve_kepler(mean_anomaly, e_);
     sin_e = std::sin(E);

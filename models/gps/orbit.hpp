@@ -36,5 +36,6 @@ class GpsSatelliteOrbit {
 
 // Kepler's equation E − e sin E = M by Newton from M, to machine precision (cold start).
 double solve_kepler(double mean_anomaly, double eccentricity);
+double solve_kepler_from(double mean_anomaly, double eccentricity, double start);
 
 }  // namespace gpsatt

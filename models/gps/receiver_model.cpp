@@ -1,8 +1,11 @@
 #include "models/gps/receiver_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
+
+#include "models/gps/gps_constants.hpp"
 
 namespace gpsatt {
 namespace {
@@ -21,7 +24,7 @@ GpsReceiverModel::GpsReceiverModel(const Almanac& almanac, int start_week, doubl
       multipath_(multipath),
       receiver_(receiver),
       baseline_body_(antennas.baseline_body()),
-      attitude_ar1_(multipath.attitude_ar1.size(), 0.0),
+      attitude_ar1_(multipath.attitude_ar1.begin(), multipath.attitude_ar1.end()),
       noise_stream_(streams, "receiver.phase_noise"),
       cn0_streams_{RandomStream(streams, "receiver.cn0_noise.antenna1"),
                    RandomStream(streams, "receiver.cn0_noise.antenna2")},
@@ -30,7 +33,32 @@ GpsReceiverModel::GpsReceiverModel(const Almanac& almanac, int start_week, doubl
   for (const AlmanacEntry& entry : almanac.satellites) {
     if (entry.health == 0) orbits_.emplace_back(entry, start_week, start_tow_s);
   }
-  for (Channel& c : channels_) c.phase_ar1.assign(multipath.phase_ar1.size(), 0.0);
+  visible_again_at_travel_rad_.assign(orbits_.size(), 0.0);
+  inner_tilt_ = frame_rotation_x(mount.inner_tilt_rad);
+  heading_ = frame_rotation_z(mount.heading_rad);
+  mask_rad_ = antennas.elevation_mask_rad;
+  // Bound on how fast a line of sight turns in the reference frame: the frame's own rotation
+  // (LEO: the orbit rate; ground: none in ECEF) plus the satellite's transverse velocity
+  // relative to the receiver over the shortest range, with a factor 2 of margin.
+  double gps_speed = 0.0, gps_radius = 1e30;
+  for (const AlmanacEntry& e : almanac.satellites) {
+    const double a = e.sqrt_a_sqrt_m * e.sqrt_a_sqrt_m;
+    gps_speed =
+        std::max(gps_speed, std::sqrt(kGpsMu * (1 + e.eccentricity) / (a * (1 - e.eccentricity))) +
+                                kEarthRotationRate * a * (1 + e.eccentricity));
+    gps_radius = std::min(gps_radius, a * (1 - e.eccentricity));
+  }
+  if (platform.kind == PlatformParams::Kind::leo) {
+    const double r = kWgs84A + platform.orbit.altitude_m;
+    const double n = std::sqrt(kGpsMu / (r * r * r));
+    platform_rate_bound_ =
+        2.0 * (n + (gps_speed + n * r + kEarthRotationRate * r) / std::max(gps_radius - r, 1e6));
+  } else {
+    platform_rate_bound_ = 2.0 * gps_speed / std::max(gps_radius - kWgs84A - 1e5, 1e6);
+  }
+  for (Channel& c : channels_) {
+    c.phase_ar1 = std::vector<Ar1Process>(multipath.phase_ar1.begin(), multipath.phase_ar1.end());
+  }
   for (std::size_t g = 0; g < multipath.phase_ar1.size(); ++g) {
     std::vector<RandomStream> per_prn;
     per_prn.reserve(33);
@@ -58,27 +86,25 @@ PlatformState GpsReceiverModel::platform_state(double t_s) const {
 }
 
 void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_reference,
+                                          const std::array<Eigen::Vector3d, 2>& antenna_site,
                                           const Eigen::Vector3d& s_reference,
                                           const Eigen::Vector3d& s_body,
                                           double& differential_cycles,
                                           std::array<double, 2>& amplitude) const {
   constexpr double two_pi = 2.0 * std::numbers::pi;
-  const double direct_gain = antennas_.amplitude_gain(s_body.z());
-  // Site-frame coordinates of the antennas: the table centre above the site origin (ground),
-  // or the spacecraft's centre (LEO), plus the body position turned into the reference frame.
-  const Eigen::Vector3d origin(
-      0.0, 0.0, platform_.kind == PlatformParams::Kind::ground ? platform_.table_height_m : 0.0);
+  // Gain towards a ray over the gain towards the satellite: 10^((G(ray) − G(direct)) / 20).
+  const double gain_slope = antennas_.gain_roll_off_db * (2.302585092994046 / 20.0);
   std::array<double, 2> psi{};
-  for (int a = 0; a < 2; ++a) {
-    const Eigen::Vector3d& p_body = antennas_.position_body[static_cast<std::size_t>(a)];
-    const Eigen::Vector3d p_site = origin + body_from_reference.transpose() * p_body;
+  for (std::size_t a = 0; a < 2; ++a) {
+    const Eigen::Vector3d& p_body = antennas_.position_body[a];
+    const Eigen::Vector3d& p_site = antenna_site[a];
     std::complex<double> sum(0.0, 0.0);
     const auto add = [&](const ReflectedRay& ray, double coefficient, double phase,
                          bool site_frame) {
       if (!ray.exists) return;
-      const Eigen::Vector3d arrival_body =
-          site_frame ? Eigen::Vector3d(body_from_reference * ray.arrival) : ray.arrival;
-      const double alpha = coefficient * antennas_.amplitude_gain(arrival_body.z()) / direct_gain;
+      const double arrival_up =
+          site_frame ? body_from_reference.row(2).dot(ray.arrival) : ray.arrival.z();
+      const double alpha = coefficient * std::exp(gain_slope * (arrival_up - s_body.z()));
       const double beta = two_pi * ray.extra_path_m / kL1WavelengthM + phase;
       sum += std::polar(alpha, beta);
     };
@@ -93,8 +119,8 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
           point.coefficient, point.phase_rad, site);
     }
     const CompositeSignal c = composite(sum);
-    psi[static_cast<std::size_t>(a)] = c.phase_error_rad;
-    amplitude[static_cast<std::size_t>(a)] = c.amplitude_factor;
+    psi[a] = c.phase_error_rad;
+    amplitude[a] = c.amplitude_factor;
   }
   differential_cycles = (psi[0] - psi[1]) / two_pi;
 }
@@ -102,10 +128,30 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
 void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& out,
                                GpsTruth& truth) {
   const PlatformState platform = platform_state(t_s);
-  const Eigen::Matrix3d c_br = body_from_reference(theta_rad, mount_);
+  // C_body_from_reference(θ) = R_x · R_y(θ) · R_z, the fixed factors computed once.
+  const double cos_t = std::cos(theta_rad), sin_t = std::sin(theta_rad);
+  Eigen::Matrix3d r_y, dr_y;
+  r_y << cos_t, 0, -sin_t, 0, 1, 0, sin_t, 0, cos_t;
+  dr_y << -sin_t, 0, -cos_t, 0, 0, 0, cos_t, 0, -sin_t;
+  const Eigen::Matrix3d c_br = inner_tilt_ * r_y * heading_;
   const Eigen::Vector3d baseline_reference = c_br.transpose() * baseline_body_;
   const Eigen::Vector3d baseline_rate =
-      body_from_reference_derivative(theta_rad, mount_).transpose() * baseline_body_;
+      (inner_tilt_ * dr_y * heading_).transpose() * baseline_body_;
+  // Visibility scheduling: how far (rad) any line of sight can have turned in the body frame
+  // since the start, bounded by the platform's rate and the body's own turn.
+  if (!first_epoch_) {
+    travel_rad_ += platform_rate_bound_ * std::abs(t_s - previous_t_s_) +
+                   std::abs(theta_rad - previous_theta_rad_);
+  }
+  previous_t_s_ = t_s;
+  previous_theta_rad_ = theta_rad;
+  // The antennas in the site frame: the table centre above the site origin (ground), or the
+  // spacecraft's centre (LEO), plus the body position turned into the reference frame.
+  const Eigen::Vector3d origin(
+      0.0, 0.0, platform_.kind == PlatformParams::Kind::ground ? platform_.table_height_m : 0.0);
+  const std::array<Eigen::Vector3d, 2> antenna_site = {
+      Eigen::Vector3d(origin + c_br.transpose() * antennas_.position_body[0]),
+      Eigen::Vector3d(origin + c_br.transpose() * antennas_.position_body[1])};
   const double noise_cycles = receiver_.phase_noise_std_m / kL1WavelengthM;
   const double bias_cycles = antennas_.line_bias_m / kL1WavelengthM;
   const double sin_mask = std::sin(antennas_.elevation_mask_rad);
@@ -113,13 +159,8 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
   // Attitude-level generators: one common rotation error of the baseline.
   double attitude_error = 0.0;
   for (std::size_t g = 0; g < attitude_ar1_.size(); ++g) {
-    const Ar1Params& p = multipath_.attitude_ar1[g];
-    if (first_epoch_) {
-      attitude_ar1_[g] = p.b / std::sqrt(1.0 - p.a * p.a) * attitude_ar1_streams_[g].normal();
-    } else {
-      attitude_ar1_[g] = p.a * attitude_ar1_[g] + p.b * attitude_ar1_streams_[g].normal();
-    }
-    attitude_error += attitude_ar1_[g];
+    attitude_error += first_epoch_ ? attitude_ar1_[g].start(attitude_ar1_streams_[g])
+                                   : attitude_ar1_[g].step(attitude_ar1_streams_[g]);
   }
   for (const RecordedStream& r : multipath_.recorded) attitude_error += r.at(t_s);
   first_epoch_ = false;
@@ -128,9 +169,17 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
   int count = 0;
   int used_channels = 0;
   for (const Channel& c : channels_) used_channels += c.tracked ? 1 : 0;
-  for (GpsSatelliteOrbit& orbit : orbits_) {
-    const Eigen::Vector3d satellite = orbit.position_ecef(t_s);
+  for (std::size_t i = 0; i < orbits_.size(); ++i) {
+    GpsSatelliteOrbit& orbit = orbits_[i];
     Channel& channel = channels_[static_cast<std::size_t>(orbit.prn())];
+    // A satellite seen below the mask by some angle cannot be above it before the lines of
+    // sight have turned by that angle: until then it is not computed at all. (The outputs are
+    // the same as computing every satellite every epoch; only the work differs.)
+    if (receiver_.schedule_visibility && !channel.tracked &&
+        travel_rad_ < visible_again_at_travel_rad_[i]) {
+      continue;
+    }
+    const Eigen::Vector3d satellite = orbit.position_ecef(t_s);
     const Eigen::Vector3d los_ecef = (satellite - platform.receiver_ecef).normalized();
     const Eigen::Vector3d s_ref = platform.reference_from_ecef * los_ecef;
     const Eigen::Vector3d s_body = c_br * s_ref;
@@ -141,6 +190,8 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     if (!visible) {
       if (channel.tracked) --used_channels;
       channel.tracked = false;
+      const double below = mask_rad_ - std::asin(std::clamp(s_body.z(), -1.0, 1.0));
+      visible_again_at_travel_rad_[i] = below > 0.0 ? travel_rad_ + below : 0.0;
       continue;
     }
     const double geometric = baseline_reference.dot(s_ref) / kL1WavelengthM;
@@ -153,17 +204,11 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
       channel.integer = static_cast<std::int64_t>(std::floor(geometric)) +
                         static_cast<std::int64_t>(std::lround(3.0 * ambiguity_stream_.normal()));
       for (std::size_t g = 0; g < channel.phase_ar1.size(); ++g) {
-        const Ar1Params& p = multipath_.phase_ar1[g];
-        channel.phase_ar1[g] =
-            p.b / std::sqrt(1.0 - p.a * p.a) *
-            phase_ar1_streams_[g][static_cast<std::size_t>(orbit.prn())].normal();
+        channel.phase_ar1[g].start(phase_ar1_streams_[g][static_cast<std::size_t>(orbit.prn())]);
       }
     } else {
       for (std::size_t g = 0; g < channel.phase_ar1.size(); ++g) {
-        const Ar1Params& p = multipath_.phase_ar1[g];
-        channel.phase_ar1[g] =
-            p.a * channel.phase_ar1[g] +
-            p.b * phase_ar1_streams_[g][static_cast<std::size_t>(orbit.prn())].normal();
+        channel.phase_ar1[g].step(phase_ar1_streams_[g][static_cast<std::size_t>(orbit.prn())]);
       }
     }
     if (receiver_.cycle_slip_probability > 0.0) {
@@ -176,9 +221,9 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     double multipath_cycles = 0.0;
     std::array<double, 2> amplitude = {1.0, 1.0};
     if (!multipath_.planes.empty() || !multipath_.points.empty()) {
-      physical_multipath(c_br, s_ref, s_body, multipath_cycles, amplitude);
+      physical_multipath(c_br, antenna_site, s_ref, s_body, multipath_cycles, amplitude);
     }
-    for (const double x : channel.phase_ar1) multipath_cycles += x;
+    for (const Ar1Process& x : channel.phase_ar1) multipath_cycles += x.value();
     multipath_cycles += baseline_rate.dot(s_ref) * attitude_error / kL1WavelengthM;
     const double noise = noise_cycles * noise_stream_.normal();
 

@@ -32,6 +32,9 @@ struct ReceiverModelParams {
   double cn0_resolution_db = 0.25;
   double cycle_slip_probability = 0.0;  // per epoch and satellite, ±1 cycle, not flagged
   int channels = 12;
+  // Skip satellites that cannot yet be visible (a speed-up that changes no output; tests
+  // compare both ways).
+  bool schedule_visibility = true;
 };
 
 // The truth behind one observation, in cycles. The reported phase is
@@ -69,11 +72,12 @@ class GpsReceiverModel {
     bool tracked = false;
     std::uint32_t pass = 0;
     std::int64_t integer = 0;
-    std::vector<double> phase_ar1;  // one state per phase-level generator, cycles
+    std::vector<Ar1Process> phase_ar1;  // one per phase-level generator, cycles
   };
 
   // Differential multipath phase (cycles) and amplitude factors at the two antennas.
   void physical_multipath(const Eigen::Matrix3d& body_from_reference,
+                          const std::array<Eigen::Vector3d, 2>& antenna_site,
                           const Eigen::Vector3d& s_reference, const Eigen::Vector3d& s_body,
                           double& differential_cycles, std::array<double, 2>& amplitude) const;
 
@@ -85,7 +89,7 @@ class GpsReceiverModel {
   ReceiverModelParams receiver_;
   Eigen::Vector3d baseline_body_;
   std::array<Channel, 33> channels_;  // by PRN
-  std::vector<double> attitude_ar1_;
+  std::vector<Ar1Process> attitude_ar1_;
   RandomStream noise_stream_;
   std::array<RandomStream, 2> cn0_streams_;
   RandomStream slip_stream_;
@@ -93,6 +97,15 @@ class GpsReceiverModel {
   std::vector<std::vector<RandomStream>> phase_ar1_streams_;  // [generator][prn]
   std::vector<RandomStream> attitude_ar1_streams_;
   bool first_epoch_ = true;
+  // Visibility scheduling (see measure()).
+  Eigen::Matrix3d inner_tilt_ = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d heading_ = Eigen::Matrix3d::Identity();
+  double mask_rad_ = 0.0;
+  double platform_rate_bound_ = 0.0;
+  double travel_rad_ = 0.0;
+  double previous_t_s_ = 0.0;
+  double previous_theta_rad_ = 0.0;
+  std::vector<double> visible_again_at_travel_rad_;
 };
 
 }  // namespace gpsatt

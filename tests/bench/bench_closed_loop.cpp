@@ -2,6 +2,12 @@
 // Counter "sim_s_per_wall_s": simulated seconds per wall second.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "estimators/gps_attitude.hpp"
+#include "models/gps/receiver_model.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/scenario_loader.hpp"
 
@@ -43,10 +49,64 @@ void BM_Day_CvodeBdfDeviation(benchmark::State& s) { run_paper_day(s, "bdf", "de
 
 }  // namespace
 
+// The GPS chain alone, one epoch: the receiver model (constellation, visibility, multipath
+// from three reflectors at two antennas, noise) and the receiver software (fixes, LS).
+// With the 31-satellite YUMA almanac of the shared data where present, else the built-in 24.
+void BM_GpsChainEpoch(benchmark::State& state) {
+  const std::string yuma = std::string(GPSATT_SHARED_DATA) + "/yuma_2020-01-01.alm";
+  const bool real = std::ifstream(yuma).good();
+  const std::string text =
+      std::string(
+          "name: bench\nseed: 1\nduration_s: 10\ngps:\n  start: {date: "
+          "\"2020-01-01T00:00:00\"}\n") +
+      (real ? "  constellation: {source: yuma, file: " + yuma + "}\n" : "") +
+      "multipath:\n  - {type: preset, name: leo_spacecraft}\n"
+      "  - {type: plane, frame: body, center_m: [-1.5, 0, -0.2], normal: [0, 0, 1], "
+      "axis_u: [1, 0, 0], half_u_m: 0.5, half_v_m: 0.5, coefficient: 0.2}\n";
+  const gpsatt::Scenario s = gpsatt::load_scenario_text(text, "<bench>").scenario;
+  const gpsatt::GpsConfig& g = s.gps;
+  gpsatt::GpsReceiverModel receiver(g.almanac, g.start_week, g.start_tow_s, g.platform, g.antennas,
+                                    g.mount, g.multipath, g.receiver, {1, 0});
+  gpsatt::GpsAttitudeSolver software(g.software);
+  gpsatt::MeasurementRecord record;
+  gpsatt::GpsTruth truth;
+  double t = 0.0;
+  double tracked = 0.0;
+  for (auto _ : state) {
+    record.t_ns = static_cast<gpsatt::TimeNs>(t * 1e9);
+    receiver.measure(t, 0.001 * std::sin(0.01 * t), record.gps, truth);
+    benchmark::DoNotOptimize(software.update(record));
+    tracked += record.gps.count;
+    t += 1.0;
+  }
+  state.counters["satellites_in_almanac"] = static_cast<double>(g.almanac.satellites.size());
+  state.counters["tracked"] = tracked / static_cast<double>(state.iterations());
+  state.counters["reflectors"] =
+      static_cast<double>(g.multipath.planes.size() + g.multipath.points.size());
+}
+
+// The LEO closed loop for 24 h with everything on (no files).
+void run_leo_day(benchmark::State& state, const std::string& method) {
+  const gpsatt::Scenario scenario =
+      gpsatt::load_scenario_file(std::string(GPSATT_SOURCE_DIR) + "/scenarios/leo_closed_loop.yaml",
+                                 {"integrator.method=" + method})
+          .scenario;
+  NullObserver observer;
+  for (auto _ : state) benchmark::DoNotOptimize(gpsatt::run_closed_loop(scenario, 0, observer));
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(
+      scenario.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+void BM_LeoDay_ArkodeErk(benchmark::State& s) { run_leo_day(s, "erk"); }
+void BM_LeoDay_CvodeAdams(benchmark::State& s) { run_leo_day(s, "adams"); }
+
 BENCHMARK(BM_Day_Exact)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_Day_ArkodeErkVerner)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Day_CvodeAdamsDeviation)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_Day_CvodeAdamsRestart)->Unit(benchmark::kMillisecond)->MinTime(5.0);
 BENCHMARK(BM_Day_CvodeBdfDeviation)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+
+BENCHMARK(BM_GpsChainEpoch)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_LeoDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_LeoDay_CvodeAdams)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 BENCHMARK_MAIN();

@@ -1,0 +1,214 @@
+// The GPS chain end to end: truth → receiver model → record → receiver software.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include "sim/closed_loop.hpp"
+#include "sim/run.hpp"
+#include "sim/scenario_loader.hpp"
+
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct WorstError final : gpsatt::EpochObserver {
+  double worst = 0.0;
+  int invalid = 0;
+  int epochs = 0;
+  void on_epoch(const gpsatt::EpochRecord& e) override {
+    ++epochs;
+    if (!e.gps_solution.valid) {
+      ++invalid;
+      return;
+    }
+    worst = std::max(worst, std::abs(std::remainder(e.gps_solution.theta_rad - e.antenna_theta_rad,
+                                                    2 * std::numbers::pi)));
+  }
+};
+
+WorstError run_observed(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
+  const auto loaded = gpsatt::load_scenario_text(yaml, "<test>", overrides);
+  WorstError observer;
+  gpsatt::run_closed_loop(loaded.scenario, 0, observer);
+  return observer;
+}
+
+// Runs through run_scenario (files in a temporary folder) and returns summary.json.
+nlohmann::ordered_json summary_of(const std::string& path,
+                                  const std::vector<std::string>& overrides) {
+  const auto loaded = gpsatt::load_scenario_file(path, overrides);
+  const fs::path dir =
+      fs::temp_directory_path() / ("gpsatt-chain-" + std::to_string(std::random_device{}()));
+  const auto report = gpsatt::run_scenario(loaded, dir);
+  fs::remove_all(dir);
+  return report.summary;
+}
+
+const std::string kScenarios = std::string(GPSATT_SOURCE_DIR) + "/scenarios/";
+
+const char* const kNoiseFree =
+    "name: t\nseed: 2\nduration_s: 3600\n"
+    "gps: {start: {week: 2086, tow_s: 259218}}\n"
+    "multipath: []\n"
+    "receiver: {phase_noise_std_mm: 0}\n";
+
+}  // namespace
+
+TEST_CASE("noise-free and multipath-free, the LS attitude is the truth at every epoch") {
+  SECTION("LEO, closed loop, single-axis and 3-D") {
+    for (const char* solution : {"single_axis", "baseline_3d"}) {
+      const auto r =
+          run_observed(kNoiseFree, {std::string("receiver.software.solution=") + solution});
+      INFO(solution << ": worst " << r.worst << " rad, " << r.invalid << " invalid epochs");
+      CHECK(r.invalid == 0);
+      CHECK(r.worst < 1e-9);
+    }
+  }
+  SECTION("ground facility, a tilted and turned table slewing through 30 deg") {
+    const auto r = run_observed(
+        kNoiseFree,
+        {"gps.platform={type: ground, heading_deg: 30, inner_tilt_deg: 5}",
+         "controller.reference={type: ramp, rate_dps: 0.01, start_s: 100, stop_s: 3100}",
+         "receiver.software.line_bias.mode=none",
+         "receiver.software.ambiguity.search_half_width_deg=180"});
+    INFO("worst " << r.worst << " rad, " << r.invalid << " invalid epochs");
+    CHECK(r.invalid == 0);
+    CHECK(r.worst < 1e-9);
+  }
+}
+
+TEST_CASE("visibility scheduling changes no output, on both platforms") {
+  struct Record final : gpsatt::EpochObserver {
+    std::vector<double> values;
+    void on_epoch(const gpsatt::EpochRecord& e) override {
+      for (int j = 0; j < e.measurements.gps.count; ++j) {
+        const auto& o = e.measurements.gps.observations[static_cast<std::size_t>(j)];
+        values.push_back(o.prn);
+        values.push_back(o.differential_phase_cycles);
+        values.push_back(o.cn0_dbhz[0]);
+      }
+      values.push_back(e.gps_solution.theta_rad);
+    }
+  };
+  for (const char* platform : {"{type: leo}", "{type: ground}"}) {
+    auto loaded = gpsatt::load_scenario_file(
+        std::string(GPSATT_SOURCE_DIR) + "/scenarios/leo_closed_loop.yaml",
+        {"duration_s=7200", std::string("gps.platform=") + platform});
+    Record on, off;
+    gpsatt::run_closed_loop(loaded.scenario, 0, on);
+    loaded.scenario.gps.receiver.schedule_visibility = false;
+    gpsatt::run_closed_loop(loaded.scenario, 0, off);
+    INFO(platform);
+    CHECK(on.values.size() > 7200 * 10);
+    CHECK(on.values == off.values);
+  }
+}
+
+TEST_CASE("an attitude-level generator moves the LS attitude by its own error") {
+  // With only the attitude-level AR(1), the phases are those of a baseline turned by x_mp:
+  // the LS attitude error is x_mp up to second order (x_mp ≈ 0.2 deg, so below 1e-5 rad).
+  struct Check final : gpsatt::EpochObserver {
+    double worst = 0.0;
+    double largest = 0.0;
+    void on_epoch(const gpsatt::EpochRecord& e) override {
+      if (!e.gps_solution.valid) return;
+      const double error = e.gps_solution.theta_rad - e.antenna_theta_rad;
+      worst = std::max(worst, std::abs(error - e.gps_truth.attitude_multipath_rad));
+      largest = std::max(largest, std::abs(e.gps_truth.attitude_multipath_rad));
+    }
+  } check;
+  const auto loaded = gpsatt::load_scenario_text(
+      kNoiseFree, "<test>", {"multipath=[{type: attitude_ar1, a_mp: 0.98, b_mp_deg: 0.044}]"});
+  gpsatt::run_closed_loop(loaded.scenario, 0, check);
+  CHECK(check.largest > 0.2 * kDeg);
+  CHECK(check.worst < 1e-5);
+}
+
+TEST_CASE("cold ambiguity search every epoch: at least 99.9 % right at 3 mm with multipath") {
+  // Two hours of the LEO scenario with 3 mm noise, searched from scratch at every epoch.
+  const auto s = summary_of(
+      kScenarios + "leo_closed_loop.yaml",
+      {"duration_s=7200", "receiver.phase_noise_std_mm=3",
+       "receiver.software.ambiguity.search_every_epoch=true", "output.timeseries=false"});
+  const auto& g = s["gps"];
+  INFO("success " << g["ambiguity_success_rate_5_or_more"] << ", wrong fixes " << g["wrong_fixes"]
+                  << " of " << g["fixed_observations"]);
+  CHECK(g["epochs_with_5_or_more"].get<int>() > 7000);
+  CHECK(g["ambiguity_success_rate_5_or_more"].get<double>() >= 0.999);
+  CHECK(g["cold_searches"].get<int>() == 7201);
+}
+
+TEST_CASE("cycle slips are caught: fixes stay right and the attitude stays bounded") {
+  const auto s = summary_of(
+      kScenarios + "leo_closed_loop.yaml",
+      {"duration_s=3600", "receiver.cycle_slip_probability=0.001", "output.timeseries=false"});
+  const auto& g = s["gps"];
+  INFO("wrong fixes " << g["wrong_fixes"] << " of " << g["fixed_observations"]);
+  CHECK(g["wrong_fixes"].get<double>() < 1e-3 * g["fixed_observations"].get<double>());
+  CHECK(s["metrics"]["raw"]["sigma_deg"].get<double>() < 0.3);
+}
+
+TEST_CASE("ground facility: differential-phase error 8–14 deg, of which noise 4–6 deg") {
+  // Six hours of the 24 h scenario (the paper: 10.8 deg in total).
+  const auto s =
+      summary_of(kScenarios + "ground_facility.yaml",
+                 {"duration_s=21600", "output.timeseries=false", "output.observations=false"});
+  const double total = s["metrics"]["phase"]["sigma_deg"].get<double>();
+  const double noise = s["truth"]["phase_noise"]["sigma_deg"].get<double>();
+  INFO("total " << total << " deg, noise " << noise << " deg");
+  CHECK(total > 8.0);
+  CHECK(total < 14.0);
+  CHECK(noise > 4.0);
+  CHECK(noise < 6.0);
+  CHECK(s["gps"]["wrong_fixes"].get<int>() == 0);
+  CHECK(s["metrics"]["phase"]["per_prn"].size() > 10);
+}
+
+TEST_CASE("LEO: the raw LS attitude error is the paper's 0.20 deg") {
+  // Six hours of the 24 h scenario; the 24 h figure (0.205 deg) is in the README. Over six
+  // hours the estimate of σ spreads by about 0.005 deg between seeds, inside ±0.03.
+  const auto s = summary_of(kScenarios + "leo_closed_loop.yaml",
+                            {"duration_s=21600", "output.timeseries=false"});
+  const double raw = s["metrics"]["raw"]["sigma_deg"].get<double>();
+  INFO("raw " << raw << " deg");
+  CHECK(std::abs(raw - 0.20) < 0.03);
+  CHECK(s["gps"]["availability"].get<double>() > 0.999);
+}
+
+TEST_CASE("too few satellites leave the attitude flagged invalid, never a crash") {
+  // An 80 deg mask about the boresight leaves at most a satellite or two.
+  const auto r = run_observed(kNoiseFree, {"gps.antennas.elevation_mask_deg=80"});
+  CHECK(r.invalid > r.epochs / 2);
+}
+
+TEST_CASE("a bad almanac in a scenario is bad input with its file and line") {
+  const fs::path dir =
+      fs::temp_directory_path() / ("gpsatt-alm-" + std::to_string(std::random_device{}()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "bad.alm")
+      << "******** Week 38 almanac for PRN-01 ********\nID: 01\nHealth: x\n";
+  const std::string yaml = "name: t\nduration_s: 10\ngps:\n  constellation: {source: yuma, file: " +
+                           (dir / "bad.alm").string() + "}\n  start: {week: 2086}\n";
+  try {
+    gpsatt::load_scenario_text(yaml, "s.yaml");
+    FAIL("expected an error");
+  } catch (const gpsatt::InputError& e) {
+    CHECK_THAT(std::string(e.what()), Contains("bad.alm:3:") && Contains("Health"));
+  }
+  try {
+    gpsatt::load_scenario_text(
+        "name: t\nduration_s: 10\ngps:\n  constellation: {source: yuma, file: nothere.alm}\n",
+        "s.yaml");
+    FAIL("expected an error");
+  } catch (const gpsatt::InputError& e) {
+    CHECK_THAT(std::string(e.what()), Contains("s.yaml:4:") && Contains("no such file"));
+  }
+  fs::remove_all(dir);
+}
