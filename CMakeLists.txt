@@ -44,6 +44,7 @@ add_library(gpsatt_models STATIC
   models/gps/receiver_model.cpp
   models/multipath.cpp
   models/random_streams.cpp
+  models/raw_attitude_sensor.cpp
   models/reference_profile.cpp)
 target_link_libraries(gpsatt_models PUBLIC gpsatt_record Eigen3::Eigen PRIVATE gpsatt_warnings)
 
@@ -52,6 +53,7 @@ target_link_libraries(gpsatt_models PUBLIC gpsatt_record Eigen3::Eigen PRIVATE g
 # estimators/ source includes a models/ header other than the record.
 add_library(gpsatt_estimators STATIC
   estimators/attitude_feedback.cpp
+  estimators/attitude_filters.cpp
   estimators/gps_attitude.cpp)
 target_link_libraries(gpsatt_estimators PUBLIC gpsatt_record Eigen3::Eigen PRIVATE gpsatt_warnings)
 add_custom_target(gpsatt_check_estimator_includes

@@ -61,10 +61,18 @@ struct GpsMeasurements {
   std::array<GpsObservation, kMaxTrackedSatellites> observations;
 };
 
+// A raw attitude measurement from a source other than the GPS chain (the statistical
+// attitude-level generator, or a recorded error stream), for the attitude filters.
+struct RawAttitudeSample {
+  bool valid = false;
+  double theta_rad = 0.0;
+};
+
 struct MeasurementRecord {
   TimeNs t_ns = 0;
   AttitudeSensorSample attitude;
   GpsMeasurements gps;
+  RawAttitudeSample raw_attitude;
 };
 
 }  // namespace gpsatt

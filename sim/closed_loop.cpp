@@ -17,10 +17,12 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "models/attitude_sensor.hpp"
 #include "models/controller.hpp"
 #include "models/disturbances.hpp"
+#include "models/raw_attitude_sensor.hpp"
 
 namespace gpsatt {
 
@@ -48,6 +50,15 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
   AttitudeFeedback feedback(scenario.feedback.rate_source, scenario.sample_time_s);
   std::optional<GpsAttitudeSolver> gps_software;
   if (scenario.gps.enabled) gps_software.emplace(scenario.gps.software);
+  std::optional<RawAttitudeSensor> raw_attitude_sensor;
+  if (scenario.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
+    raw_attitude_sensor.emplace(scenario.raw_attitude.statistical, streams);
+  }
+  std::vector<AttitudeFilter> filters;
+  for (const AttitudeFilterConfig& c : scenario.estimators)
+    filters.emplace_back(c, scenario.sample_time_s);
+  double previous_torque_nm = 0.0;  // commanded over the last interval: the filters know it
+  double previous_feedback_theta = 0.0;
 
   EpochRecord epoch;
   for (std::int64_t k = 0; k <= N; ++k) {
@@ -66,12 +77,50 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
       // Receiver software: ambiguities and the raw LS attitude.
       epoch.gps_solution = gps_software->update(epoch.measurements);
     }
-    // Flight software.
+    if (raw_attitude_sensor) {
+      epoch.measurements.raw_attitude =
+          raw_attitude_sensor->measure(t_s, truth.theta_rad, epoch.raw_multipath_rad);
+    }
+    // Attitude filters, all fed the same raw attitude.
+    switch (scenario.raw_attitude.source) {
+      case RawAttitudeConfig::Source::none:
+        epoch.raw_valid = false;
+        break;
+      case RawAttitudeConfig::Source::gps:
+        epoch.raw_valid = epoch.gps_solution.valid;
+        epoch.raw_theta_rad = epoch.gps_solution.theta_rad;
+        break;
+      case RawAttitudeConfig::Source::statistical:
+        epoch.raw_valid = epoch.measurements.raw_attitude.valid;
+        epoch.raw_theta_rad = epoch.measurements.raw_attitude.theta_rad;
+        break;
+    }
+    epoch.estimator_count = static_cast<int>(filters.size());
+    for (std::size_t i = 0; i < filters.size(); ++i) {
+      epoch.estimates[i] =
+          filters[i].step(epoch.raw_valid, epoch.raw_theta_rad, previous_torque_nm);
+    }
+    // Flight software: the feedback, from the attitude sensor or from an estimator.
     epoch.feedback = feedback.update(epoch.measurements);
+    if (scenario.feedback.estimator >= 0) {
+      const FilterEstimate& e =
+          epoch.estimates[static_cast<std::size_t>(scenario.feedback.estimator)];
+      if (e.valid) {
+        epoch.feedback.theta_rad = e.theta_rad;
+        if (e.has_rate) {
+          epoch.feedback.omega_rad_s = e.omega_rad_s;
+        } else if (scenario.feedback.rate_source == RateSource::finite_difference) {
+          epoch.feedback.omega_rad_s =
+              k > 0 ? (e.theta_rad - previous_feedback_theta) / scenario.sample_time_s : 0.0;
+        }
+      }
+      previous_feedback_theta = epoch.feedback.theta_rad;
+    }
     // Controller, against the reference.
     epoch.control_torque_nm =
         pd_torque_nm(scenario.controller, {epoch.feedback.theta_rad, epoch.feedback.omega_rad_s},
                      epoch.reference);
+    previous_torque_nm = epoch.control_torque_nm;
     // Disturbances held over the next interval (constants, random walks).
     const double held_disturbance_nm = held_disturbances.next_interval_nm();
 

@@ -1,9 +1,11 @@
 // The closed loop of one run: truth dynamics, sensors, flight software, controller.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "estimators/attitude_feedback.hpp"
+#include "estimators/attitude_filters.hpp"
 #include "estimators/gps_attitude.hpp"
 #include "models/gps/receiver_model.hpp"
 #include "models/measurement_record.hpp"
@@ -29,6 +31,13 @@ struct EpochRecord {
   double antenna_theta_rad = 0.0;
   GpsTruth gps_truth;
   GpsAttitudeSolution gps_solution;
+  // The raw attitude the filters are fed (GPS LS or the statistical source), the coloured part
+  // of the statistical source (truth), and each filter's estimate.
+  bool raw_valid = false;
+  double raw_theta_rad = 0.0;
+  double raw_multipath_rad = 0.0;
+  int estimator_count = 0;
+  std::array<FilterEstimate, kMaxEstimators> estimates;
 };
 
 class EpochObserver {

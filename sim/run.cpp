@@ -26,7 +26,9 @@ class RunRecorder final : public EpochObserver {
         observations_(observations),
         every_(scenario.output.timeseries_every),
         skip_until_ns_(static_cast<TimeNs>(scenario.metrics_skip_initial_s * 1e9)),
-        gps_(scenario.gps.enabled) {
+        gps_(scenario.gps.enabled),
+        statistical_raw_(scenario.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
+    estimator_errors_deg.resize(scenario.estimators.size());
     if (timeseries_) {
       timeseries_->write(
           "t_s,truth_theta_deg,truth_omega_dps,reference_theta_deg,feedback_theta_deg,"
@@ -35,6 +37,10 @@ class RunRecorder final : public EpochObserver {
         timeseries_->write(
             ",truth_antenna_theta_deg,raw_theta_deg,raw_valid,raw_status,adop,gps_tracked,"
             "gps_used,line_bias_mm");
+      }
+      if (statistical_raw_) timeseries_->write(",raw_theta_deg,truth_raw_multipath_deg");
+      for (const AttitudeFilterConfig& c : scenario.estimators) {
+        timeseries_->write("," + c.name + "_theta_deg");
       }
       timeseries_->write("\n");
     }
@@ -57,6 +63,17 @@ class RunRecorder final : public EpochObserver {
     truth_omega_dps.add(e.truth.omega_rad_s * kToDeg);
     control_torque_nm.add(e.control_torque_nm);
     if (e.has_gps) accumulate_gps(e);
+    // The filters against the attitude the antennas had (the truth angle but on a table that
+    // follows its reference).
+    const double attitude = e.has_gps ? e.antenna_theta_rad : e.truth.theta_rad;
+    if (statistical_raw_ && e.raw_valid) raw_error_deg.add((e.raw_theta_rad - attitude) * kToDeg);
+    for (int i = 0; i < e.estimator_count; ++i) {
+      const FilterEstimate& f = e.estimates[static_cast<std::size_t>(i)];
+      if (f.valid) {
+        estimator_errors_deg[static_cast<std::size_t>(i)].add(
+            std::remainder(f.theta_rad - attitude, 2 * std::numbers::pi) * kToDeg);
+      }
+    }
   }
 
   RunningStatistics feedback_error_deg;
@@ -81,6 +98,7 @@ class RunRecorder final : public EpochObserver {
   std::int64_t epochs_with_five = 0;
   std::int64_t epochs_with_five_correct = 0;
   std::array<std::int64_t, 5> status_counts{};
+  std::vector<RunningStatistics> estimator_errors_deg;
 
  private:
   void accumulate_gps(const EpochRecord& e) {
@@ -159,6 +177,17 @@ class RunRecorder final : public EpochObserver {
       add(sol.satellites_used);
       add(sol.line_bias_cycles * kL1WavelengthM * 1e3);
     }
+    if (statistical_raw_) {
+      add(e.raw_theta_rad * kToDeg);
+      add(e.raw_multipath_rad * kToDeg);
+    }
+    for (int i = 0; i < e.estimator_count; ++i) {
+      const FilterEstimate& f = e.estimates[static_cast<std::size_t>(i)];
+      if (f.valid)
+        add(f.theta_rad * kToDeg);
+      else
+        add_text("");
+    }
     line_ += '\n';
     timeseries_->write(line_);
   }
@@ -203,9 +232,24 @@ class RunRecorder final : public EpochObserver {
   std::int64_t every_;
   TimeNs skip_until_ns_;
   bool gps_;
+  bool statistical_raw_;
   std::int64_t epoch_index_ = 0;
   std::string line_;
 };
+
+const char* filter_type_name(FilterType t) {
+  switch (t) {
+    case FilterType::simple_kinematic:
+      return "simple_kinematic";
+    case FilterType::multipath_kinematic:
+      return "multipath_kinematic";
+    case FilterType::simple_dynamical:
+      return "simple_dynamical";
+    case FilterType::multipath_dynamical:
+      return "multipath_dynamical";
+  }
+  return "?";
+}
 
 const char* method_name(IntegratorConfig::Method m) {
   switch (m) {
@@ -256,6 +300,16 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
                            {"steps", loop.integrator.steps},
                            {"rhs_evaluations", loop.integrator.rhs_evaluations}};
   summary["metrics"]["feedback"] = recorder.feedback_error_deg.to_json("deg");
+  if (s.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
+    summary["metrics"]["raw"] = recorder.raw_error_deg.to_json("deg");
+  }
+  for (std::size_t i = 0; i < s.estimators.size(); ++i) {
+    nlohmann::ordered_json m = recorder.estimator_errors_deg[i].to_json("deg");
+    m["type"] = filter_type_name(s.estimators[i].type);
+    if (s.estimators[i].paper_sigma_deg > 0.0)
+      m["paper_sigma_deg"] = s.estimators[i].paper_sigma_deg;
+    summary["metrics"][s.estimators[i].name] = m;
+  }
   if (s.gps.enabled) {
     summary["metrics"]["raw"] = recorder.raw_error_deg.to_json("deg");
     nlohmann::ordered_json phase = recorder.phase_error_deg.to_json("deg");
@@ -343,11 +397,38 @@ std::string format_run_table(const RunReport& report) {
     out << line;
   };
   row("feedback error", j["metrics"]["feedback"], "deg");
-  if (j["metrics"].contains("raw")) {
+  if (j["metrics"].contains("phase")) {
     row("raw LS attitude error", j["metrics"]["raw"], "deg");
     row("diff. phase error", j["metrics"]["phase"], "deg");
     row("  of which noise", j["truth"]["phase_noise"], "deg");
     row("  of which multipath", j["truth"]["phase_multipath"], "deg");
+  } else if (j["metrics"].contains("raw")) {
+    row("raw attitude error", j["metrics"]["raw"], "deg");
+  }
+  bool any_paper = false;
+  for (const auto& [name, m] : j["metrics"].items()) {
+    if (!m.contains("type")) continue;
+    row(name.c_str(), m, "deg");
+    any_paper = any_paper || m.contains("paper_sigma_deg");
+  }
+  if (any_paper) {
+    // Laid out like the paper's table: 1σ attitude estimation error, ours beside the paper's.
+    std::snprintf(line, sizeof line, "  %-22s %10s %10s %10s\n", "1-sigma error (deg)", "ours",
+                  "paper", "ours-paper");
+    out << line;
+    if (j["metrics"].contains("raw") && !j["metrics"].contains("phase")) {
+      std::snprintf(line, sizeof line, "  %-22s %10.4f %10.2f %+10.4f\n", "raw",
+                    j["metrics"]["raw"]["sigma_deg"].get<double>(), 0.20,
+                    j["metrics"]["raw"]["sigma_deg"].get<double>() - 0.20);
+      out << line;
+    }
+    for (const auto& [name, m] : j["metrics"].items()) {
+      if (!m.contains("paper_sigma_deg")) continue;
+      const double ours = m["sigma_deg"].get<double>(), paper = m["paper_sigma_deg"].get<double>();
+      std::snprintf(line, sizeof line, "  %-22s %10.4f %10.2f %+10.4f\n", name.c_str(), ours, paper,
+                    ours - paper);
+      out << line;
+    }
   }
   row("pointing error (truth)", j["truth"]["pointing_error"], "deg");
   row("rate (truth)", j["truth"]["omega"], "dps");

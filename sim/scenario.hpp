@@ -4,8 +4,10 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "estimators/attitude_feedback.hpp"
+#include "estimators/attitude_filters.hpp"
 #include "estimators/gps_attitude.hpp"
 #include "models/antenna.hpp"
 #include "models/attitude_sensor.hpp"
@@ -15,6 +17,7 @@
 #include "models/gps/receiver_model.hpp"
 #include "models/measurement_record.hpp"
 #include "models/multipath.hpp"
+#include "models/raw_attitude_sensor.hpp"
 #include "models/reference_profile.hpp"
 #include "models/rigid_body.hpp"
 
@@ -37,6 +40,16 @@ struct IntegratorConfig {
 struct FeedbackConfig {
   AttitudeSensorParams sensor;
   RateSource rate_source = RateSource::sensor;
+  int estimator = -1;  // index into Scenario::estimators, or −1: the attitude sensor
+};
+
+inline constexpr int kMaxEstimators = 8;
+
+// Where the attitude filters' raw attitude comes from.
+struct RawAttitudeConfig {
+  enum class Source { none, gps, statistical };
+  Source source = Source::none;
+  RawAttitudeSensorParams statistical;
 };
 
 struct OutputConfig {
@@ -79,6 +92,8 @@ struct Scenario {
   DisturbanceParams disturbances;
   IntegratorConfig integrator;
   GpsConfig gps;
+  RawAttitudeConfig raw_attitude;
+  std::vector<AttitudeFilterConfig> estimators;
   OutputConfig output;
 
   std::int64_t epochs() const { return duration_ns / sample_time_ns; }

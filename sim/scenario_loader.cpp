@@ -1,8 +1,10 @@
 #include "sim/scenario_loader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -110,10 +112,11 @@ ReferenceParams read_reference(MapReader r) {
   return p;
 }
 
-FeedbackConfig read_feedback(MapReader r) {
+FeedbackConfig read_feedback(MapReader& r, std::string& source) {
   FeedbackConfig f;
-  // 'truth': the attitude sensor (truth plus noise). Estimators join this list later.
-  r.choice("source", "truth", {"truth"});
+  // 'truth': the attitude sensor (truth plus noise); or the name of an estimator (resolved
+  // once the estimators are read).
+  source = r.text("source", "truth");
   f.sensor.noise_std_rad = r.number("noise_std_deg", 0.1, Bounds::non_negative()) * kDeg;
   const std::string rate = r.choice("rate_source", "gyro", {"gyro", "finite_difference"});
   f.rate_source = rate == "gyro" ? RateSource::sensor : RateSource::finite_difference;
@@ -146,6 +149,94 @@ DisturbanceParams read_disturbances(MapReader& top) {
     item.finish();
   }
   return d;
+}
+
+// The attitude filters and the raw attitude they are fed.
+void read_estimators(MapReader& top, Scenario& s) {
+  const bool any = top.has("estimators");
+  {
+    const bool explicit_source = top.has("raw_attitude");
+    MapReader r = top.map("raw_attitude");
+    const std::string fallback = !any && !explicit_source ? "none"
+                                 : s.gps.enabled          ? "gps"
+                                                          : "statistical";
+    const std::string source = r.choice("source", fallback, {"none", "gps", "statistical"});
+    if (source == "gps" && !s.gps.enabled) r.fail("source", "'gps' needs a gps section");
+    s.raw_attitude.source = source == "none"  ? RawAttitudeConfig::Source::none
+                            : source == "gps" ? RawAttitudeConfig::Source::gps
+                                              : RawAttitudeConfig::Source::statistical;
+    if (s.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
+      // Default split of the paper's 0.20 deg raw error: 0.10 deg white and 0.173 deg coloured
+      // (b = 0.173 · √(1 − 0.98²) = 0.0345 deg), so that √(0.10² + 0.173²) = 0.20.
+      RawAttitudeSensorParams& p = s.raw_attitude.statistical;
+      p.multipath.a = r.number("a_mp", 0.98, Bounds::open(-1.0, 1.0));
+      p.multipath.b = r.number("b_mp_deg", 0.0345, Bounds::non_negative()) * kDeg;
+      p.white_noise_std_rad = r.number("white_noise_std_deg", 0.10, Bounds::non_negative()) * kDeg;
+      if (r.has("recorded_file")) {
+        const std::string path = r.required_path("recorded_file");
+        const double scale = r.number("time_scale", 1.0, Bounds::positive());
+        const bool wrap = r.flag("wrap", true);
+        try {
+          p.recorded = read_recorded_stream(path, scale, wrap);
+        } catch (const DataFileError& e) {
+          throw InputError(e.what());
+        }
+      }
+    }
+    r.finish();
+  }
+  std::vector<std::string> names;
+  for (MapReader& item : top.list("estimators")) {
+    AttitudeFilterConfig c;
+    c.name = item.required_text("name");
+    if (c.name == "truth" || c.name == "raw" || c.name == "feedback" || c.name == "phase" ||
+        c.name.find_first_not_of(
+            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
+            std::string::npos) {
+      item.fail("name", "must be letters, digits and '_', and not truth, raw, feedback or phase");
+    }
+    if (std::find(names.begin(), names.end(), c.name) != names.end()) {
+      item.fail("name", "another estimator is named '" + c.name + "'");
+    }
+    names.push_back(c.name);
+    const std::string type = item.required_choice(
+        "type",
+        {"simple_kinematic", "multipath_kinematic", "simple_dynamical", "multipath_dynamical"});
+    c.type = type == "simple_kinematic"      ? FilterType::simple_kinematic
+             : type == "multipath_kinematic" ? FilterType::multipath_kinematic
+             : type == "simple_dynamical"    ? FilterType::simple_dynamical
+                                             : FilterType::multipath_dynamical;
+    const bool multipath =
+        c.type == FilterType::multipath_kinematic || c.type == FilterType::multipath_dynamical;
+    const bool dynamical =
+        c.type == FilterType::simple_dynamical || c.type == FilterType::multipath_dynamical;
+    if (dynamical) {
+      c.process_noise_std_nm = item.number("process_noise_std_nm", 1e-3, Bounds::positive());
+      const double error = item.number("inertia_error_percent", 0.0, Bounds::open(-100.0, 1000.0));
+      c.inertia_kgm2 = s.inertia_kgm2 * (1.0 + error / 100.0);
+    } else {
+      c.process_noise_std_rad =
+          item.number("process_noise_std_deg", 0.01, Bounds::positive()) * kDeg;
+    }
+    c.measurement_noise_std_rad =
+        item.number("measurement_noise_std_deg", multipath ? 0.10 : 0.20, Bounds::positive()) *
+        kDeg;
+    if (multipath) {
+      c.a_mp = item.number("a_mp", 0.98, Bounds::open(-1.0, 1.0));
+      c.b_mp_rad = item.number("b_mp_deg", 0.0345, Bounds::positive()) * kDeg;
+    }
+    c.steady_state = item.flag("steady_state", false);
+    c.gate_sigma = item.number("gate_sigma", 0.0, Bounds::non_negative());
+    c.paper_sigma_deg = item.number("paper_sigma_deg", 0.0, Bounds::non_negative());
+    item.finish();
+    s.estimators.push_back(c);
+  }
+  if (s.estimators.size() > static_cast<std::size_t>(kMaxEstimators)) {
+    top.fail("estimators", "at most " + std::to_string(kMaxEstimators) + " estimators in one run");
+  }
+  if (!s.estimators.empty() && s.raw_attitude.source == RawAttitudeConfig::Source::none) {
+    top.fail("raw_attitude", "the estimators need a raw attitude: source gps or statistical");
+  }
 }
 
 IntegratorConfig read_integrator(MapReader r) {
@@ -195,9 +286,11 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   s.name = top.required_text("name");
   // The name becomes the default output folder under results/: a plain file name only.
   if (s.name == "." || s.name == ".." ||
-      s.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") !=
+      s.name.find_first_not_of(
+          "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") !=
           std::string::npos) {
-    top.fail("name", "must be a plain name of letters, digits, '.', '_' and '-', got '" + s.name + "'");
+    top.fail("name",
+             "must be a plain name of letters, digits, '.', '_' and '-', got '" + s.name + "'");
   }
   const std::optional<std::uint64_t> seed = top.optional_unsigned("seed");
   s.seed = seed ? *seed : std::random_device{}();
@@ -219,21 +312,37 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
     s.initial_state.omega_rad_s = r.number("initial_omega_dps", 0.0) * kDeg;
     r.finish();
   }
+  std::optional<MapReader> feedback_reader;
+  std::string feedback_source;
   {
     MapReader r = top.map("controller");
     s.controller.kp_nm_per_rad = r.number("kp_nm_per_rad", 10.0, Bounds::non_negative());
     s.controller.kd_nms_per_rad = r.number("kd_nms_per_rad", 226.0, Bounds::non_negative());
     s.controller.max_torque_nm = r.number("max_torque_nm", 0.0, Bounds::non_negative());
     s.reference = read_reference(r.map("reference"));
-    s.feedback = read_feedback(r.map("feedback"));
+    feedback_reader.emplace(r.map("feedback"));
+    s.feedback = read_feedback(*feedback_reader, feedback_source);
     r.finish();
   }
   s.disturbances = read_disturbances(top);
   s.integrator = read_integrator(top.map("integrator"));
   read_gps_sections(top, s.gps);
+  read_estimators(top, s);
+  if (feedback_source != "truth") {
+    std::string names;
+    for (std::size_t i = 0; i < s.estimators.size(); ++i) {
+      if (s.estimators[i].name == feedback_source) s.feedback.estimator = static_cast<int>(i);
+      names += ", " + s.estimators[i].name;
+    }
+    if (s.feedback.estimator < 0) {
+      feedback_reader->fail("source", "must be 'truth' or the name of an estimator (truth" + names +
+                                          "), got '" + feedback_source + "'");
+    }
+  }
   {
     MapReader r = top.map("metrics");
-    s.metrics_skip_initial_s = r.number("skip_initial_s", 0.0, Bounds{0.0, s.duration_s, false, true});
+    s.metrics_skip_initial_s =
+        r.number("skip_initial_s", 0.0, Bounds{0.0, s.duration_s, false, true});
     r.finish();
   }
   {
@@ -261,7 +370,8 @@ LoadedScenario load_document(YAML::Node document, const std::string& origin,
                              const std::vector<std::string>& overrides) {
   SourceMap sources(origin);
   if (!document.IsDefined() || document.IsNull()) {
-    throw InputError(origin + ":1:1: error: the scenario is empty (it needs at least name and duration_s)");
+    throw InputError(origin +
+                     ":1:1: error: the scenario is empty (it needs at least name and duration_s)");
   }
   if (!document.IsMap()) {
     throw InputError(origin + ":1:1: error: a scenario must be a map of keys");
@@ -276,7 +386,8 @@ YAML::Node parse(const std::string& text, const std::string& origin) {
     std::vector<YAML::Node> documents = YAML::LoadAll(text);
     if (documents.size() > 1) {
       const YAML::Mark m = documents[1].Mark();
-      throw InputError(origin + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) +
+      throw InputError(origin + ":" + std::to_string(m.line + 1) + ":" +
+                       std::to_string(m.column + 1) +
                        ": error: a scenario file holds one YAML document, this is a second one");
     }
     return documents.empty() ? YAML::Node() : documents.front();

@@ -19,11 +19,13 @@ target_compile_definitions(test_models PRIVATE
 
 add_executable(test_estimators
   estimators/test_attitude_feedback.cpp
+  estimators/test_attitude_filters.cpp
   estimators/test_gps_attitude.cpp)
 target_link_libraries(test_estimators PRIVATE gpsatt_test_main gpsatt_estimators gpsatt_warnings)
 
 add_executable(test_sim
   sim/test_closed_loop_truth.cpp
+  sim/test_estimators_loop.cpp
   sim/test_gps_chain.cpp
   sim/test_scenario_loader.cpp
   sim/test_statistics.cpp)
