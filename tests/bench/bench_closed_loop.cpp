@@ -5,7 +5,9 @@
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <vector>
 
+#include "estimators/attitude_filters.hpp"
 #include "estimators/gps_attitude.hpp"
 #include "models/gps/receiver_model.hpp"
 #include "sim/closed_loop.hpp"
@@ -40,6 +42,9 @@ void run_paper_day(benchmark::State& state, const std::string& method,
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(
       scenario.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
+
+const char* const filter_names[] = {"simple_kinematic", "multipath_kinematic", "simple_dynamical",
+                                    "multipath_dynamical"};
 
 void BM_Day_Exact(benchmark::State& s) { run_paper_day(s, "exact", "deviation"); }
 void BM_Day_ArkodeErkVerner(benchmark::State& s) { run_paper_day(s, "erk", "deviation"); }
@@ -99,12 +104,31 @@ void run_leo_day(benchmark::State& state, const std::string& method) {
 void BM_LeoDay_ArkodeErk(benchmark::State& s) { run_leo_day(s, "erk"); }
 void BM_LeoDay_CvodeAdams(benchmark::State& s) { run_leo_day(s, "adams"); }
 
+// One epoch of each attitude filter (predict + update), and of the four together.
+void BM_FilterEpoch(benchmark::State& state) {
+  std::vector<gpsatt::AttitudeFilter> filters;
+  const int which = static_cast<int>(state.range(0));  // 0..3 one type, 4: all four
+  for (int t = 0; t < 4; ++t) {
+    if (which != 4 && which != t) continue;
+    gpsatt::AttitudeFilterConfig c;
+    c.type = static_cast<gpsatt::FilterType>(t);
+    filters.emplace_back(c, 1.0);
+  }
+  double y = 0.0;
+  for (auto _ : state) {
+    y += 1e-6;
+    for (auto& f : filters) benchmark::DoNotOptimize(f.step(true, y, 0.001));
+  }
+  state.SetLabel(which == 4 ? "all four" : filter_names[which]);
+}
+
 BENCHMARK(BM_Day_Exact)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_Day_ArkodeErkVerner)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Day_CvodeAdamsDeviation)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_Day_CvodeAdamsRestart)->Unit(benchmark::kMillisecond)->MinTime(5.0);
 BENCHMARK(BM_Day_CvodeBdfDeviation)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
+BENCHMARK(BM_FilterEpoch)->DenseRange(0, 4)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_GpsChainEpoch)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 BENCHMARK(BM_LeoDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_LeoDay_CvodeAdams)->Unit(benchmark::kMillisecond)->MinTime(3.0);
