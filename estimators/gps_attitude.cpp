@@ -1,6 +1,7 @@
 #include "estimators/gps_attitude.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -94,33 +95,36 @@ bool GpsAttitudeSolver::cold_search(const GpsMeasurements& gps, double bias, dou
     }
     return t;
   };
-  // The window of the search: the whole circle, or the a-priori attitude ± half width.
+  // All local minima of the cost over the whole circle, refined. A window about an a-priori
+  // attitude is a prior that may only choose among candidates: the best minimum inside it must
+  // be the best of the whole circle too (else the prior is contradicted, and the search
+  // refuses), and beat the second best inside it by the ratio.
   const bool whole_circle = config_.ambiguity.search_half_width_rad >= std::numbers::pi;
-  const double center = whole_circle ? 0.0 : config_.ambiguity.search_center_rad;
-  const double half_width =
-      whole_circle ? std::numbers::pi : config_.ambiguity.search_half_width_rad;
-  const int cells = static_cast<int>(std::ceil(2.0 * half_width / config_.ambiguity.grid_step_rad));
-  const double step = 2.0 * half_width / cells;
-  const double first = center - half_width;
+  const double center = config_.ambiguity.search_center_rad;
+  const double half_width = config_.ambiguity.search_half_width_rad;
   const auto in_window = [&](double t) {
     return whole_circle || std::abs(std::remainder(t - center, 2 * std::numbers::pi)) <= half_width;
   };
-  // The two lowest local minima of the cost on the grid (circular for the whole circle).
-  double previous = cost_at(first - step);
-  double current = cost_at(first);
-  double best_cost = std::numeric_limits<double>::infinity(), second_cost = best_cost;
-  double best_theta = 0.0;
+  const int cells =
+      static_cast<int>(std::ceil(2.0 * std::numbers::pi / config_.ambiguity.grid_step_rad));
+  const double step = 2.0 * std::numbers::pi / cells;
   const auto same = [&](double a, double b) {
     return std::abs(std::remainder(a - b, 2 * std::numbers::pi)) < 0.5 * step;
   };
-  for (int k = 0; k < cells + (whole_circle ? 0 : 1); ++k) {
-    const double t = first + k * step;
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  double best_cost = kInfinity, second_cost = kInfinity, best_outside = kInfinity;
+  double best_theta = 0.0;
+  double previous = cost_at(-std::numbers::pi - step);
+  double current = cost_at(-std::numbers::pi);
+  for (int k = 0; k < cells; ++k) {
+    const double t = -std::numbers::pi + k * step;
     const double next = cost_at(t + step);
     if (current <= previous && current <= next) {
-      const double refined_theta = refine(t);
-      const double refined = in_window(refined_theta) ? cost_at(refined_theta) : current;
-      const double at = in_window(refined_theta) ? refined_theta : t;
-      if (best_cost < std::numeric_limits<double>::infinity() && same(at, best_theta)) {
+      const double at = refine(t);
+      const double refined = cost_at(at);
+      if (!in_window(at)) {
+        best_outside = std::min(best_outside, refined);
+      } else if (best_cost < kInfinity && same(at, best_theta)) {
         best_cost = std::min(best_cost, refined);  // the same minimum, reached twice
       } else if (refined < best_cost) {
         second_cost = best_cost;
@@ -133,8 +137,10 @@ bool GpsAttitudeSolver::cold_search(const GpsMeasurements& gps, double bias, dou
     previous = current;
     current = next;
   }
+  if (best_cost == kInfinity || best_outside < best_cost) return false;
   const double rms = std::sqrt(best_cost / n);
   if (rms > config_.ambiguity.max_residual_rms_cycles) return false;
+  // Whole circle: the ratio against the runner-up anywhere; with a window, inside it.
   if (second_cost < config_.ambiguity.ratio_threshold * std::max(best_cost, 1e-300)) return false;
   theta = best_theta;
   const double c = std::cos(theta), s = std::sin(theta);
@@ -317,6 +323,38 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
   }
   double theta = have_theta_ ? last_theta_ : 0.0;
   int fixed = load_fixes();
+  if (have_theta_ && fixed > 0) {
+    // Slips, before a solution can absorb them (a bias unknown or the 3-D baseline would take
+    // part of a jump): each fixed residual against the previous epoch's attitude, less their
+    // median (a common change, such as the bias), must stay small; the attitude itself moves
+    // far less than a cycle in one epoch.
+    const double c = std::cos(last_theta_), s = std::sin(last_theta_);
+    std::array<double, kMaxTrackedSatellites> r{};
+    std::array<double, kMaxTrackedSatellites> sorted{};
+    int m = 0;
+    for (int j = 0; j < n; ++j) {
+      if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
+      r[static_cast<std::size_t>(j)] =
+          solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] -
+          models_[static_cast<std::size_t>(j)].at(c, s);
+      sorted[static_cast<std::size_t>(m++)] = r[static_cast<std::size_t>(j)];
+    }
+    std::sort(sorted.begin(), sorted.begin() + m);
+    const double median = m % 2 == 1 ? sorted[static_cast<std::size_t>(m / 2)]
+                                     : 0.5 * (sorted[static_cast<std::size_t>(m / 2 - 1)] +
+                                              sorted[static_cast<std::size_t>(m / 2)]);
+    bool dropped = false;
+    for (int j = 0; j < n; ++j) {
+      if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
+      if (std::abs(r[static_cast<std::size_t>(j)] - median) >
+          config_.ambiguity.slip_threshold_cycles) {
+        fixes_[static_cast<std::size_t>(gps.observations[static_cast<std::size_t>(j)].prn)].fixed =
+            false;
+        dropped = true;
+      }
+    }
+    if (dropped) fixed = load_fixes();
+  }
   bool solved = fixed >= needed && solve(theta);
   if (solved) {
     // Slips: a fixed residual beyond the threshold loses its fix.

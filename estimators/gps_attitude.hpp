@@ -6,7 +6,10 @@
 // exhaustive: for each θ on a grid, the phases predicted by b(θ)·s/λ are compared with the
 // measured ones modulo one cycle; the best minimum is refined by Gauss–Newton and accepted
 // only if its residuals are small and the second-best minimum is clearly worse (ratio test).
-// It needs no prior (a cold start every epoch is possible), and fixes are kept across a pass:
+// It needs no prior (a cold start every epoch is possible); a window about an a-priori attitude
+// is an option, trusted as a prior (a best minimum on its edge is rejected). Fixes are kept
+// across a pass: before each solution, a fixed residual against the previous attitude that
+// jumps away from the others (a cycle slip) loses its fix;
 // a satellite whose fixed residual jumps (a cycle slip) loses its fix; a new satellite is
 // fixed from the current attitude. LAMBDA would solve the general 3-D problem but needs a
 // float solution from several epochs; the length-constrained 3-D search is larger than needed.
@@ -30,7 +33,7 @@ struct AmbiguityConfig {
   bool search_every_epoch = false;  // true: cold start each epoch (to measure success rates)
   // The a-priori attitude and the half width of the search about it (π: the whole circle).
   double search_center_rad = 0.0;
-  double search_half_width_rad = 15.0 * 3.14159265358979323846 / 180.0;
+  double search_half_width_rad = 3.14159265358979323846;
   double grid_step_rad = 0.25 * 3.14159265358979323846 / 180.0;
   double max_residual_rms_cycles = 0.1;
   double ratio_threshold = 3.0;  // second-best cost over best cost

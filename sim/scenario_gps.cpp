@@ -82,9 +82,9 @@ void read_multipath(MapReader& top, MultipathParams& m) {
 
 // The paper's facility (ENU site frame, origin on the roof below the table, antennas 1.3 m up):
 // a wall 7.5 m to the east, the parapet 2.2 m to the south and 0.95 m high (below the antenna
-// plane), a lightning rod about 0.6 m outside the radome, and the metallic motor casing under
-// the antenna support (body frame). Coefficients are chosen so that the differential-phase
-// error is about the paper's 10.8 deg (1σ) with 2.5 mm receiver noise.
+// plane: its top edge scatters), a lightning rod about 0.6 m outside the radome, and the metallic
+// motor casing under the antenna support (body frame). Coefficients are chosen so that the
+// differential-phase error is about the paper's 10.8 deg (1σ) with 2.5 mm receiver noise.
 MultipathParams estec_facility_reflectors() {
   MultipathParams m;
   PlaneReflector wall;
@@ -95,14 +95,13 @@ MultipathParams estec_facility_reflectors() {
   wall.half_v_m = 3.0;
   wall.coefficient = 0.25;
   m.planes.push_back(wall);
-  PlaneReflector parapet;
-  parapet.center = {0.0, -2.2, 0.475};
-  parapet.normal = {0.0, 1.0, 0.0};
-  parapet.axis_u = {1.0, 0.0, 0.0};
-  parapet.half_u_m = 15.0;
-  parapet.half_v_m = 0.475;
-  parapet.coefficient = 0.28;
-  m.planes.push_back(parapet);
+  // The parapet's face is below the antenna plane, where a vertical plane cannot give a
+  // specular point (the reflected ray keeps its elevation, so it would meet the face above its
+  // top): what reaches the antennas comes from its top edge, modelled as a scatterer there.
+  PointScatterer parapet;
+  parapet.position = {0.0, -2.2, 0.95};
+  parapet.coefficient = 0.1;
+  m.points.push_back(parapet);
   PlaneReflector casing;
   casing.frame = ReflectorFrame::body;
   casing.center = {0.0, 0.0, -0.35};
@@ -275,7 +274,7 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       m.grid_step_rad = a.number("grid_step_deg", 0.25, Bounds::closed(0.01, 5.0)) * kDeg;
       m.search_center_rad = a.number("search_center_deg", 0.0) * kDeg;
       m.search_half_width_rad =
-          a.number("search_half_width_deg", 15.0, Bounds::closed(0.5, 180.0)) * kDeg;
+          a.number("search_half_width_deg", 180.0, Bounds::closed(0.5, 180.0)) * kDeg;
       m.max_residual_rms_cycles =
           a.number("max_residual_rms_cycles", 0.1, Bounds::closed(0.001, 0.5));
       m.ratio_threshold = a.number("ratio_threshold", 3.0, Bounds::at_least(1.0));

@@ -153,7 +153,8 @@ void MapReader::record(std::string_view key, const std::string& value) {
 }
 
 double MapReader::parse_number(std::string_view key, const YAML::Node& node, Bounds bounds) const {
-  if (node.Tag() == "!") fail(key, "expected a number, got the quoted text '" + node.Scalar() + "'");
+  if (node.Tag() == "!")
+    fail(key, "expected a number, got the quoted text '" + node.Scalar() + "'");
   std::string text = node.Scalar();
   const std::string folded = lower(text);
   if (folded == ".nan" || folded == "nan" || folded.find(".inf") != std::string::npos ||
@@ -251,7 +252,8 @@ std::string MapReader::required_path(std::string_view key) {
   std::filesystem::path path(given);
   if (path.is_relative()) path = std::filesystem::path(sources_->base_directory()) / path;
   const std::string absolute = path.lexically_normal().string();
-  if (!std::filesystem::is_regular_file(absolute)) fail(key, "no such file: " + absolute);
+  if (!std::filesystem::exists(absolute)) fail(key, "no such file: " + absolute);
+  if (!std::filesystem::is_regular_file(absolute)) fail(key, "not a regular file: " + absolute);
   record(key, absolute);
   return absolute;
 }

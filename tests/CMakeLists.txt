@@ -39,8 +39,9 @@ target_compile_definitions(test_cli PRIVATE GPSATT_EXE="$<TARGET_FILE:gpsatt>"
                                             GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli gpsatt)
 
+# A test that needs the shared data and finds it absent says "skipped:" and is counted skipped.
 foreach(t test_models test_estimators test_sim test_cli)
-  catch_discover_tests(${t} TEST_PREFIX "${t}: ")
+  catch_discover_tests(${t} TEST_PREFIX "${t}: " PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: ")
 endforeach()
 
 add_test(NAME estimators_include_no_truth_model

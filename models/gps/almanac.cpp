@@ -70,6 +70,18 @@ void check_entry(const AlmanacEntry& e, const std::string& origin) {
   if (e.week < 0) fail(origin, e.line, "PRN " + std::to_string(e.prn) + ": negative week");
 }
 
+void check_unique_prns(const Almanac& almanac, const std::string& origin) {
+  for (std::size_t i = 0; i < almanac.satellites.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (almanac.satellites[i].prn == almanac.satellites[j].prn) {
+        fail(origin, almanac.satellites[i].line,
+             "PRN " + std::to_string(almanac.satellites[i].prn) + " again (first at line " +
+                 std::to_string(almanac.satellites[j].line) + ")");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Almanac parse_yuma_almanac(const std::string& text, const std::string& origin) {
@@ -196,6 +208,7 @@ Almanac parse_yuma_almanac(const std::string& text, const std::string& origin) {
   close_block();
   if (almanac.satellites.empty())
     fail(origin, std::max(line, 1), "no almanac entries (not a YUMA file?)");
+  check_unique_prns(almanac, origin);
   return almanac;
 }
 
@@ -268,6 +281,7 @@ Almanac parse_sem_almanac(const std::string& text, const std::string& origin) {
   }
   if (next != tokens.size())
     fail(origin, tokens[next].second, "unexpected data after the last record");
+  check_unique_prns(almanac, origin);
   return almanac;
 }
 

@@ -50,7 +50,7 @@ std::optional<GpsTime> gps_time_from_utc(const std::string& date) {
   if (!(rest.empty() || rest == "Z")) return std::nullopt;
   const std::chrono::year_month_day ymd{year{y}, month{static_cast<unsigned>(mo)},
                                         day{static_cast<unsigned>(d)}};
-  if (!ymd.ok() || h < 0 || h > 23 || mi < 0 || mi > 59 || s < 0.0 || s >= 61.0)
+  if (!ymd.ok() || h < 0 || h > 23 || mi < 0 || mi > 59 || s < 0.0 || s >= 60.0)
     return std::nullopt;
   const double utc =
       seconds_since_gps_epoch(y, static_cast<unsigned>(mo), static_cast<unsigned>(d)) + h * 3600.0 +

@@ -50,6 +50,8 @@ GpsReceiverModel::GpsReceiverModel(const Almanac& almanac, int start_week, doubl
   }
   if (platform.kind == PlatformParams::Kind::leo) {
     const double r = kWgs84A + platform.orbit.altitude_m;
+    // Near the GPS shell the ranges can be short and the bound weak: schedule nothing there.
+    if (r > 0.5 * gps_radius) receiver_.schedule_visibility = false;
     const double n = std::sqrt(kGpsMu / (r * r * r));
     platform_rate_bound_ =
         2.0 * (n + (gps_speed + n * r + kEarthRotationRate * r) / std::max(gps_radius - r, 1e6));
@@ -105,7 +107,9 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
       const double arrival_up =
           site_frame ? body_from_reference.row(2).dot(ray.arrival) : ray.arrival.z();
       const double alpha = coefficient * std::exp(gain_slope * (arrival_up - s_body.z()));
-      const double beta = two_pi * ray.extra_path_m / kL1WavelengthM + phase;
+      // The reflected ray travels δ further, so its carrier lags the direct one: in the sense
+      // of the measured phase (a satellite nearer antenna 1 makes b·s/λ grow), β = −2πδ/λ + φ.
+      const double beta = -two_pi * ray.extra_path_m / kL1WavelengthM + phase;
       sum += std::polar(alpha, beta);
     };
     for (const PlaneReflector& plane : multipath_.planes) {
@@ -183,14 +187,19 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     const Eigen::Vector3d los_ecef = (satellite - platform.receiver_ecef).normalized();
     const Eigen::Vector3d s_ref = platform.reference_from_ecef * los_ecef;
     const Eigen::Vector3d s_body = c_br * s_ref;
-    bool visible = s_body.z() >= sin_mask;
-    if (visible && platform_.kind == PlatformParams::Kind::leo) {
+    const bool ground = platform_.kind == PlatformParams::Kind::ground;
+    // Above the mask about the boresight and, on the ground, above the local horizon.
+    bool visible = s_body.z() >= sin_mask && (!ground || s_ref.z() >= 0.0);
+    if (visible && !ground) {
       visible = !earth_blocks(platform.receiver_ecef, satellite, platform_.earth_margin_m);
     }
     if (!visible) {
       if (channel.tracked) --used_channels;
       channel.tracked = false;
-      const double below = mask_rad_ - std::asin(std::clamp(s_body.z(), -1.0, 1.0));
+      // The larger of the two shortfalls (mask, horizon): neither can close faster than the
+      // lines of sight turn.
+      double below = mask_rad_ - std::asin(std::clamp(s_body.z(), -1.0, 1.0));
+      if (ground) below = std::max(below, -std::asin(std::clamp(s_ref.z(), -1.0, 1.0)));
       visible_again_at_travel_rad_[i] = below > 0.0 ? travel_rad_ + below : 0.0;
       continue;
     }

@@ -62,14 +62,20 @@ TEST_CASE("a point scatterer: δ = |p − r| − (r − p)·s") {
 }
 
 TEST_CASE("the composite of direct and reflected signals is the two-ray phase and amplitude") {
-  // One reflection α e^{jβ}: ψ = atan2(α sin β, 1 + α cos β), A = √(1 + 2α cos β + α²).
+  // Independently of phasors: the sum of the carriers cos(ωt) + α cos(ωt + β), sampled over
+  // one period, projected on cos and sin (a discrete Fourier sum, exact for 64 samples).
   for (double alpha : {0.05, 0.3}) {
     for (double beta = -3.0; beta <= 3.0; beta += 0.5) {
+      double in_phase = 0.0, quadrature = 0.0;
+      for (int k = 0; k < 64; ++k) {
+        const double wt = 2 * std::numbers::pi * k / 64.0;
+        const double signal = std::cos(wt) + alpha * std::cos(wt + beta);
+        in_phase += signal * std::cos(wt) * 2.0 / 64.0;
+        quadrature -= signal * std::sin(wt) * 2.0 / 64.0;
+      }
       const auto c = gpsatt::composite(std::polar(alpha, beta));
-      CHECK_THAT(c.phase_error_rad,
-                 WithinAbs(std::atan2(alpha * std::sin(beta), 1 + alpha * std::cos(beta)), 1e-15));
-      CHECK_THAT(c.amplitude_factor,
-                 WithinAbs(std::sqrt(1 + 2 * alpha * std::cos(beta) + alpha * alpha), 1e-15));
+      CHECK_THAT(c.phase_error_rad, WithinAbs(std::atan2(quadrature, in_phase), 1e-12));
+      CHECK_THAT(c.amplitude_factor, WithinAbs(std::hypot(in_phase, quadrature), 1e-12));
     }
   }
 }
