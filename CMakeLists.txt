@@ -18,6 +18,9 @@ find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunnonlins
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# FFTW (libfftw3-dev) ships no CMake package: find its header and library.
+find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
+find_library(FFTW3_LIBRARY fftw3 REQUIRED)
 
 # Warnings for everything we build; -Werror where asked (CI, the test command).
 add_library(gpsatt_warnings INTERFACE)
@@ -54,8 +57,11 @@ target_link_libraries(gpsatt_models PUBLIC gpsatt_record Eigen3::Eigen PRIVATE g
 add_library(gpsatt_estimators STATIC
   estimators/attitude_feedback.cpp
   estimators/attitude_filters.cpp
-  estimators/gps_attitude.cpp)
-target_link_libraries(gpsatt_estimators PUBLIC gpsatt_record Eigen3::Eigen PRIVATE gpsatt_warnings)
+  estimators/gps_attitude.cpp
+  estimators/identification.cpp)
+target_link_libraries(gpsatt_estimators PUBLIC gpsatt_record Eigen3::Eigen
+                      PRIVATE gpsatt_warnings ${FFTW3_LIBRARY})
+target_include_directories(gpsatt_estimators PRIVATE ${FFTW3_INCLUDE_DIR})
 add_custom_target(gpsatt_check_estimator_includes
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckEstimatorIncludes.cmake
   COMMENT "Checking that estimators/ includes no truth model")
@@ -64,6 +70,7 @@ add_dependencies(gpsatt_estimators gpsatt_check_estimator_includes)
 # --- Engine and application --------------------------------------------------------------------
 add_library(gpsatt_sim STATIC
   sim/closed_loop.cpp
+  sim/identify.cpp
   sim/integrators.cpp
   sim/output_files.cpp
   sim/run.cpp

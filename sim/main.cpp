@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/identify.hpp"
 #include "sim/integrators.hpp"
 #include "sim/output_files.hpp"
 #include "sim/run.hpp"
@@ -54,6 +55,25 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   validate->add_option("--seed", seed, "Seed, overriding the scenario's");
 
+  std::string run_dir;
+  gpsatt::IdentifyOptions identify_options;
+  CLI::App* identify = app.add_subcommand(
+      "identify", "Fit the multipath generator to a run's attitude error (Welch PSD, AR(1))");
+  identify->add_option("run_dir", run_dir, "A run's output folder (with timeseries.csv)")
+      ->required();
+  identify->add_option("--column", identify_options.column,
+                       "Estimate column whose error is fitted (default raw_theta_deg)");
+  identify->add_option("--segment", identify_options.segment_length, "Welch segment, samples")
+      ->check(CLI::Range(16, 1 << 24));
+  identify
+      ->add_option("--rescale", identify_options.rescale_factor,
+                   "Frequency factor for the rescaled model (the paper: 14)")
+      ->check(CLI::PositiveNumber);
+  identify
+      ->add_option("--stationarity-s", identify_options.stationarity_segment_s,
+                   "Segment length of the stationarity check, s")
+      ->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -62,6 +82,10 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (identify->parsed()) {
+      std::cout << gpsatt::identify_run(run_dir, identify_options);
+      return 0;
+    }
     const gpsatt::LoadedScenario loaded =
         gpsatt::load_scenario_file(scenario_path, overrides_with_seed(overrides, seed));
     if (validate->parsed()) {

@@ -180,9 +180,9 @@ TEST_CASE("a numerical failure exits 1 with the simulated time and leaves no fil
 
 TEST_CASE("a diverging loop exits 1 with the time instead of writing NaN") {
   Sandbox box;
-  const auto file = box.write(
-      "nan.yaml", std::string(kGood) +
-                      "spacecraft: {inertia_kgm2: 1.0e-9}\nintegrator: {method: erk}\n");
+  const auto file =
+      box.write("nan.yaml", std::string(kGood) +
+                                "spacecraft: {inertia_kgm2: 1.0e-9}\nintegrator: {method: erk}\n");
   const Result r = box.gpsatt("run " + file.string() + " --out " + box.path("n").string());
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Contains("run failed at t = ") && Contains("diverged"));
@@ -207,9 +207,10 @@ TEST_CASE("output options: every n-th epoch; a rerun without time series leaves 
 TEST_CASE("a nested output folder that a failed run created is removed whole") {
   Sandbox box;
   const auto file = box.write(
-      "fail.yaml", std::string(kGood) +
-                       "integrator: {cvode_formulation: restart, max_steps_per_sample: 2}\n");
-  CHECK(box.gpsatt("run " + file.string() + " --out " + box.path("deep/a/b").string()).exit_code == 1);
+      "fail.yaml",
+      std::string(kGood) + "integrator: {cvode_formulation: restart, max_steps_per_sample: 2}\n");
+  CHECK(box.gpsatt("run " + file.string() + " --out " + box.path("deep/a/b").string()).exit_code ==
+        1);
   CHECK_FALSE(fs::exists(box.path("deep")));
 }
 
@@ -221,4 +222,24 @@ TEST_CASE("the version and help options") {
   const Result h = box.gpsatt("run --help");
   CHECK(h.exit_code == 0);
   CHECK_THAT(h.out, Contains("--set") && Contains("--seed") && Contains("--out"));
+}
+
+TEST_CASE("identify fits a run's raw attitude error and writes identified.yaml") {
+  Sandbox box;
+  const auto file = box.write(
+      "id.yaml",
+      "name: id\nseed: 3\nduration_s: 20000\n"
+      "raw_attitude: {source: statistical, a_mp: 0.98, b_mp_deg: 0.044, white_noise_std_deg: 0}\n");
+  REQUIRE(box.gpsatt("run " + file.string() + " --out " + box.path("r").string()).exit_code == 0);
+  const Result r = box.gpsatt("identify " + box.path("r").string());
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("PSD fit") && Contains("AR(1) fit"));
+  const std::string yaml = slurp(box.path("r") / "identified.yaml");
+  CHECK_THAT(yaml, Contains("a_mp: 0.9") && Contains("b_mp_deg: 0.04"));
+  CHECK(fs::exists(box.path("r") / "psd.csv"));
+  // Bad input: no such folder, no such column.
+  CHECK(box.gpsatt("identify " + box.path("nothing").string()).exit_code == 2);
+  const Result bad = box.gpsatt("identify " + box.path("r").string() + " --column nope_theta_deg");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Contains("timeseries.csv:1:") && Contains("nope_theta_deg"));
 }
