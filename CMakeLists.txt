@@ -77,6 +77,7 @@ add_library(gpsatt_sim STATIC
   sim/scenario_gps.cpp
   sim/scenario_loader.cpp
   sim/statistics.cpp
+  sim/tune.cpp
   sim/yaml_reader.cpp)
 target_link_libraries(gpsatt_sim
   PUBLIC gpsatt_models gpsatt_estimators yaml-cpp nlohmann_json::nlohmann_json

@@ -14,6 +14,7 @@
 #include "sim/output_files.hpp"
 #include "sim/run.hpp"
 #include "sim/scenario_loader.hpp"
+#include "sim/tune.hpp"
 
 namespace {
 
@@ -74,6 +75,17 @@ int main(int argc, char** argv) {
                    "Segment length of the stationarity check, s")
       ->check(CLI::PositiveNumber);
 
+  std::string protocol = "paper";
+  CLI::App* tune = app.add_subcommand(
+      "tune", "Tune the filters' process noise: paper, best_each or from_data protocol");
+  tune->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+  tune->add_option("--protocol", protocol, "paper | best_each | from_data")
+      ->check(CLI::IsMember({"paper", "best_each", "from_data"}));
+  tune->add_option("--out", out_dir, "Output folder (default: results/<name>-tune-<protocol>)");
+  tune->add_option("--set", overrides, "Override a key: path.to.key=value (repeatable)")
+      ->allow_extra_args(false);
+  tune->add_option("--seed", seed, "Seed, overriding the scenario's");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -88,6 +100,17 @@ int main(int argc, char** argv) {
     }
     const gpsatt::LoadedScenario loaded =
         gpsatt::load_scenario_file(scenario_path, overrides_with_seed(overrides, seed));
+    if (tune->parsed()) {
+      const auto p = protocol == "paper"       ? gpsatt::TuningProtocol::paper
+                     : protocol == "best_each" ? gpsatt::TuningProtocol::best_each
+                                               : gpsatt::TuningProtocol::from_data;
+      const std::filesystem::path folder =
+          out_dir.empty()
+              ? std::filesystem::path("results") / (loaded.scenario.name + "-tune-" + protocol)
+              : std::filesystem::path(out_dir);
+      std::cout << gpsatt::tune_scenario(loaded, p, folder);
+      return 0;
+    }
     if (validate->parsed()) {
       std::cout << gpsatt::resolved_scenario_text(loaded.resolved);
       std::cerr << scenario_path << ": valid\n";

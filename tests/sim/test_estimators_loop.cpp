@@ -4,10 +4,12 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "sim/run.hpp"
 #include "sim/scenario_loader.hpp"
+#include "sim/tune.hpp"
 
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
@@ -89,4 +91,33 @@ TEST_CASE("estimator keys are validated") {
       error_of(base +
                "estimators: [{name: k, type: simple_dynamical, process_noise_std_deg: 1}]\n"),
       Contains("unknown key 'process_noise_std_deg'") && Contains("process_noise_std_nm"));
+}
+
+TEST_CASE("the three tuning protocols do what they say") {
+  // One hour of the kinematic scenario. paper: the simple filter meets its paper figure (the
+  // bisection's 40 halvings leave no visible error); best_each: no filter's error above the
+  // paper protocol's (a minimum over the range that contains the paper's value); from_data:
+  // no filter's innovation likelihood below the paper protocol's.
+  const auto loaded = gpsatt::load_scenario_file(
+      std::string(GPSATT_SOURCE_DIR) + "/scenarios/paper_kinematic.yaml", {"duration_s=3600"});
+  const fs::path dir =
+      fs::temp_directory_path() / ("gpsatt-tune-" + std::to_string(std::random_device{}()));
+  const auto column = [](const std::string& table, const std::string& name, int field) {
+    std::istringstream in(table.substr(table.find("  " + name + " ")));
+    std::string word;
+    for (int i = 0; i <= field; ++i) in >> word;
+    return std::stod(word);
+  };
+  const std::string paper = gpsatt::tune_scenario(loaded, gpsatt::TuningProtocol::paper, dir);
+  const std::string best = gpsatt::tune_scenario(loaded, gpsatt::TuningProtocol::best_each, dir);
+  const std::string data = gpsatt::tune_scenario(loaded, gpsatt::TuningProtocol::from_data, dir);
+  INFO(paper << best << data);
+  // Fields: name, type, q, unit, sigma, paper, LL.
+  CHECK(column(paper, "simple_kf", 4) == Approx(0.16).epsilon(1e-3));
+  for (const char* f : {"simple_kf", "multipath_kf"}) {
+    CHECK(column(best, f, 4) <= column(paper, f, 4) * (1 + 1e-3));
+    CHECK(column(data, f, 6) >= column(paper, f, 6) - 1e-3 * std::abs(column(paper, f, 6)));
+  }
+  CHECK(fs::exists(dir / "tuned.yaml"));
+  fs::remove_all(dir);
 }

@@ -1,0 +1,208 @@
+#include "sim/tune.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <vector>
+
+#include "sim/closed_loop.hpp"
+#include "sim/output_files.hpp"
+#include "sim/statistics.hpp"
+
+namespace gpsatt {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+bool dynamical(FilterType t) {
+  return t == FilterType::simple_dynamical || t == FilterType::multipath_dynamical;
+}
+bool simple(FilterType t) {
+  return t == FilterType::simple_kinematic || t == FilterType::simple_dynamical;
+}
+
+// Each filter's error statistics and innovation log-likelihood over one run.
+class Evaluation final : public EpochObserver {
+ public:
+  explicit Evaluation(std::size_t filters, TimeNs skip_until)
+      : errors(filters), log_likelihood(filters, 0.0), skip_until_(skip_until) {}
+  void on_epoch(const EpochRecord& e) override {
+    if (e.t_ns < skip_until_) return;
+    const double attitude = e.has_gps ? e.antenna_theta_rad : e.truth.theta_rad;
+    for (int i = 0; i < e.estimator_count; ++i) {
+      const FilterEstimate& f = e.estimates[static_cast<std::size_t>(i)];
+      if (!f.valid) continue;
+      errors[static_cast<std::size_t>(i)].add((f.theta_rad - attitude) / kDeg);
+      if (f.updated && f.innovation_std_rad > 0.0) {
+        const double s = f.innovation_std_rad * f.innovation_std_rad;
+        log_likelihood[static_cast<std::size_t>(i)] -=
+            0.5 * (std::log(s) + f.innovation_rad * f.innovation_rad / s);
+      }
+    }
+  }
+  std::vector<RunningStatistics> errors;
+  std::vector<double> log_likelihood;
+
+ private:
+  TimeNs skip_until_;
+};
+
+// The tunable parameter of a filter, and setting it.
+double& process_noise(AttitudeFilterConfig& c) {
+  return dynamical(c.type) ? c.process_noise_std_nm : c.process_noise_std_rad;
+}
+
+// Golden-section search on ln q, one evaluation per step, so that several run side by side.
+class GoldenSearch {
+ public:
+  GoldenSearch(double lo, double hi) : a_(std::log(lo)), b_(std::log(hi)) {
+    c_ = b_ - kRatio * (b_ - a_);
+    d_ = a_ + kRatio * (b_ - a_);
+  }
+  double candidate() const { return std::exp(phase_ == 0 ? c_ : phase_ == 1 ? d_ : next_); }
+  void report(double cost) {
+    if (phase_ == 0) {
+      fc_ = cost;
+      phase_ = 1;
+      return;
+    }
+    if (phase_ == 1) {
+      fd_ = cost;
+      phase_ = 2;
+    } else if (next_is_c_) {
+      fc_ = cost;
+    } else {
+      fd_ = cost;
+    }
+    if (fc_ < fd_) {
+      b_ = d_, d_ = c_, fd_ = fc_;
+      c_ = b_ - kRatio * (b_ - a_);
+      next_ = c_, next_is_c_ = true;
+    } else {
+      a_ = c_, c_ = d_, fc_ = fd_;
+      d_ = a_ + kRatio * (b_ - a_);
+      next_ = d_, next_is_c_ = false;
+    }
+  }
+  double best() const { return std::exp(0.5 * (a_ + b_)); }
+
+ private:
+  static constexpr double kRatio = 0.6180339887498949;
+  double a_, b_, c_, d_, fc_ = 0.0, fd_ = 0.0, next_ = 0.0;
+  int phase_ = 0;
+  bool next_is_c_ = true;
+};
+
+struct Range {
+  double lo, hi;
+};
+Range search_range(const AttitudeFilterConfig& c) {
+  return dynamical(c.type) ? Range{1e-8, 1e-1} : Range{1e-7 * kDeg, 1.0 * kDeg};
+}
+
+Evaluation evaluate(Scenario scenario, const std::vector<double>& q) {
+  for (std::size_t i = 0; i < q.size(); ++i) process_noise(scenario.estimators[i]) = q[i];
+  Evaluation e(q.size(), static_cast<TimeNs>(scenario.metrics_skip_initial_s * 1e9));
+  run_closed_loop(scenario, 0, e);
+  return e;
+}
+
+}  // namespace
+
+std::string tune_scenario(const LoadedScenario& loaded, TuningProtocol protocol,
+                          const std::filesystem::path& out_dir) {
+  const Scenario& s = loaded.scenario;
+  if (s.estimators.empty()) throw InputError("tune: the scenario has no estimators");
+  if (s.feedback.estimator >= 0) {
+    throw InputError(
+        "tune: controller.feedback.source names an estimator, so the filters act on "
+        "the loop and cannot be tuned side by side; tune with the sensor feedback");
+  }
+  const std::size_t n = s.estimators.size();
+  std::vector<double> q(n);
+  for (std::size_t i = 0; i < n; ++i)
+    q[i] = process_noise(const_cast<AttitudeFilterConfig&>(s.estimators[i]));
+  constexpr int kSteps = 40;
+  if (protocol == TuningProtocol::paper) {
+    // One bisection (on ln q) per variant, driven by its simple filter's paper figure.
+    for (bool dyn : {false, true}) {
+      int driver = -1;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (dynamical(s.estimators[i].type) == dyn && simple(s.estimators[i].type) &&
+            s.estimators[i].paper_sigma_deg > 0.0) {
+          driver = static_cast<int>(i);
+        }
+      }
+      if (driver < 0) continue;
+      const Range r = search_range(s.estimators[static_cast<std::size_t>(driver)]);
+      double lo = std::log(r.lo), hi = std::log(r.hi);
+      for (int step = 0; step < kSteps; ++step) {
+        const double mid = 0.5 * (lo + hi);
+        for (std::size_t i = 0; i < n; ++i) {
+          if (dynamical(s.estimators[i].type) == dyn) q[i] = std::exp(mid);
+        }
+        const Evaluation e = evaluate(s, q);
+        // More process noise, less smoothing: the error grows with q.
+        (e.errors[static_cast<std::size_t>(driver)].sigma() <
+                 s.estimators[static_cast<std::size_t>(driver)].paper_sigma_deg
+             ? lo
+             : hi) = mid;
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        if (dynamical(s.estimators[i].type) == dyn) q[i] = std::exp(0.5 * (lo + hi));
+      }
+    }
+  } else {
+    std::vector<GoldenSearch> searches;
+    for (const auto& c : s.estimators)
+      searches.emplace_back(search_range(c).lo, search_range(c).hi);
+    for (int step = 0; step < kSteps; ++step) {
+      for (std::size_t i = 0; i < n; ++i) q[i] = searches[i].candidate();
+      const Evaluation e = evaluate(s, q);
+      for (std::size_t i = 0; i < n; ++i) {
+        searches[i].report(protocol == TuningProtocol::best_each ? e.errors[i].sigma()
+                                                                 : -e.log_likelihood[i]);
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) q[i] = searches[i].best();
+  }
+  const Evaluation final_run = evaluate(s, q);
+
+  const char* name = protocol == TuningProtocol::paper       ? "paper"
+                     : protocol == TuningProtocol::best_each ? "best_each"
+                                                             : "from_data";
+  std::ostringstream table, yaml;
+  char line[256];
+  std::snprintf(line, sizeof line, "tuning protocol '%s' on '%s' (seed %llu, %g s):\n", name,
+                s.name.c_str(), static_cast<unsigned long long>(s.seed), s.duration_s);
+  table << line;
+  std::snprintf(line, sizeof line, "  %-16s %-20s %14s %12s %10s %14s\n", "estimator", "type",
+                "process noise", "sigma_deg", "paper", "innovation LL");
+  table << line;
+  yaml << "# Tuned by gpsatt tune --protocol " << name << " on " << s.name << " (seed " << s.seed
+       << ", " << s.duration_s << " s).\nestimators:\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& c = s.estimators[i];
+    const bool dyn = dynamical(c.type);
+    const double shown = dyn ? q[i] : q[i] / kDeg;
+    std::snprintf(
+        line, sizeof line, "  %-16s %-20s %11.4g %-2s %12.4f %10s %14.1f\n", c.name.c_str(),
+        dyn ? (simple(c.type) ? "simple_dynamical" : "multipath_dynamical")
+            : (simple(c.type) ? "simple_kinematic" : "multipath_kinematic"),
+        shown, dyn ? "Nm" : "deg", final_run.errors[i].sigma(),
+        c.paper_sigma_deg > 0.0 ? std::to_string(c.paper_sigma_deg).substr(0, 4).c_str() : "-",
+        final_run.log_likelihood[i]);
+    table << line;
+    yaml << "  - {name: " << c.name << ", "
+         << (dyn ? "process_noise_std_nm: " : "process_noise_std_deg: ") << format_double(shown)
+         << ", sigma_deg: " << format_double(final_run.errors[i].sigma()) << "}\n";
+  }
+  OutputFolder folder(out_dir);
+  write_file_atomically(out_dir, "tuned.yaml", yaml.str());
+  folder.keep();
+  table << "wrote " << out_dir.string() << "/tuned.yaml\n";
+  return table.str();
+}
+
+}  // namespace gpsatt
