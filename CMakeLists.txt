@@ -73,6 +73,7 @@ add_library(gpsatt_sim STATIC
   sim/identify.cpp
   sim/integrators.cpp
   sim/output_files.cpp
+  sim/report.cpp
   sim/run.cpp
   sim/scenario_gps.cpp
   sim/scenario_loader.cpp

@@ -12,6 +12,7 @@
 #include "sim/identify.hpp"
 #include "sim/integrators.hpp"
 #include "sim/output_files.hpp"
+#include "sim/report.hpp"
 #include "sim/run.hpp"
 #include "sim/scenario_loader.hpp"
 #include "sim/tune.hpp"
@@ -75,6 +76,9 @@ int main(int argc, char** argv) {
                    "Segment length of the stationarity check, s")
       ->check(CLI::PositiveNumber);
 
+  CLI::App* report_command = app.add_subcommand("report", "Figures of a run (PNG, gnuplot)");
+  report_command->add_option("run_dir", run_dir, "A run's output folder")->required();
+
   std::string protocol = "paper";
   CLI::App* tune = app.add_subcommand(
       "tune", "Tune the filters' process noise: paper, best_each or from_data protocol");
@@ -94,6 +98,10 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (report_command->parsed()) {
+      std::cout << gpsatt::report_run(run_dir);
+      return 0;
+    }
     if (identify->parsed()) {
       std::cout << gpsatt::identify_run(run_dir, identify_options);
       return 0;

@@ -243,3 +243,23 @@ TEST_CASE("identify fits a run's raw attitude error and writes identified.yaml")
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.err, Contains("timeseries.csv:1:") && Contains("nope_theta_deg"));
 }
+
+TEST_CASE("report draws the run's figures as PNG files") {
+  Sandbox box;
+  const auto file = box.write("rep.yaml",
+                              "name: rep\nseed: 3\nduration_s: 3000\n"
+                              "estimators: [{name: simple_kf, type: simple_kinematic}, {name: "
+                              "mp_kf, type: multipath_kinematic}]\n");
+  REQUIRE(box.gpsatt("run " + file.string() + " --out " + box.path("r").string()).exit_code == 0);
+  const Result r = box.gpsatt("report " + box.path("r").string());
+  REQUIRE(r.exit_code == 0);
+  for (const char* f :
+       {"fig10_raw_attitude_error.png", "fig11_psd_segments.png", "fig12_psd_fit.png",
+        "fig15_estimation_errors.png", "error_vs_process_noise.png"}) {
+    const std::string png = slurp(box.path("r") / "figures" / f);
+    INFO(f);
+    CHECK(png.size() > 1000);
+    CHECK(png.rfind("\x89PNG\r\n\x1a\n", 0) == 0);  // the PNG signature
+  }
+  CHECK(box.gpsatt("report " + box.path("none").string()).exit_code == 2);
+}

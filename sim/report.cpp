@@ -1,0 +1,259 @@
+#include "sim/report.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <vector>
+
+#include "estimators/identification.hpp"
+#include "sim/closed_loop.hpp"
+#include "sim/output_files.hpp"
+#include "sim/scenario_loader.hpp"
+#include "sim/statistics.hpp"
+#include "sim/yaml_reader.hpp"
+
+namespace gpsatt {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return static_cast<int>(i);
+    }
+    return -1;
+  }
+};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string f;
+  std::istringstream in(line);
+  while (std::getline(in, f, ',')) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+Table read_csv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in)
+    throw InputError(path.string() + ": error: cannot open (not a run folder with a time series?)");
+  Table t;
+  std::string line;
+  std::getline(in, line);
+  t.header = split(line);
+  while (std::getline(in, line)) t.rows.push_back(split(line));
+  return t;
+}
+
+// Error of a column against the attitude the antennas had, deg; NaN where empty.
+std::vector<double> error_of(const Table& t, const std::string& name) {
+  const int c = t.column(name);
+  const int truth = t.column("truth_antenna_theta_deg") >= 0 ? t.column("truth_antenna_theta_deg")
+                                                             : t.column("truth_theta_deg");
+  std::vector<double> out;
+  for (const auto& r : t.rows) {
+    const std::string& v = r[static_cast<std::size_t>(c)];
+    out.push_back(v.empty() ? std::nan("")
+                            : std::stod(v) - std::stod(r[static_cast<std::size_t>(truth)]));
+  }
+  return out;
+}
+
+// (Appending rather than "'" + s + "'", which trips g++ 12's false -Wrestrict.)
+std::string quote(const std::filesystem::path& p) {
+  std::string q(1, '\'');
+  q.append(p.string());
+  q.push_back('\'');
+  return q;
+}
+
+}  // namespace
+
+std::string report_run(const std::filesystem::path& dir) {
+  const Table t = read_csv(dir / "timeseries.csv");
+  if (t.rows.size() < 16)
+    throw InputError((dir / "timeseries.csv").string() + ": error: too short to plot");
+  const int time = t.column("t_s");
+  const std::filesystem::path figures = dir / "figures";
+  OutputFolder folder(figures);
+  const std::filesystem::path data = figures / (".data." + std::to_string(::getpid()));
+  std::filesystem::create_directories(data);
+
+  // Which estimates are there: raw, and every <name>_theta_deg but the truth's and feedback's.
+  std::vector<std::string> estimates;
+  for (const auto& h : t.header) {
+    if (h.size() > 10 && h.ends_with("_theta_deg") && !h.starts_with("truth_") &&
+        h != "reference_theta_deg" && h != "feedback_theta_deg") {
+      estimates.push_back(h);
+    }
+  }
+  if (estimates.empty())
+    throw InputError(dir.string() + ": error: the run has no raw attitude or estimator to plot");
+
+  {  // Errors against time (the paper's Figs. 10 and 15).
+    std::ofstream out(data / "errors.dat");
+    std::vector<std::vector<double>> errors;
+    for (const auto& e : estimates) errors.push_back(error_of(t, e));
+    for (std::size_t k = 0; k < t.rows.size(); ++k) {
+      out << t.rows[k][static_cast<std::size_t>(time)];
+      for (const auto& e : errors)
+        out << ' ' << (std::isnan(e[k]) ? std::string("NaN") : format_double(e[k]));
+      out << '\n';
+    }
+  }
+  // The raw error's spectra: segments (Fig. 11) and the fit (Fig. 12).
+  std::vector<double> raw = error_of(t, estimates.front());
+  for (std::size_t k = 0; k < raw.size(); ++k) {
+    if (std::isnan(raw[k])) raw[k] = k > 0 ? raw[k - 1] : 0.0;
+    raw[k] *= kDeg;
+  }
+  const double T = std::stod(t.rows[1][static_cast<std::size_t>(time)]) -
+                   std::stod(t.rows[0][static_cast<std::size_t>(time)]);
+  const int fft = static_cast<int>(std::min<std::size_t>(4096, raw.size() / 2));
+  const PowerSpectrum psd = welch_psd(raw, T, fft);
+  const FirstOrderWhiteFit fit = fit_first_order_plus_white_psd(psd, T);
+  {
+    std::ofstream out(data / "psd.dat");
+    for (std::size_t k = 0; k < psd.frequency_hz.size(); ++k) {
+      const double model = first_order_psd(fit.coloured.a, fit.coloured.b, psd.frequency_hz[k], T) +
+                           2.0 * T * fit.white_std * fit.white_std;
+      out << format_double(psd.frequency_hz[k]) << ' '
+          << format_double(psd.density[k] / (kDeg * kDeg)) << ' '
+          << format_double(model / (kDeg * kDeg)) << '\n';
+    }
+  }
+  const int per_segment =
+      static_cast<int>(std::min<double>(21600.0 / T, static_cast<double>(raw.size()) / 2.0));
+  const StationarityCheck stat = stationarity(raw, T, per_segment, std::min(fft, per_segment / 4));
+  {
+    std::ofstream out(data / "segments.dat");
+    for (std::size_t s = 0; s < stat.segments.size(); ++s) {
+      for (std::size_t k = 0; k < stat.segments[s].frequency_hz.size(); ++k) {
+        out << format_double(stat.segments[s].frequency_hz[k]) << ' '
+            << format_double(stat.segments[s].density[k] / (kDeg * kDeg)) << '\n';
+      }
+      out << "\n\n";
+    }
+  }
+  // Error against process noise for every filter, from the run's own resolved scenario.
+  bool sweep = false;
+  {
+    const LoadedScenario loaded = load_scenario_file((dir / "scenario.yaml").string());
+    if (!loaded.scenario.estimators.empty() && loaded.scenario.feedback.estimator < 0) {
+      sweep = true;
+      std::ofstream out(data / "sweep.dat");
+      for (int i = 0; i <= 16; ++i) {
+        const double fraction = std::pow(10.0, -4.0 + 5.0 * i / 16.0);  // 1e-4 … 10 × the run's
+        Scenario s = loaded.scenario;
+        for (auto& c : s.estimators) {
+          (c.type == FilterType::simple_dynamical || c.type == FilterType::multipath_dynamical
+               ? c.process_noise_std_nm
+               : c.process_noise_std_rad) *= fraction;
+        }
+        struct Errors final : EpochObserver {
+          std::vector<RunningStatistics> e;
+          void on_epoch(const EpochRecord& r) override {
+            const double truth = r.has_gps ? r.antenna_theta_rad : r.truth.theta_rad;
+            for (int j = 0; j < r.estimator_count; ++j) {
+              if (r.estimates[static_cast<std::size_t>(j)].valid) {
+                e[static_cast<std::size_t>(j)].add(
+                    (r.estimates[static_cast<std::size_t>(j)].theta_rad - truth) / kDeg);
+              }
+            }
+          }
+        } errors;
+        errors.e.resize(s.estimators.size());
+        s.duration_ns = std::min<TimeNs>(
+            s.duration_ns, 21600LL * kNanosecondsPerSecond / s.sample_time_ns * s.sample_time_ns);
+        run_closed_loop(s, 0, errors);
+        out << format_double(fraction);
+        for (const auto& e : errors.e) out << ' ' << format_double(e.sigma());
+        out << '\n';
+      }
+    }
+  }
+
+  std::ostringstream gp;
+  // noenhanced: estimator names keep their underscores.
+  gp << "set terminal pngcairo size 1000,600 font 'sans,11' noenhanced\nset grid\nset key outside "
+        "right\n";
+  gp << "set output " << quote(figures / "fig10_raw_attitude_error.png") << "\n"
+     << "set title 'Attitude error of the raw solution (" << estimates.front() << "), first 2 h'\n"
+     << "set xlabel 'time (s)'\nset ylabel 'error (deg)'\n"
+     << "plot " << quote(data / "errors.dat")
+     << " every ::0::7200 using 1:2 with lines lw 1 title 'raw'\n";
+  gp << "set output " << quote(figures / "fig15_estimation_errors.png") << "\n"
+     << "set title 'Attitude estimation errors, first 2 h'\nplot ";
+  for (std::size_t i = 0; i < estimates.size(); ++i) {
+    const std::string label = estimates[i].substr(0, estimates[i].size() - 10);
+    gp << (i ? ", " : "") << quote(data / "errors.dat") << " every ::0::7200 using 1:" << i + 2
+       << " with lines title '" << label << "'";
+  }
+  gp << "\n";
+  gp << "set logscale xy\nset xlabel 'frequency (Hz)'\nset ylabel 'PSD (deg²/Hz)'\n";
+  gp << "set output " << quote(figures / "fig11_psd_segments.png") << "\n"
+     << "set title 'PSD of the raw error, consecutive " << per_segment * T / 3600.0
+     << " h segments (spread " << stat.max_band_spread_db << " dB)'\nplot ";
+  for (std::size_t s = 0; s < stat.segments.size(); ++s) {
+    gp << (s ? ", " : "") << quote(data / "segments.dat") << " index " << s
+       << " using 1:2 with lines title 'segment " << s + 1 << "'";
+  }
+  if (stat.segments.empty())
+    gp << quote(data / "psd.dat") << " using 1:2 with lines title 'whole run'";
+  gp << "\n";
+  gp << "set output " << quote(figures / "fig12_psd_fit.png") << "\n"
+     << "set title sprintf('PSD of the raw error and the fitted generator (a = %.4f, b = %.4f deg, "
+        "white %.4f deg)', "
+     << fit.coloured.a << ", " << fit.coloured.b / kDeg << ", " << fit.white_std / kDeg << ")\n"
+     << "plot " << quote(data / "psd.dat") << " using 1:2 with lines title 'Welch PSD', "
+     << quote(data / "psd.dat") << " using 1:3 with lines lw 2 title 'first order + white'\n";
+  if (sweep) {
+    gp << "set output " << quote(figures / "error_vs_process_noise.png") << "\n"
+       << "set title 'Estimation error against process noise (6 h at most)'\n"
+       << "set xlabel 'process noise / the scenario''s'\nset ylabel 'error, 1 sigma (deg)'\nplot ";
+    std::size_t i = 0;
+    for (const auto& e : estimates) {
+      if (e == "raw_theta_deg") continue;
+      gp << (i ? ", " : "") << quote(data / "sweep.dat") << " using 1:" << i + 2
+         << " with linespoints title '" << e.substr(0, e.size() - 10) << "'";
+      ++i;
+    }
+    gp << "\n";
+  }
+  const std::filesystem::path script = data / "figures.gp";
+  std::ofstream(script) << gp.str();
+  const std::string command = "gnuplot " + quote(script) + " 2>" + quote(data / "gnuplot.log");
+  const int status = std::system(command.c_str());
+  std::string log;
+  {
+    std::ifstream l(data / "gnuplot.log");
+    std::stringstream b;
+    b << l.rdbuf();
+    log = b.str();
+  }
+  std::error_code ignored;
+  std::filesystem::remove_all(data, ignored);
+  if (status != 0) {
+    throw std::runtime_error(
+        "gnuplot failed (is gnuplot-nox installed? scripts/setup installs it): " + log);
+  }
+  folder.keep();
+  std::string listing = "wrote " + figures.string() + "/:";
+  for (const char* f :
+       {"fig10_raw_attitude_error.png", "fig11_psd_segments.png", "fig12_psd_fit.png",
+        "fig15_estimation_errors.png", "error_vs_process_noise.png"}) {
+    if (std::filesystem::exists(figures / f)) listing += std::string(" ") + f;
+  }
+  return listing + "\n";
+}
+
+}  // namespace gpsatt
