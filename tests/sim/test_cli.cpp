@@ -263,3 +263,16 @@ TEST_CASE("report draws the run's figures as PNG files") {
   }
   CHECK(box.gpsatt("report " + box.path("none").string()).exit_code == 2);
 }
+
+TEST_CASE("every scenario of the project validates") {
+  Sandbox box;
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(std::string(GPSATT_SOURCE_DIR) + "/scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    INFO(entry.path().string());
+    const Result r = box.gpsatt("validate " + entry.path().string());
+    CHECK(r.exit_code == 0);
+    ++count;
+  }
+  CHECK(count >= 9);
+}
