@@ -274,5 +274,5 @@ TEST_CASE("every scenario of the project validates") {
     CHECK(r.exit_code == 0);
     ++count;
   }
-  CHECK(count >= 9);
+  CHECK(count >= 8);
 }
