@@ -29,6 +29,9 @@ class RunRecorder final : public EpochObserver {
         gps_(scenario.gps.enabled),
         statistical_raw_(scenario.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
     estimator_errors_deg.resize(scenario.estimators.size());
+    estimator_nis.resize(scenario.estimators.size());
+    estimator_log_likelihood.assign(scenario.estimators.size(), 0.0);
+    estimator_rejected.assign(scenario.estimators.size(), 0);
     if (timeseries_) {
       timeseries_->write(
           "t_s,truth_theta_deg,truth_omega_dps,reference_theta_deg,feedback_theta_deg,"
@@ -40,7 +43,8 @@ class RunRecorder final : public EpochObserver {
       }
       if (statistical_raw_) timeseries_->write(",raw_theta_deg,truth_raw_multipath_deg");
       for (const AttitudeFilterConfig& c : scenario.estimators) {
-        timeseries_->write("," + c.name + "_theta_deg");
+        timeseries_->write("," + c.name + "_theta_deg," + c.name + "_innovation_deg," + c.name +
+                           "_innovation_std_deg");
       }
       timeseries_->write("\n");
     }
@@ -73,6 +77,14 @@ class RunRecorder final : public EpochObserver {
         estimator_errors_deg[static_cast<std::size_t>(i)].add(
             std::remainder(f.theta_rad - attitude, 2 * std::numbers::pi) * kToDeg);
       }
+      if (f.valid && f.updated && f.innovation_std_rad > 0.0) {
+        // Normalised innovation squared (≈ 1 for a consistent filter) and the log-likelihood.
+        const double s = f.innovation_std_rad * f.innovation_std_rad;
+        estimator_nis[static_cast<std::size_t>(i)].add(f.innovation_rad * f.innovation_rad / s);
+        estimator_log_likelihood[static_cast<std::size_t>(i)] -=
+            0.5 * (std::log(s) + f.innovation_rad * f.innovation_rad / s);
+      }
+      if (f.rejected) ++estimator_rejected[static_cast<std::size_t>(i)];
     }
   }
 
@@ -99,6 +111,9 @@ class RunRecorder final : public EpochObserver {
   std::int64_t epochs_with_five_correct = 0;
   std::array<std::int64_t, 5> status_counts{};
   std::vector<RunningStatistics> estimator_errors_deg;
+  std::vector<RunningStatistics> estimator_nis;
+  std::vector<double> estimator_log_likelihood;
+  std::vector<std::int64_t> estimator_rejected;
 
  private:
   void accumulate_gps(const EpochRecord& e) {
@@ -183,10 +198,18 @@ class RunRecorder final : public EpochObserver {
     }
     for (int i = 0; i < e.estimator_count; ++i) {
       const FilterEstimate& f = e.estimates[static_cast<std::size_t>(i)];
-      if (f.valid)
+      if (f.valid) {
         add(f.theta_rad * kToDeg);
-      else
+      } else {
         add_text("");
+      }
+      if (f.valid && f.innovation_std_rad > 0.0) {
+        add(f.innovation_rad * kToDeg);
+        add(f.innovation_std_rad * kToDeg);
+      } else {
+        add_text("");
+        add_text("");
+      }
     }
     line_ += '\n';
     timeseries_->write(line_);
@@ -306,6 +329,9 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
   for (std::size_t i = 0; i < s.estimators.size(); ++i) {
     nlohmann::ordered_json m = recorder.estimator_errors_deg[i].to_json("deg");
     m["type"] = filter_type_name(s.estimators[i].type);
+    m["nis_mean"] = recorder.estimator_nis[i].mean();
+    m["innovation_log_likelihood"] = recorder.estimator_log_likelihood[i];
+    m["rejected_measurements"] = recorder.estimator_rejected[i];
     if (s.estimators[i].paper_sigma_deg > 0.0)
       m["paper_sigma_deg"] = s.estimators[i].paper_sigma_deg;
     summary["metrics"][s.estimators[i].name] = m;

@@ -251,6 +251,20 @@ TEST_CASE("report draws the run's figures as PNG files") {
                               "estimators: [{name: simple_kf, type: simple_kinematic}, {name: "
                               "mp_kf, type: multipath_kinematic}]\n");
   REQUIRE(box.gpsatt("run " + file.string() + " --out " + box.path("r").string()).exit_code == 0);
+  {  // Every row of the time series has the header's number of fields.
+    std::istringstream csv(slurp(box.path("r") / "timeseries.csv"));
+    std::string line;
+    std::getline(csv, line);
+    const auto fields = std::count(line.begin(), line.end(), ',');
+    CHECK_THAT(line, Contains("mp_kf_innovation_std_deg"));
+    int rows = 0, mismatched = 0;
+    while (std::getline(csv, line)) {
+      ++rows;
+      mismatched += std::count(line.begin(), line.end(), ',') != fields ? 1 : 0;
+    }
+    CHECK(rows == 3001);
+    CHECK(mismatched == 0);
+  }
   const Result r = box.gpsatt("report " + box.path("r").string());
   REQUIRE(r.exit_code == 0);
   for (const char* f :
