@@ -70,6 +70,7 @@ add_dependencies(gpsatt_estimators gpsatt_check_estimator_includes)
 # --- Engine and application --------------------------------------------------------------------
 add_library(gpsatt_sim STATIC
   sim/closed_loop.cpp
+  sim/csv_table.cpp
   sim/identify.cpp
   sim/integrators.cpp
   sim/output_files.cpp

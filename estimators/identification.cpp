@@ -20,6 +20,27 @@ struct FftwPlanDestroy {
   void operator()(fftw_plan_s* p) const { fftw_destroy_plan(p); }
 };
 
+// Golden-section refinement of a one-dimensional cost on [lo, hi]: the middle of the last
+// bracket. (A dozen lines; both fits below use it.)
+template <class Cost>
+double golden_section(Cost&& cost, double lo, double hi, int iterations = 100) {
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  double c1 = hi - g * (hi - lo), c2 = lo + g * (hi - lo);
+  double f1 = cost(c1), f2 = cost(c2);
+  for (int i = 0; i < iterations; ++i) {
+    if (f1 < f2) {
+      hi = c2, c2 = c1, f2 = f1;
+      c1 = hi - g * (hi - lo);
+      f1 = cost(c1);
+    } else {
+      lo = c1, c1 = c2, f1 = f2;
+      c2 = lo + g * (hi - lo);
+      f2 = cost(c2);
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace
 
 PowerSpectrum welch_psd(std::span<const double> x, double T, int n) {
@@ -105,27 +126,11 @@ FirstOrderFit fit_first_order_psd(const PowerSpectrum& psd, double T, double max
     }
   }
   const double span = std::max(0.01 * (1.0 - std::abs(best_a)), 1e-7);
-  double lo = std::max(best_a - span, -0.99999), hi = std::min(best_a + span, 0.99999);
-  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-  double c1 = hi - g * (hi - lo), c2 = lo + g * (hi - lo);
-  double f1 = cost(c1, scale), f2 = cost(c2, scale);
-  for (int i = 0; i < 100; ++i) {
-    if (f1 < f2) {
-      hi = c2;
-      c2 = c1;
-      f2 = f1;
-      c1 = hi - g * (hi - lo);
-      f1 = cost(c1, scale);
-    } else {
-      lo = c1;
-      c1 = c2;
-      f1 = f2;
-      c2 = lo + g * (hi - lo);
-      f2 = cost(c2, scale);
-    }
-  }
+  const double a_fit =
+      golden_section([&](double a) { return cost(a, scale); }, std::max(best_a - span, -0.99999),
+                     std::min(best_a + span, 0.99999));
   FirstOrderFit fit;
-  fit.a = 0.5 * (lo + hi);
+  fit.a = a_fit;
   cost(fit.a, scale);
   fit.b = std::sqrt(std::exp(scale) / (2.0 * T));
   fit.sigma = fit.b / std::sqrt(1.0 - fit.a * fit.a);
@@ -178,26 +183,8 @@ FirstOrderWhiteFit fit_first_order_plus_white_psd(const PowerSpectrum& psd, doub
       }
     }
     const double span = std::max(0.01 * (1.0 - best_a), 1e-7);
-    double lo = std::max(best_a - span, 0.0), hi = std::min(best_a + span, 0.99999);
-    const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-    double c1 = hi - g * (hi - lo), c2 = lo + g * (hi - lo);
-    double f1 = solve(c1, p, q), f2 = solve(c2, p, q);
-    for (int i = 0; i < 100; ++i) {
-      if (f1 < f2) {
-        hi = c2;
-        c2 = c1;
-        f2 = f1;
-        c1 = hi - g * (hi - lo);
-        f1 = solve(c1, p, q);
-      } else {
-        lo = c1;
-        c1 = c2;
-        f1 = f2;
-        c2 = lo + g * (hi - lo);
-        f2 = solve(c2, p, q);
-      }
-    }
-    a_fit = 0.5 * (lo + hi);
+    a_fit = golden_section([&](double a) { return solve(a, p, q); }, std::max(best_a - span, 0.0),
+                           std::min(best_a + span, 0.99999));
     solve(a_fit, p, q);
     for (std::size_t k = 0; k < n; ++k) reference[k] = p * shape(a_fit, k) + q;
   }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "estimators/identification.hpp"
+#include "sim/csv_table.hpp"
 #include "sim/output_files.hpp"
 #include "sim/yaml_reader.hpp"
 
@@ -16,56 +17,34 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
 }  // namespace
 
 std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions& options) {
   const std::filesystem::path csv = dir / "timeseries.csv";
-  std::ifstream in(csv);
-  if (!in)
-    throw InputError(csv.string() + ": error: cannot open (is " + dir.string() +
-                     " a run folder with a time series?)");
-  std::string line;
-  std::getline(in, line);
-  const auto header = split(line);
-  const auto index_of = [&](const std::string& name) {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return static_cast<int>(i);
-    }
-    return -1;
-  };
-  const int estimate = index_of(options.column);
+  const CsvTable table = read_csv_table(csv);
+  const int estimate = table.column(options.column);
   if (estimate < 0) {
+    std::string columns;
+    for (const auto& h : table.header) columns += (columns.empty() ? "" : ",") + h;
     throw InputError(csv.string() + ":1: error: no column '" + options.column +
-                     "' (columns: " + line + ")");
+                     "' (columns: " + columns + ")");
   }
-  const int truth = index_of("truth_antenna_theta_deg") >= 0 ? index_of("truth_antenna_theta_deg")
-                                                             : index_of("truth_theta_deg");
-  const int time = index_of("t_s");
+  const int truth = table.column("truth_antenna_theta_deg") >= 0
+                        ? table.column("truth_antenna_theta_deg")
+                        : table.column("truth_theta_deg");
+  const int time = table.column("t_s");
   std::vector<double> error;
   std::vector<double> times;
-  int line_number = 1, gaps = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    const auto f = split(line);
-    if (f.size() != header.size())
-      throw InputError(csv.string() + ":" + std::to_string(line_number) +
-                       ": error: wrong number of fields");
+  int gaps = 0;
+  for (std::size_t row = 0; row < table.rows.size(); ++row) {
+    const auto& f = table.rows[row];
     const auto number = [&](int i, double& v) {
       const std::string& s = f[static_cast<std::size_t>(i)];
       return !s.empty() && std::from_chars(s.data(), s.data() + s.size(), v).ec == std::errc();
     };
     double e = 0.0, t = 0.0, tt = 0.0;
     if (!number(truth, t) || !number(time, tt)) {
-      throw InputError(csv.string() + ":" + std::to_string(line_number) + ": error: not a number");
+      throw InputError(csv.string() + ":" + std::to_string(row + 2) + ": error: not a number");
     }
     times.push_back(tt);
     if (number(estimate, e)) {

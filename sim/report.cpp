@@ -12,6 +12,7 @@
 
 #include "estimators/identification.hpp"
 #include "sim/closed_loop.hpp"
+#include "sim/csv_table.hpp"
 #include "sim/output_files.hpp"
 #include "sim/scenario_loader.hpp"
 #include "sim/statistics.hpp"
@@ -22,37 +23,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  int column(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return static_cast<int>(i);
-    }
-    return -1;
-  }
-};
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string f;
-  std::istringstream in(line);
-  while (std::getline(in, f, ',')) out.push_back(f);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-Table read_csv(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in)
-    throw InputError(path.string() + ": error: cannot open (not a run folder with a time series?)");
-  Table t;
-  std::string line;
-  std::getline(in, line);
-  t.header = split(line);
-  while (std::getline(in, line)) t.rows.push_back(split(line));
-  return t;
-}
+using Table = CsvTable;
 
 // Error of a column against the attitude the antennas had, deg; NaN where empty.
 std::vector<double> error_of(const Table& t, const std::string& name) {
@@ -79,7 +50,7 @@ std::string quote(const std::filesystem::path& p) {
 }  // namespace
 
 std::string report_run(const std::filesystem::path& dir) {
-  const Table t = read_csv(dir / "timeseries.csv");
+  const Table t = read_csv_table(dir / "timeseries.csv");
   if (t.rows.size() < 16)
     throw InputError((dir / "timeseries.csv").string() + ": error: too short to plot");
   const int time = t.column("t_s");
