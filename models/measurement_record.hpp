@@ -113,12 +113,4 @@ inline Eigen::Matrix3d body_from_reference(double theta_rad, const AntennaMount&
          frame_rotation_z(mount.heading_rad);
 }
 
-// d C_body_from_reference / dθ.
-inline Eigen::Matrix3d body_from_reference_derivative(double theta_rad, const AntennaMount& mount) {
-  const double c = std::cos(theta_rad), s = std::sin(theta_rad);
-  Eigen::Matrix3d dry;
-  dry << -s, 0, -c, 0, 0, 0, c, 0, -s;
-  return frame_rotation_x(mount.inner_tilt_rad) * dry * frame_rotation_z(mount.heading_rad);
-}
-
 }  // namespace gpsatt
