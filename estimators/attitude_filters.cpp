@@ -11,6 +11,20 @@ Eigen::Vector2d torque_input(double T, double J) { return {T * T / (2.0 * J), T 
 
 }  // namespace
 
+const char* to_string(FilterType t) {
+  switch (t) {
+    case FilterType::simple_kinematic:
+      return "simple_kinematic";
+    case FilterType::multipath_kinematic:
+      return "multipath_kinematic";
+    case FilterType::simple_dynamical:
+      return "simple_dynamical";
+    case FilterType::multipath_dynamical:
+      return "multipath_dynamical";
+  }
+  return "?";
+}
+
 AttitudeFilter::AttitudeFilter(const AttitudeFilterConfig& config, double sample_time_s)
     : config_(config), sample_time_s_(sample_time_s) {}
 
@@ -76,8 +90,7 @@ void AttitudeFilter::step_filter(LinearKalmanFilter<N>& f, bool have, double y, 
   estimate_.theta_rad = f.state()(0);
   estimate_.theta_std_rad = std::sqrt(std::max(f.covariance()(0, 0), 0.0));
   if constexpr (N >= 2) {
-    const bool dynamical = config_.type == FilterType::simple_dynamical ||
-                           config_.type == FilterType::multipath_dynamical;
+    const bool dynamical = is_dynamical(config_.type);
     estimate_.has_rate = dynamical;
     estimate_.omega_rad_s = dynamical ? f.state()(1) : 0.0;
   }
@@ -101,8 +114,7 @@ const FilterEstimate& AttitudeFilter::step(bool have, double y, double torque_nm
     started_ = true;
     estimate_.valid = true;
     estimate_.theta_rad = y;
-    estimate_.has_rate = config_.type == FilterType::simple_dynamical ||
-                         config_.type == FilterType::multipath_dynamical;
+    estimate_.has_rate = is_dynamical(config_.type);
     estimate_.updated = true;
     return estimate_;
   }

@@ -21,6 +21,14 @@ enum class FilterType {
   multipath_dynamical
 };
 
+constexpr bool is_dynamical(FilterType t) {
+  return t == FilterType::simple_dynamical || t == FilterType::multipath_dynamical;
+}
+constexpr bool is_multipath(FilterType t) {
+  return t == FilterType::multipath_kinematic || t == FilterType::multipath_dynamical;
+}
+const char* to_string(FilterType t);
+
 struct AttitudeFilterConfig {
   std::string name;
   FilterType type = FilterType::simple_kinematic;
@@ -34,6 +42,14 @@ struct AttitudeFilterConfig {
   bool steady_state = false;     // the Riccati steady-state gain instead of P(k)
   double gate_sigma = 0.0;       // reject innovations beyond gate·√S (0: no gate)
   double paper_sigma_deg = 0.0;  // the paper's figure, for the printed table (0: none)
+
+  // The tunable process noise: rad per sample (kinematic) or N m (dynamical).
+  double& process_noise() {
+    return is_dynamical(type) ? process_noise_std_nm : process_noise_std_rad;
+  }
+  double process_noise() const {
+    return is_dynamical(type) ? process_noise_std_nm : process_noise_std_rad;
+  }
 };
 
 struct FilterEstimate {

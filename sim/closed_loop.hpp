@@ -40,6 +40,12 @@ struct EpochRecord {
   std::array<FilterEstimate, kMaxEstimators> estimates;
 };
 
+// The attitude the estimates are judged against: the antennas' (a tilt table following its
+// reference) with a GPS chain, else the truth angle.
+inline double judged_attitude_rad(const EpochRecord& e) {
+  return e.has_gps ? e.antenna_theta_rad : e.truth.theta_rad;
+}
+
 class EpochObserver {
  public:
   virtual ~EpochObserver() = default;

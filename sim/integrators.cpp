@@ -233,9 +233,9 @@ class CvodePropagator final : public SundialsPropagator {
  private:
   // The motion under the held torque alone, τ seconds after the interval's start.
   SingleAxisState nominal_at(double tau) const {
-    return {nominal_.theta_rad + nominal_.omega_rad_s * tau +
-                0.5 * nominal_acceleration_ * tau * tau,
-            nominal_.omega_rad_s + nominal_acceleration_ * tau};
+    return {
+        nominal_.theta_rad + nominal_.omega_rad_s * tau + 0.5 * nominal_acceleration_ * tau * tau,
+        nominal_.omega_rad_s + nominal_acceleration_ * tau};
   }
 
   // dx/dσ = T f(σ T, x).
@@ -274,7 +274,8 @@ class CvodePropagator final : public SundialsPropagator {
     double* w = N_VGetArrayPointer(ewt);
     realtype sigma = self->interval_start_;
     CVodeGetCurrentTime(self->memory_.get(), &sigma);
-    const SingleAxisState z = self->nominal_at((sigma - self->interval_start_) * self->sample_time_s_);
+    const SingleAxisState z =
+        self->nominal_at((sigma - self->interval_start_) * self->sample_time_s_);
     const double x[2] = {z.theta_rad + y[0], z.omega_rad_s + y[1]};
     for (int i = 0; i < 2; ++i) {
       w[i] = 1.0 / (self->config_.rtol * std::abs(x[i]) + self->config_.atol);
@@ -370,7 +371,8 @@ class ErkPropagator final : public SundialsPropagator {
       realtype t_reached = ta;
       // One step of h = tb − ta ends on tb (the stop time): nothing to interpolate.
       if (flag == ARK_SUCCESS) flag = ERKStepEvolve(mem, tb, y_.get(), &t_reached, ARK_ONE_STEP);
-      if (flag >= 0 && t_reached != tb) fail(ta, "ARKODE ERKStep (the step missed the sample)", flag);
+      if (flag >= 0 && t_reached != tb)
+        fail(ta, "ARKODE ERKStep (the step missed the sample)", flag);
       if (flag < 0) fail(ta, "ARKODE ERKStep", flag);
       long steps_after = 0;
       ERKStepGetNumSteps(mem, &steps_after);

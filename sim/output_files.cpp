@@ -67,8 +67,7 @@ OutputFolder::OutputFolder(const std::filesystem::path& folder) : folder_(folder
                       (error ? error.message() : "it is not a folder"));
   }
   // Probe: a folder that exists but cannot be written fails here, before any work.
-  const std::filesystem::path probe =
-      folder / (".gpsatt-write-test." + std::to_string(::getpid()));
+  const std::filesystem::path probe = folder / (".gpsatt-write-test." + std::to_string(::getpid()));
   std::FILE* f = std::fopen(probe.c_str(), "wb");
   if (f == nullptr) {
     const std::string why = std::strerror(errno);

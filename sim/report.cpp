@@ -126,14 +126,12 @@ std::string report_run(const std::filesystem::path& dir) {
         const double fraction = std::pow(10.0, -4.0 + 5.0 * i / 16.0);  // 1e-4 … 10 × the run's
         Scenario s = loaded.scenario;
         for (auto& c : s.estimators) {
-          (c.type == FilterType::simple_dynamical || c.type == FilterType::multipath_dynamical
-               ? c.process_noise_std_nm
-               : c.process_noise_std_rad) *= fraction;
+          c.process_noise() *= fraction;
         }
         struct Errors final : EpochObserver {
           std::vector<RunningStatistics> e;
           void on_epoch(const EpochRecord& r) override {
-            const double truth = r.has_gps ? r.antenna_theta_rad : r.truth.theta_rad;
+            const double truth = judged_attitude_rad(r);
             for (int j = 0; j < r.estimator_count; ++j) {
               if (r.estimates[static_cast<std::size_t>(j)].valid) {
                 e[static_cast<std::size_t>(j)].add(

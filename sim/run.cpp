@@ -69,7 +69,7 @@ class RunRecorder final : public EpochObserver {
     if (e.has_gps) accumulate_gps(e);
     // The filters against the attitude the antennas had (the truth angle but on a table that
     // follows its reference).
-    const double attitude = e.has_gps ? e.antenna_theta_rad : e.truth.theta_rad;
+    const double attitude = judged_attitude_rad(e);
     if (statistical_raw_ && e.raw_valid) raw_error_deg.add((e.raw_theta_rad - attitude) * kToDeg);
     for (int i = 0; i < e.estimator_count; ++i) {
       const FilterEstimate& f = e.estimates[static_cast<std::size_t>(i)];
@@ -260,20 +260,6 @@ class RunRecorder final : public EpochObserver {
   std::string line_;
 };
 
-const char* filter_type_name(FilterType t) {
-  switch (t) {
-    case FilterType::simple_kinematic:
-      return "simple_kinematic";
-    case FilterType::multipath_kinematic:
-      return "multipath_kinematic";
-    case FilterType::simple_dynamical:
-      return "simple_dynamical";
-    case FilterType::multipath_dynamical:
-      return "multipath_dynamical";
-  }
-  return "?";
-}
-
 const char* method_name(IntegratorConfig::Method m) {
   switch (m) {
     case IntegratorConfig::Method::adams:
@@ -328,7 +314,7 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
   }
   for (std::size_t i = 0; i < s.estimators.size(); ++i) {
     nlohmann::ordered_json m = recorder.estimator_errors_deg[i].to_json("deg");
-    m["type"] = filter_type_name(s.estimators[i].type);
+    m["type"] = to_string(s.estimators[i].type);
     m["nis_mean"] = recorder.estimator_nis[i].mean();
     m["innovation_log_likelihood"] = recorder.estimator_log_likelihood[i];
     m["rejected_measurements"] = recorder.estimator_rejected[i];

@@ -206,10 +206,8 @@ void read_estimators(MapReader& top, Scenario& s) {
              : type == "multipath_kinematic" ? FilterType::multipath_kinematic
              : type == "simple_dynamical"    ? FilterType::simple_dynamical
                                              : FilterType::multipath_dynamical;
-    const bool multipath =
-        c.type == FilterType::multipath_kinematic || c.type == FilterType::multipath_dynamical;
-    const bool dynamical =
-        c.type == FilterType::simple_dynamical || c.type == FilterType::multipath_dynamical;
+    const bool multipath = is_multipath(c.type);
+    const bool dynamical = is_dynamical(c.type);
     if (dynamical) {
       c.process_noise_std_nm = item.number("process_noise_std_nm", 1e-3, Bounds::positive());
       const double error = item.number("inertia_error_percent", 0.0, Bounds::open(-100.0, 1000.0));

@@ -15,13 +15,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-bool dynamical(FilterType t) {
-  return t == FilterType::simple_dynamical || t == FilterType::multipath_dynamical;
-}
-bool simple(FilterType t) {
-  return t == FilterType::simple_kinematic || t == FilterType::simple_dynamical;
-}
-
 // Each filter's error statistics and innovation log-likelihood over one run.
 class Evaluation final : public EpochObserver {
  public:
@@ -29,7 +22,7 @@ class Evaluation final : public EpochObserver {
       : errors(filters), log_likelihood(filters, 0.0), skip_until_(skip_until) {}
   void on_epoch(const EpochRecord& e) override {
     if (e.t_ns < skip_until_) return;
-    const double attitude = e.has_gps ? e.antenna_theta_rad : e.truth.theta_rad;
+    const double attitude = judged_attitude_rad(e);
     for (int i = 0; i < e.estimator_count; ++i) {
       const FilterEstimate& f = e.estimates[static_cast<std::size_t>(i)];
       if (!f.valid) continue;
@@ -47,11 +40,6 @@ class Evaluation final : public EpochObserver {
  private:
   TimeNs skip_until_;
 };
-
-// The tunable parameter of a filter, and setting it.
-double& process_noise(AttitudeFilterConfig& c) {
-  return dynamical(c.type) ? c.process_noise_std_nm : c.process_noise_std_rad;
-}
 
 // Golden-section search on ln q, one evaluation per step, so that several run side by side.
 class GoldenSearch {
@@ -98,11 +86,11 @@ struct Range {
   double lo, hi;
 };
 Range search_range(const AttitudeFilterConfig& c) {
-  return dynamical(c.type) ? Range{1e-8, 1e-1} : Range{1e-7 * kDeg, 1.0 * kDeg};
+  return is_dynamical(c.type) ? Range{1e-8, 1e-1} : Range{1e-7 * kDeg, 1.0 * kDeg};
 }
 
 Evaluation evaluate(Scenario scenario, const std::vector<double>& q) {
-  for (std::size_t i = 0; i < q.size(); ++i) process_noise(scenario.estimators[i]) = q[i];
+  for (std::size_t i = 0; i < q.size(); ++i) scenario.estimators[i].process_noise() = q[i];
   Evaluation e(q.size(), static_cast<TimeNs>(scenario.metrics_skip_initial_s * 1e9));
   run_closed_loop(scenario, 0, e);
   return e;
@@ -121,15 +109,14 @@ std::string tune_scenario(const LoadedScenario& loaded, TuningProtocol protocol,
   }
   const std::size_t n = s.estimators.size();
   std::vector<double> q(n);
-  for (std::size_t i = 0; i < n; ++i)
-    q[i] = process_noise(const_cast<AttitudeFilterConfig&>(s.estimators[i]));
+  for (std::size_t i = 0; i < n; ++i) q[i] = s.estimators[i].process_noise();
   constexpr int kSteps = 40;
   if (protocol == TuningProtocol::paper) {
     // One bisection (on ln q) per variant, driven by its simple filter's paper figure.
     for (bool dyn : {false, true}) {
       int driver = -1;
       for (std::size_t i = 0; i < n; ++i) {
-        if (dynamical(s.estimators[i].type) == dyn && simple(s.estimators[i].type) &&
+        if (is_dynamical(s.estimators[i].type) == dyn && !is_multipath(s.estimators[i].type) &&
             s.estimators[i].paper_sigma_deg > 0.0) {
           driver = static_cast<int>(i);
         }
@@ -140,7 +127,7 @@ std::string tune_scenario(const LoadedScenario& loaded, TuningProtocol protocol,
       for (int step = 0; step < kSteps; ++step) {
         const double mid = 0.5 * (lo + hi);
         for (std::size_t i = 0; i < n; ++i) {
-          if (dynamical(s.estimators[i].type) == dyn) q[i] = std::exp(mid);
+          if (is_dynamical(s.estimators[i].type) == dyn) q[i] = std::exp(mid);
         }
         const Evaluation e = evaluate(s, q);
         // More process noise, less smoothing: the error grows with q.
@@ -150,7 +137,7 @@ std::string tune_scenario(const LoadedScenario& loaded, TuningProtocol protocol,
              : hi) = mid;
       }
       for (std::size_t i = 0; i < n; ++i) {
-        if (dynamical(s.estimators[i].type) == dyn) q[i] = std::exp(0.5 * (lo + hi));
+        if (is_dynamical(s.estimators[i].type) == dyn) q[i] = std::exp(0.5 * (lo + hi));
       }
     }
   } else {
@@ -184,13 +171,11 @@ std::string tune_scenario(const LoadedScenario& loaded, TuningProtocol protocol,
        << ", " << s.duration_s << " s).\nestimators:\n";
   for (std::size_t i = 0; i < n; ++i) {
     const auto& c = s.estimators[i];
-    const bool dyn = dynamical(c.type);
+    const bool dyn = is_dynamical(c.type);
     const double shown = dyn ? q[i] : q[i] / kDeg;
     std::snprintf(
         line, sizeof line, "  %-16s %-20s %11.4g %-2s %12.4f %10s %14.1f\n", c.name.c_str(),
-        dyn ? (simple(c.type) ? "simple_dynamical" : "multipath_dynamical")
-            : (simple(c.type) ? "simple_kinematic" : "multipath_kinematic"),
-        shown, dyn ? "Nm" : "deg", final_run.errors[i].sigma(),
+        to_string(c.type), shown, dyn ? "Nm" : "deg", final_run.errors[i].sigma(),
         c.paper_sigma_deg > 0.0 ? std::to_string(c.paper_sigma_deg).substr(0, 4).c_str() : "-",
         final_run.log_likelihood[i]);
     table << line;
