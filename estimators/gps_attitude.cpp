@@ -3,7 +3,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
 
 namespace gpsatt {
@@ -158,37 +157,47 @@ bool GpsAttitudeSolver::cold_search(const GpsMeasurements& gps, double bias, dou
 bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bias, double& theta) {
   const bool with_bias = config_.estimate_line_bias;
   double extra_bias = 0.0;
-  Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+  // HᵀH for h = (∂pred/∂θ, 1): [n00 n01; n01 used] (the bias column only with the bias).
+  double n00 = 0.0, n01 = 0.0;
   int used = 0;
-  // Gauss–Newton from the previous attitude: quadratic convergence, two or three iterations.
+  // Newton from the previous attitude: the Gauss–Newton matrix HᵀH plus the residuals'
+  // curvature Σ r (a cos θ + b sin θ), so convergence stays quadratic with multipath in the
+  // residuals (Gauss–Newton alone converges only linearly then, by their share of the
+  // curvature). Two iterations at 1 Hz; it stops once a step is below 1e-10 rad, which
+  // leaves an error of the order of its square. Where the curvature term would make the
+  // matrix less than half HᵀH (far from the solution), it is left out: a Gauss–Newton step.
+  // The 2 × 2 system is solved in closed form.
   for (int iteration = 0; iteration < 10; ++iteration) {
     const double c = std::cos(theta), s = std::sin(theta);
-    normal.setZero();
-    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+    double r0 = 0.0, r1 = 0.0, curvature = 0.0;
+    n00 = n01 = 0.0;
     used = 0;
     for (int j = 0; j < gps.count; ++j) {
       if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
       const PhaseModel& m = models_[static_cast<std::size_t>(j)];
       const double r =
           solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] - extra_bias - m.at(c, s);
-      const Eigen::Vector2d h(m.rate(c, s), 1.0);
-      normal += h * h.transpose();
-      rhs += h * r;
+      const double h = m.rate(c, s);
+      n00 += h * h;
+      n01 += h;
+      r0 += h * r;
+      r1 += r;
+      curvature += r * (m.a * c + m.b * s);
       ++used;
     }
-    if (!with_bias) {
-      normal(0, 1) = normal(1, 0) = 0.0;
-      normal(1, 1) = 1.0;
-      rhs(1) = 0.0;
-    }
-    if (used < (with_bias ? 2 : 1) || std::abs(normal.determinant()) < 1e-12) return false;
-    const Eigen::Vector2d delta = normal.inverse() * rhs;
-    theta += delta(0);
-    extra_bias += delta(1);
-    if (std::abs(delta(0)) < 1e-13) break;
+    const double n11 = with_bias ? used : 1.0;
+    if (!with_bias) n01 = r1 = 0.0;
+    if (used < (with_bias ? 2 : 1) || std::abs(n00 * n11 - n01 * n01) < 1e-12) return false;
+    const double m00 = curvature > -0.5 * n00 ? n00 + curvature : n00;
+    const double det = m00 * n11 - n01 * n01;
+    const double delta_theta = (n11 * r0 - n01 * r1) / det;
+    theta += delta_theta;
+    extra_bias += (m00 * r1 - n01 * r0) / det;
+    if (std::abs(delta_theta) < 1e-10) break;
   }
-  const Eigen::Matrix2d covariance = normal.inverse();
-  solution_.adop = baseline_length_ / kL1WavelengthM * std::sqrt(std::max(covariance(0, 0), 0.0));
+  const double n11 = with_bias ? used : 1.0;
+  const double variance = n11 / (n00 * n11 - n01 * n01);  // (HᵀH)⁻¹ for θ
+  solution_.adop = baseline_length_ / kL1WavelengthM * std::sqrt(std::max(variance, 0.0));
   solution_.satellites_used = used;
   solution_.line_bias_cycles = bias + extra_bias;
   // Residuals with the final estimate.

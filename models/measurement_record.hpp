@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -43,15 +44,18 @@ struct GpsObservation {
   std::uint32_t pass = 0;
   // Line of sight (unit vector towards the satellite) in the reference frame (ENU on the
   // ground facility, LVLH in orbit), as the receiver computes it from the almanac and its
-  // own position; and its azimuth and elevation in that frame.
+  // own position.
   Eigen::Vector3d line_of_sight = Eigen::Vector3d::Zero();
-  double azimuth_rad = 0.0;
-  double elevation_rad = 0.0;
   // Differential carrier phase, antenna 1 minus antenna 2, cycles: its fractional part is
   // measured, its integer part arbitrary but constant over the pass (but for cycle slips).
   double differential_phase_cycles = 0.0;
   // C/N0 at each antenna, dB-Hz, with the receiver's noise and resolution.
   std::array<double, 2> cn0_dbhz = {0.0, 0.0};
+
+  // Azimuth (from north, or the reference frame's y axis, towards x) and elevation of the line
+  // of sight, derived where they are wanted rather than every epoch.
+  double azimuth_rad() const { return std::atan2(line_of_sight.x(), line_of_sight.y()); }
+  double elevation_rad() const { return std::asin(std::clamp(line_of_sight.z(), -1.0, 1.0)); }
 };
 
 inline constexpr int kMaxTrackedSatellites = 16;

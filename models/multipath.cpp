@@ -11,23 +11,37 @@
 
 namespace gpsatt {
 
+std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
+                                              const Eigen::Vector3d& antenna_1,
+                                              const Eigen::Vector3d& antenna_2,
+                                              const Eigen::Vector3d& s) {
+  std::array<ReflectedRay, 2> rays{};
+  const double ns = plane.normal.dot(s);
+  if (ns <= 0.0) return rays;
+  // What does not depend on the antenna: the arrival direction and the plane's axes.
+  const Eigen::Vector3d arrival = s - 2.0 * ns * plane.normal;
+  const Eigen::Vector3d axis_v = plane.normal.cross(plane.axis_u);
+  const Eigen::Vector3d step = arrival / ns;
+  for (std::size_t a = 0; a < 2; ++a) {
+    const Eigen::Vector3d& antenna = a == 0 ? antenna_1 : antenna_2;
+    const Eigen::Vector3d offset = antenna - plane.center;
+    const double height = offset.dot(plane.normal);
+    if (height <= 0.0) continue;
+    const Eigen::Vector3d specular = offset + height * step;
+    if (std::abs(specular.dot(plane.axis_u)) > plane.half_u_m ||
+        std::abs(specular.dot(axis_v)) > plane.half_v_m) {
+      continue;
+    }
+    rays[a].exists = true;
+    rays[a].extra_path_m = 2.0 * height * ns;
+    rays[a].arrival = arrival;
+  }
+  return rays;
+}
+
 ReflectedRay plane_reflection(const PlaneReflector& plane, const Eigen::Vector3d& antenna,
                               const Eigen::Vector3d& s) {
-  ReflectedRay ray;
-  const double height = (antenna - plane.center).dot(plane.normal);
-  const double ns = plane.normal.dot(s);
-  if (height <= 0.0 || ns <= 0.0) return ray;
-  const Eigen::Vector3d arrival = s - 2.0 * ns * plane.normal;
-  const Eigen::Vector3d specular = antenna + (height / ns) * arrival - plane.center;
-  const Eigen::Vector3d axis_v = plane.normal.cross(plane.axis_u);
-  if (std::abs(specular.dot(plane.axis_u)) > plane.half_u_m ||
-      std::abs(specular.dot(axis_v)) > plane.half_v_m) {
-    return ray;
-  }
-  ray.exists = true;
-  ray.extra_path_m = 2.0 * height * ns;
-  ray.arrival = arrival;
-  return ray;
+  return plane_reflections(plane, antenna, antenna, s)[0];
 }
 
 ReflectedRay point_scattering(const PointScatterer& point, const Eigen::Vector3d& antenna,

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <string>
@@ -56,6 +57,11 @@ struct ReflectedRay {
 // rectangle; s_r = s − 2 (s·n) n.
 ReflectedRay plane_reflection(const PlaneReflector& plane, const Eigen::Vector3d& antenna,
                               const Eigen::Vector3d& line_of_sight);
+// The same at two antennas at once (what does not depend on the antenna computed once).
+std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
+                                              const Eigen::Vector3d& antenna_1,
+                                              const Eigen::Vector3d& antenna_2,
+                                              const Eigen::Vector3d& line_of_sight);
 // δ = |p − r| − (r − p)·s, arriving from r.
 ReflectedRay point_scattering(const PointScatterer& point, const Eigen::Vector3d& antenna,
                               const Eigen::Vector3d& line_of_sight);

@@ -224,8 +224,8 @@ class RunRecorder final : public EpochObserver {
       const bool fixed = e.gps_solution.fixed[static_cast<std::size_t>(j)];
       add(t);
       add(o.prn);
-      add(o.azimuth_rad * kToDeg);
-      add(o.elevation_rad * kToDeg);
+      add(o.azimuth_rad() * kToDeg);
+      add(o.elevation_rad() * kToDeg);
       add(o.differential_phase_cycles);
       add(o.cn0_dbhz[0]);
       add(o.cn0_dbhz[1]);

@@ -11,7 +11,8 @@ add_executable(test_models
   models/test_gps_almanac.cpp
   models/test_multipath.cpp
   models/test_random_streams.cpp
-  models/test_reference_and_controller.cpp)
+  models/test_reference_and_controller.cpp
+  models/test_sincos_cycles.cpp)
 target_link_libraries(test_models PRIVATE gpsatt_test_main gpsatt_models gpsatt_warnings)
 # Shared reference data beside the checkout (CI has it; a user's fresh clone may not).
 target_compile_definitions(test_models PRIVATE

@@ -38,36 +38,77 @@ GpsSatelliteOrbit::GpsSatelliteOrbit(const AlmanacEntry& entry, int start_week, 
       raan_rate_(entry.raan_rate_rad_s),
       toa_s_(entry.toa_s) {}
 
-Eigen::Vector3d GpsSatelliteOrbit::position_ecef(double t_s) {
+namespace {
+
+// sin x and cos x for |x| ≤ 0.05 by their series to x¹¹ and x¹⁰: the first terms left out
+// are below 2e-23.
+void small_angle(double x, double& sin_x, double& cos_x) {
+  const double x2 = x * x;
+  sin_x = x * (1.0 -
+               x2 / 6.0 *
+                   (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0)))));
+  cos_x = 1.0 -
+          x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0))));
+}
+
+constexpr double kSmallAngleRad = 0.05;
+
+}  // namespace
+
+void GpsSatelliteOrbit::anchor(double t_s) {
   const double tk = tk0_s_ + t_s;
   const double mean_anomaly = m0_ + n_ * tk;
-  double E, sin_e, cos_e;
-  if (have_previous_) {
-    // Advance the previous anomaly by dE = n dt / (1 − e cos E), then one Newton step.
-    const double guess =
-        previous_e_anomaly_ + n_ * (t_s - previous_t_s_) / (1.0 - e_ * previous_cos_e_);
-    const double s = std::sin(guess), c = std::cos(guess);
-    const double delta = -(guess - e_ * s - mean_anomaly) / (1.0 - e_ * c);
-    E = guess + delta;
-    if (std::abs(delta) < 1e-6) {
-      // sin, cos of E from those of the guess: |δ| < 1e-6, the δ³ terms are below 1e-19.
-      sin_e = s + delta * c - 0.5 * delta * delta * s;
-      cos_e = c - delta * s - 0.5 * delta * delta * c;
-    } else {
-      // A long jump in time: the start was poor, so Newton goes on to convergence.
-      E = solve_kepler_from(mean_anomaly, e_, E);
-      sin_e = std::sin(E);
-      cos_e = std::cos(E);
-    }
-  } else {
-    E = solve_kepler(mean_anomaly, e_);
-    sin_e = std::sin(E);
-    cos_e = std::cos(E);
-  }
-  have_previous_ = true;
+  // Newton to convergence, from the previous anomaly where there is one.
+  anchor_e_ = anchored_ ? solve_kepler_from(mean_anomaly, e_,
+                                            anchor_e_ + previous_x_ + n_ * (t_s - previous_t_s_))
+                        : solve_kepler(mean_anomaly, e_);
+  anchor_sin_e_ = std::sin(anchor_e_);
+  anchor_cos_e_ = std::cos(anchor_e_);
+  anchor_residual_ = mean_anomaly - (anchor_e_ - e_ * anchor_sin_e_);
+  const double node = raan0_ + (raan_rate_ - kEarthRotationRate) * tk - kEarthRotationRate * toa_s_;
+  anchor_sin_node_ = std::sin(node);
+  anchor_cos_node_ = std::cos(node);
+  anchor_t_s_ = t_s;
+  anchored_ = true;
   previous_t_s_ = t_s;
-  previous_e_anomaly_ = E;
+  previous_x_ = 0.0;
+  previous_cos_e_ = anchor_cos_e_;
+}
+
+Eigen::Vector3d GpsSatelliteOrbit::position_ecef(double t_s) {
+  if (!anchored_ || std::abs(t_s - anchor_t_s_) > kAnchorSpanS) anchor(t_s);
+  const double since = t_s - anchor_t_s_;
+  // Kepler's equation in the offset x from the anchor: f(x) = x − e (sin(E_a + x) − sin E_a)
+  // − (M − M_a) − r_a, with M − M_a = n (t − t_a) and r_a the anchor's own residual.
+  const double mean_offset = n_ * since + anchor_residual_;
+  double x = previous_x_ + n_ * (t_s - previous_t_s_) / (1.0 - e_ * previous_cos_e_);
+  double sin_e, cos_e;
+  double sin_x, cos_x;
+  small_angle(x, sin_x, cos_x);
+  sin_e = anchor_sin_e_ * cos_x + anchor_cos_e_ * sin_x;
+  cos_e = anchor_cos_e_ * cos_x - anchor_sin_e_ * sin_x;
+  const double delta = -(x - e_ * (sin_e - anchor_sin_e_) - mean_offset) / (1.0 - e_ * cos_e);
+  if (std::abs(delta) < 1e-6 && std::abs(x + delta) < kSmallAngleRad) {
+    // sin, cos of E from those at the start: |δ| < 1e-6, the δ³ terms are below 1e-19.
+    x += delta;
+    const double s = sin_e, c = cos_e;
+    sin_e = s + delta * c - 0.5 * delta * delta * s;
+    cos_e = c - delta * s - 0.5 * delta * delta * c;
+  } else {
+    // A poor start (a long step): a new anchor, solved in full.
+    anchor(t_s);
+    x = 0.0;
+    sin_e = anchor_sin_e_;
+    cos_e = anchor_cos_e_;
+  }
+  previous_t_s_ = t_s;
+  previous_x_ = x;
   previous_cos_e_ = cos_e;
+  // The node Ω = Ω0 + (Ω̇ − ω_e) t_k − ω_e t_oa, from the anchor's.
+  double sin_u, cos_u;
+  small_angle((raan_rate_ - kEarthRotationRate) * (t_s - anchor_t_s_), sin_u, cos_u);
+  const double sin_o = anchor_sin_node_ * cos_u + anchor_cos_node_ * sin_u;
+  const double cos_o = anchor_cos_node_ * cos_u - anchor_sin_node_ * sin_u;
 
   const double denominator = 1.0 - e_ * cos_e;
   // True anomaly ν without atan2: sin ν and cos ν directly.
@@ -78,8 +119,6 @@ Eigen::Vector3d GpsSatelliteOrbit::position_ecef(double t_s) {
   const double sin_phi = sin_nu * cos_w_ + cos_nu * sin_w_;
   const double r = a_ * denominator;
   const double x_orbit = r * cos_phi, y_orbit = r * sin_phi;
-  const double raan = raan0_ + (raan_rate_ - kEarthRotationRate) * tk - kEarthRotationRate * toa_s_;
-  const double cos_o = std::cos(raan), sin_o = std::sin(raan);
   return {x_orbit * cos_o - y_orbit * cos_i_ * sin_o, x_orbit * sin_o + y_orbit * cos_i_ * cos_o,
           y_orbit * sin_i_};
 }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "models/gps/gps_constants.hpp"
+#include "models/sincos_cycles.hpp"
 
 namespace gpsatt {
 namespace {
@@ -92,42 +93,73 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
                                           const Eigen::Vector3d& s_reference,
                                           const Eigen::Vector3d& s_body,
                                           double& differential_cycles,
-                                          std::array<double, 2>& amplitude) const {
+                                          std::array<double, 2>& power) const {
   constexpr double two_pi = 2.0 * std::numbers::pi;
   // Gain towards a ray over the gain towards the satellite: 10^((G(ray) − G(direct)) / 20).
   const double gain_slope = antennas_.gain_roll_off_db * (2.302585092994046 / 20.0);
-  std::array<double, 2> psi{};
-  for (std::size_t a = 0; a < 2; ++a) {
-    const Eigen::Vector3d& p_body = antennas_.position_body[a];
-    const Eigen::Vector3d& p_site = antenna_site[a];
-    std::complex<double> sum(0.0, 0.0);
-    const auto add = [&](const ReflectedRay& ray, double coefficient, double phase,
-                         bool site_frame) {
-      if (!ray.exists) return;
-      const double arrival_up =
-          site_frame ? body_from_reference.row(2).dot(ray.arrival) : ray.arrival.z();
-      const double alpha = coefficient * std::exp(gain_slope * (arrival_up - s_body.z()));
-      // The reflected ray travels δ further, so its carrier lags the direct one: in the sense
-      // of the measured phase (a satellite nearer antenna 1 makes b·s/λ grow), β = −2πδ/λ + φ.
-      const double beta = -two_pi * ray.extra_path_m / kL1WavelengthM + phase;
-      sum += std::polar(alpha, beta);
-    };
-    for (const PlaneReflector& plane : multipath_.planes) {
-      const bool site = plane.frame == ReflectorFrame::site;
-      add(plane_reflection(plane, site ? p_site : p_body, site ? s_reference : s_body),
-          plane.coefficient, plane.phase_rad, site);
+  const auto relative_gain = [&](const ReflectedRay& ray, bool site_frame) {
+    const double arrival_up =
+        site_frame ? body_from_reference.row(2).dot(ray.arrival) : ray.arrival.z();
+    return std::exp(gain_slope * (arrival_up - s_body.z()));
+  };
+  // The reflected ray travels δ further, so its carrier lags the direct one: in the sense of
+  // the measured phase (a satellite nearer antenna 1 makes b·s/λ grow), β = −2πδ/λ + φ.
+  // β in cycles, φ/2π − δ/λ, where its sine and cosine are cheap (sincos_cycles.hpp).
+  const auto phasor = [&](double alpha, double extra_path_m, double phase) {
+    const SinCos e = sincos_cycles(phase / two_pi - extra_path_m / kL1WavelengthM);
+    return std::complex<double>(alpha * e.cos, alpha * e.sin);
+  };
+  std::array<std::complex<double>, 2> sum{};
+  for (const PlaneReflector& plane : multipath_.planes) {
+    const bool site = plane.frame == ReflectorFrame::site;
+    const Eigen::Vector3d& s = site ? s_reference : s_body;
+    const std::array<ReflectedRay, 2> ray =
+        site ? plane_reflections(plane, antenna_site[0], antenna_site[1], s)
+             : plane_reflections(plane, antennas_.position_body[0], antennas_.position_body[1], s);
+    // Both antennas see the reflection arrive from the same direction s − 2(n·s)n, so with
+    // the same gain; with the same height over the plane (a plane parallel to the baseline),
+    // the same phasor.
+    double alpha = 0.0;
+    if (ray[0].exists || ray[1].exists) {
+      alpha = plane.coefficient * relative_gain(ray[0].exists ? ray[0] : ray[1], site);
     }
-    for (const PointScatterer& point : multipath_.points) {
-      const bool site = point.frame == ReflectorFrame::site;
-      add(point_scattering(point, site ? p_site : p_body, site ? s_reference : s_body),
-          point.coefficient, point.phase_rad, site);
+    std::complex<double> first(0.0, 0.0);
+    if (ray[0].exists) {
+      first = phasor(alpha, ray[0].extra_path_m, plane.phase_rad);
+      sum[0] += first;
     }
-    const CompositeSignal c = composite(sum);
-    psi[a] = c.phase_error_rad;
-    amplitude[a] = c.amplitude_factor;
+    if (ray[1].exists) {
+      sum[1] += ray[0].exists && ray[1].extra_path_m == ray[0].extra_path_m
+                    ? first
+                    : phasor(alpha, ray[1].extra_path_m, plane.phase_rad);
+    }
   }
-  differential_cycles = (psi[0] - psi[1]) / two_pi;
+  for (const PointScatterer& point : multipath_.points) {
+    const bool site = point.frame == ReflectorFrame::site;
+    for (std::size_t a = 0; a < 2; ++a) {
+      const ReflectedRay ray = point_scattering(
+          point, site ? antenna_site[a] : antennas_.position_body[a], site ? s_reference : s_body);
+      if (!ray.exists) continue;
+      sum[a] +=
+          phasor(point.coefficient * relative_gain(ray, site), ray.extra_path_m, point.phase_rad);
+    }
+  }
+  // The composite of the direct signal and the reflections, z = 1 + Σ α e^{jβ}, at each
+  // antenna: its power |z|², and ψ1 − ψ2 = arg(z1 z̄2), one atan2 in place of two (see
+  // composite() for one antenna); the two agree while |ψ1 − ψ2| < π, which holds whenever the
+  // coefficients sum below 1.
+  const std::complex<double> z0 = 1.0 + sum[0], z1 = 1.0 + sum[1];
+  power = {std::norm(z0), std::norm(z1)};
+  const std::complex<double> product = z0 * std::conj(z1);
+  // atan(y/x) where x > 0 (always, but for coefficients summing near 1): a third cheaper.
+  differential_cycles = (product.real() > 0.0 ? std::atan(product.imag() / product.real())
+                                              : std::atan2(product.imag(), product.real())) /
+                        two_pi;
 }
+
+namespace {
+constexpr double kTenOverLn10 = 4.342944819032518;  // 10 / ln 10: 10 log10 x = this · ln x
+}  // namespace
 
 void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& out,
                                GpsTruth& truth) {
@@ -228,9 +260,9 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     }
 
     double multipath_cycles = 0.0;
-    std::array<double, 2> amplitude = {1.0, 1.0};
+    std::array<double, 2> power = {1.0, 1.0};  // the composite's power over the direct's
     if (!multipath_.planes.empty() || !multipath_.points.empty()) {
-      physical_multipath(c_br, antenna_site, s_ref, s_body, multipath_cycles, amplitude);
+      physical_multipath(c_br, antenna_site, s_ref, s_body, multipath_cycles, power);
     }
     for (const Ar1Process& x : channel.phase_ar1) multipath_cycles += x.value();
     multipath_cycles += baseline_rate.dot(s_ref) * attitude_error / kL1WavelengthM;
@@ -240,17 +272,15 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     o.prn = orbit.prn();
     o.pass = channel.pass;
     o.line_of_sight = s_ref;
-    o.azimuth_rad = std::atan2(s_ref.x(), s_ref.y());
-    o.elevation_rad = std::asin(std::clamp(s_ref.z(), -1.0, 1.0));
     o.differential_phase_cycles =
         geometric + multipath_cycles + noise + bias_cycles - static_cast<double>(channel.integer);
     const double gain_db = antennas_.gain_db(s_body.z());
     for (std::size_t a = 0; a < 2; ++a) {
-      const double cn0 = antennas_.cn0_zenith_dbhz + gain_db + 20.0 * std::log10(amplitude[a]) +
+      const double cn0 = antennas_.cn0_zenith_dbhz + gain_db + kTenOverLn10 * std::log(power[a]) +
                          receiver_.cn0_noise_std_db * cn0_streams_[a].normal();
       o.cn0_dbhz[a] =
           receiver_.cn0_resolution_db > 0.0
-              ? std::round(cn0 / receiver_.cn0_resolution_db) * receiver_.cn0_resolution_db
+              ? std::nearbyint(cn0 / receiver_.cn0_resolution_db) * receiver_.cn0_resolution_db
               : cn0;
     }
     GpsTruthObservation& tr = truth.observations[static_cast<std::size_t>(count)];

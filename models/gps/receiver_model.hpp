@@ -75,11 +75,11 @@ class GpsReceiverModel {
     std::vector<Ar1Process> phase_ar1;  // one per phase-level generator, cycles
   };
 
-  // Differential multipath phase (cycles) and amplitude factors at the two antennas.
+  // Differential multipath phase (cycles) and power factors |1 + Σ|² at the two antennas.
   void physical_multipath(const Eigen::Matrix3d& body_from_reference,
                           const std::array<Eigen::Vector3d, 2>& antenna_site,
                           const Eigen::Vector3d& s_reference, const Eigen::Vector3d& s_body,
-                          double& differential_cycles, std::array<double, 2>& amplitude) const;
+                          double& differential_cycles, std::array<double, 2>& power) const;
 
   std::vector<GpsSatelliteOrbit> orbits_;
   PlatformParams platform_;

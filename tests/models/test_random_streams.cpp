@@ -1,5 +1,7 @@
 // Random streams: one per (seed, run index, source), reproducible, independent, N(0, 1).
 // Tolerances: 4.5 standard errors for the sample size (a false alarm about once in 150,000).
+#include <algorithm>
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
@@ -51,4 +53,52 @@ TEST_CASE(
   CHECK(std::abs(std::sqrt(var) - 1.0) < 4.5 * se / std::sqrt(2.0));  // se of σ: σ/√(2n)
   CHECK(std::abs(lag1 / n) < 4.5 * se);
   CHECK(std::abs(cross / n) < 4.5 * se);
+}
+
+TEST_CASE("the ziggurat's normal draws have the normal's shape, tails included") {
+  // n = 1e6 draws. Kurtosis: se √(24/n). Tail beyond the ziggurat's base, |x| > R = 3.654
+  // (the rare path): P = erfc(R/√2) = 2.58e-4, binomial se. Kolmogorov–Smirnov distance to Φ:
+  // below 2.47/√n, its 1e-5 critical value (√(−ln(α/2)/2)).
+  constexpr int n = 1000000;
+  auto x = draws({11, 0}, "shape", n);
+  double m2 = 0.0, m4 = 0.0;
+  int tail = 0;
+  for (double v : x) {
+    m2 += v * v;
+    m4 += v * v * v * v;
+    if (std::abs(v) > gpsatt::RandomStream::Ziggurat::kR) ++tail;
+  }
+  m2 /= n;
+  m4 /= n;
+  CHECK(std::abs(m4 / (m2 * m2) - 3.0) < 4.5 * std::sqrt(24.0 / n));
+  const double p_tail = std::erfc(gpsatt::RandomStream::Ziggurat::kR / std::sqrt(2.0));
+  CHECK(std::abs(tail - n * p_tail) < 4.5 * std::sqrt(n * p_tail * (1.0 - p_tail)));
+  std::sort(x.begin(), x.end());
+  double d = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double cdf = 0.5 * std::erfc(-x[static_cast<std::size_t>(i)] / std::sqrt(2.0));
+    d = std::max(d, std::max(std::abs(cdf - static_cast<double>(i) / n),
+                             std::abs(cdf - static_cast<double>(i + 1) / n)));
+  }
+  CHECK(d < 2.47 / std::sqrt(static_cast<double>(n)));
+}
+
+TEST_CASE("uniform draws cover the unit interval evenly, 1 excluded") {
+  // Ten bins of 1e5 draws each expected: χ² with 9 degrees of freedom below 33.7 (p = 1e-4).
+  RandomStream stream({5, 0}, "uniform");
+  std::array<int, 10> bins{};
+  constexpr int n = 1000000;
+  int outside = 0;
+  for (int i = 0; i < n; ++i) {
+    const double u = stream.uniform();
+    if (u < 0.0 || u >= 1.0) {
+      ++outside;
+      continue;
+    }
+    ++bins[static_cast<std::size_t>(u * 10.0)];
+  }
+  CHECK(outside == 0);
+  double chi2 = 0.0;
+  for (int b : bins) chi2 += (b - n / 10.0) * (b - n / 10.0) / (n / 10.0);
+  CHECK(chi2 < 33.7);
 }

@@ -125,15 +125,19 @@ TEST_CASE("visibility scheduling changes no output but rounding, on both platfor
 }
 
 TEST_CASE("an attitude-level generator moves the LS attitude by its own error") {
-  // With only the attitude-level AR(1), the phases are those of a baseline turned by x_mp:
-  // the LS attitude error is x_mp up to second order (x_mp ≈ 0.2 deg, so below 1e-5 rad).
+  // With only the attitude-level AR(1), the phases are those of a baseline turned by x_mp to
+  // first order (b + b′ x_mp): the LS attitude error is x_mp but for the second-order term
+  // ½ x_mp² Σp′p″ / Σp′², whose geometric factor stays below 1 in this geometry (0.24 seen).
   struct Check final : gpsatt::EpochObserver {
     double worst = 0.0;
     double largest = 0.0;
+    double ratio = 0.0;
     void on_epoch(const gpsatt::EpochRecord& e) override {
       if (!e.gps_solution.valid) return;
       const double error = e.gps_solution.theta_rad - e.antenna_theta_rad;
       worst = std::max(worst, std::abs(error - e.gps_truth.attitude_multipath_rad));
+      const double x = e.gps_truth.attitude_multipath_rad;
+      if (std::abs(x) > 1e-3) ratio = std::max(ratio, std::abs(error - x) / (0.5 * x * x));
       largest = std::max(largest, std::abs(e.gps_truth.attitude_multipath_rad));
     }
   } check;
@@ -141,7 +145,9 @@ TEST_CASE("an attitude-level generator moves the LS attitude by its own error") 
       kNoiseFree, "<test>", {"multipath=[{type: attitude_ar1, a_mp: 0.98, b_mp_deg: 0.044}]"});
   gpsatt::run_closed_loop(loaded.scenario, 0, check);
   CHECK(check.largest > 0.2 * kDeg);
-  CHECK(check.worst < 1e-5);
+  CHECK(check.ratio > 0.0);
+  CHECK(check.ratio < 1.0);
+  CHECK(check.worst < 0.5 * check.largest * check.largest);
 }
 
 TEST_CASE("ambiguity success per epoch at 3 mm with multipath, five or more satellites") {
@@ -219,7 +225,7 @@ TEST_CASE("on the ground, nothing below the local horizon is tracked") {
     void on_epoch(const gpsatt::EpochRecord& e) override {
       for (int j = 0; j < e.measurements.gps.count; ++j) {
         lowest = std::min(
-            lowest, e.measurements.gps.observations[static_cast<std::size_t>(j)].elevation_rad);
+            lowest, e.measurements.gps.observations[static_cast<std::size_t>(j)].elevation_rad());
       }
     }
   } lowest;
