@@ -58,7 +58,9 @@ add_library(gpsatt_estimators STATIC
   estimators/attitude_feedback.cpp
   estimators/attitude_filters.cpp
   estimators/gps_attitude.cpp
-  estimators/identification.cpp)
+  estimators/identification.cpp
+  estimators/lut_builder.cpp
+  estimators/multipath_table.cpp)
 target_link_libraries(gpsatt_estimators PUBLIC gpsatt_record Eigen3::Eigen
                       PRIVATE gpsatt_warnings ${FFTW3_LIBRARY})
 target_include_directories(gpsatt_estimators PRIVATE ${FFTW3_INCLUDE_DIR})
@@ -72,6 +74,8 @@ add_library(gpsatt_sim STATIC
   sim/closed_loop.cpp
   sim/csv_table.cpp
   sim/identify.cpp
+  sim/lut.cpp
+  sim/lut_file.cpp
   sim/integrators.cpp
   sim/output_files.cpp
   sim/report.cpp

@@ -43,7 +43,8 @@ GpsAttitudeSolver::GpsAttitudeSolver(const GpsAttitudeConfig& config)
     : config_(config),
       baseline_length_(config.baseline_body.norm()),
       heading_(frame_rotation_z(config.mount.heading_rad)),
-      w_(frame_rotation_x(config.mount.inner_tilt_rad).transpose() * config.baseline_body) {}
+      w_(frame_rotation_x(config.mount.inner_tilt_rad).transpose() * config.baseline_body),
+      tilt_(frame_rotation_x(config.mount.inner_tilt_rad)) {}
 
 void GpsAttitudeSolver::survey(const MeasurementRecord& record) {
   const double c = std::cos(config_.survey_theta_rad), s = std::sin(config_.survey_theta_rad);
@@ -193,10 +194,14 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
     const double delta_theta = (n11 * r0 - n01 * r1) / det;
     theta += delta_theta;
     extra_bias += (m00 * r1 - n01 * r0) / det;
+    newton_00_ = m00;
     if (std::abs(delta_theta) < 1e-10) break;
   }
   const double n11 = with_bias ? used : 1.0;
   const double variance = n11 / (n00 * n11 - n01 * n01);  // (HᵀH)⁻¹ for θ
+  normal_00_ = n00;
+  normal_01_ = n01;
+  normal_11_ = n11;
   solution_.adop = baseline_length_ / kL1WavelengthM * std::sqrt(std::max(variance, 0.0));
   solution_.satellites_used = used;
   solution_.line_bias_cycles = bias + extra_bias;
@@ -264,6 +269,109 @@ bool GpsAttitudeSolver::solve_three_dimensional(const GpsMeasurements& gps, doub
   return std::isfinite(theta);
 }
 
+void GpsAttitudeSolver::direction(const Eigen::Vector3d& s_reference, double theta, double& azimuth,
+                                  double& elevation, double& d_azimuth, double& d_elevation) const {
+  const double c = std::cos(theta), s = std::sin(theta);
+  Eigen::Matrix3d r_y, dr_y;
+  r_y << c, 0, -s, 0, 1, 0, s, 0, c;
+  dr_y << -s, 0, -c, 0, 0, 0, c, 0, -s;
+  const Eigen::Vector3d h = heading_ * s_reference;
+  const Eigen::Vector3d d = tilt_ * (r_y * h);
+  const Eigen::Vector3d dd = tilt_ * (dr_y * h);
+  azimuth = std::atan2(d.x(), d.y());
+  elevation = std::asin(std::clamp(d.z(), -1.0, 1.0));
+  const double horizontal2 = d.x() * d.x() + d.y() * d.y();
+  d_azimuth = horizontal2 > 1e-24 ? (d.y() * dd.x() - d.x() * dd.y()) / horizontal2 : 0.0;
+  d_elevation = horizontal2 > 1e-24 ? dd.z() / std::sqrt(horizontal2) : 0.0;
+}
+
+void GpsAttitudeSolver::compensate(const GpsMeasurements& gps, double bias, double& theta) {
+  const LutConfig& lut = config_.lut;
+  const MultipathTable& table = *lut.table;
+  const int n = gps.count;
+  const double theta0 = theta;
+  const auto uncompensated = solution_.corrected_phase_cycles;
+  const GpsAttitudeSolution before = solution_;
+  // Corrections at an attitude; with gradient, also k_j = ∂c_j/∂θ.
+  std::array<double, kMaxTrackedSatellites> correction{}, k{};
+  const auto look_up = [&](double at) {
+    int found = 0;
+    for (int j = 0; j < n; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      correction[jj] = 0.0;
+      k[jj] = 0.0;
+      if (!solution_.fixed[jj]) continue;
+      double az, el, d_az, d_el;
+      direction(gps.observations[jj].line_of_sight, at, az, el, d_az, d_el);
+      const LutLookup v = table.lookup(az, el, lut.interpolation);
+      if (!v.found) continue;
+      correction[jj] = v.value_cycles;
+      k[jj] = v.d_azimuth * d_az + v.d_elevation * d_el;
+      ++found;
+    }
+    return found;
+  };
+  // The bound and the exact eigenvalue at the uncompensated attitude.
+  look_up(theta0);
+  {
+    const double c = std::cos(theta0), s = std::sin(theta0);
+    const double det_newton = newton_00_ * normal_11_ - normal_01_ * normal_01_;
+    double k_norm2 = 0.0, eigenvalue = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      if (!solution_.fixed[jj]) continue;
+      // ∂θ/∂Δφ_j, the θ row of the Newton matrix's inverse times h_j (with the residuals'
+      // curvature, which Δφ moves too: it is the derivative of the solution actually found).
+      const double g = (normal_11_ * models_[jj].rate(c, s) - normal_01_) / det_newton;
+      k_norm2 += k[jj] * k[jj];
+      eigenvalue += g * k[jj];
+    }
+    // ‖g‖ = √(Σ g_j²); for the Gauss–Newton matrix it is σ_θ = √((HᵀH)⁻¹_θθ).
+    double g_norm2 = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      if (!solution_.fixed[jj]) continue;
+      const double g = (normal_11_ * models_[jj].rate(c, s) - normal_01_) / det_newton;
+      g_norm2 += g * g;
+    }
+    solution_.lut_bound = std::sqrt(g_norm2) * std::sqrt(k_norm2);
+    solution_.lut_eigenvalue = eigenvalue;
+  }
+  const bool iterate = lut.iterate && !lut.lookup_at_known_attitude && solution_.lut_bound < 1.0;
+  double at = lut.lookup_at_known_attitude ? config_.survey_theta_rad : theta0;
+  const double bound = solution_.lut_bound, eigenvalue = solution_.lut_eigenvalue;
+  int iterations = 0;
+  for (;;) {
+    const int found = look_up(at);
+    for (int j = 0; j < n; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      solution_.corrected_phase_cycles[jj] = uncompensated[jj] - correction[jj];
+    }
+    double next = theta;
+    ++iterations;
+    if (!solve_single_axis(gps, bias, next)) {
+      // The compensated geometry failed to solve: keep the uncompensated solution.
+      solution_ = before;
+      theta = theta0;
+      solution_.lut_bound = bound;
+      solution_.lut_eigenvalue = eigenvalue;
+      return;
+    }
+    solution_.lut_corrected = found;
+    solution_.lut_correction_cycles = correction;
+    const double change = std::abs(std::remainder(next - at, 2.0 * std::numbers::pi));
+    theta = next;
+    if (!iterate || change < lut.tolerance_rad || iterations >= lut.max_iterations) break;
+    at = next;
+  }
+  // The reported corrected phases stay those before compensation.
+  solution_.corrected_phase_cycles = uncompensated;
+  solution_.lut_iterations = iterations;
+  solution_.lut_iterated = iterate && iterations > 1;
+  solution_.lut_bound = bound;
+  solution_.lut_eigenvalue = eigenvalue;
+}
+
 const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& record) {
   const GpsMeasurements& gps = record.gps;
   const double t_s = to_seconds(record.t_ns);
@@ -274,6 +382,12 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
   solution_.fixed.fill(false);
   solution_.integer.fill(0);
   solution_.corrected_phase_cycles.fill(0.0);
+  solution_.lut_correction_cycles.fill(0.0);
+  solution_.lut_corrected = 0;
+  solution_.lut_bound = 0.0;
+  solution_.lut_eigenvalue = 0.0;
+  solution_.lut_iterations = 0;
+  solution_.lut_iterated = false;
   for (int j = 0; j < n; ++j) {
     models_[static_cast<std::size_t>(j)] =
         phase_model(gps.observations[static_cast<std::size_t>(j)].line_of_sight, w_, heading_);
@@ -419,11 +533,29 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
     solution_.status = SolutionStatus::singular_geometry;
     return solution_;
   }
-  solution_.theta_rad = theta;
   if (solution_.adop > config_.max_adop || !std::isfinite(solution_.adop)) {
+    solution_.theta_rad = theta;
     solution_.status = SolutionStatus::singular_geometry;
     return solution_;
   }
+  if (config_.lut.table || config_.attitude_known) {
+    // Directions and residuals at the reference attitude, before any compensation.
+    const double at = config_.attitude_known ? config_.survey_theta_rad : theta;
+    const double c = std::cos(at), s = std::sin(at);
+    for (int j = 0; j < n; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      if (!solution_.fixed[jj]) continue;
+      double d_az, d_el;
+      direction(gps.observations[jj].line_of_sight, at, solution_.antenna_azimuth_rad[jj],
+                solution_.antenna_elevation_rad[jj], d_az, d_el);
+      solution_.reference_residual_cycles[jj] =
+          solution_.corrected_phase_cycles[jj] - models_[jj].at(c, s);
+    }
+  }
+  if (config_.lut.table && !config_.three_dimensional && !surveying) {
+    compensate(gps, bias, theta);
+  }
+  solution_.theta_rad = theta;
   solution_.valid = true;
   solution_.status = surveying ? SolutionStatus::surveying : SolutionStatus::ok;
   have_theta_ = true;

@@ -23,8 +23,10 @@
 #include <array>
 #include <complex>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "estimators/multipath_table.hpp"
 #include "models/measurement_record.hpp"
 
 namespace gpsatt {
@@ -44,6 +46,29 @@ struct AmbiguityConfig {
 
 enum class LineBiasMode { none, known, self_survey };
 
+// Multipath bias compensation by the look-up table (single-axis solution only). Each fixed
+// satellite's correction is looked up at its direction in the antenna frame, computed from
+// an attitude: the current LS estimate (iterated: attitude → directions → corrections → LS
+// again), or the known fixed attitude (the paper's compensation with the attitude known).
+// The iteration runs only where the on-line bound on the largest eigenvalue of the Jacobian
+// of δΔφ = f(Δφ) is below 1; elsewhere one pass is made from the uncompensated attitude.
+//
+// The bound: f is Δφ → θ(Δφ) (LS) → directions → table values, so its Jacobian is
+// J = k gᵀ, with g = ∂θ/∂Δφ, the θ row of the LS solution (HᵀH)⁻¹Hᵀ, and k_j = ∂c_j/∂θ,
+// the table's local gradient along the direction's motion as θ turns. J has rank one, and
+// its one non-zero eigenvalue is gᵀk, bounded by |gᵀk| ≤ ‖g‖ ‖k‖ (g from the Newton matrix
+// of the solution, HᵀH plus the residuals' curvature; with HᵀH alone ‖g‖ is σ_θ, what the
+// ADOP computes). The map θ ↦ θ_LS(Δφ − c(θ)) has the derivative −gᵀk, so the iteration
+// converges locally where the bound is below 1.
+struct LutConfig {
+  std::shared_ptr<const MultipathTable> table;  // none: no compensation
+  LutInterpolation interpolation = LutInterpolation::bilinear;
+  bool lookup_at_known_attitude = false;  // the survey attitude, not the estimate
+  bool iterate = true;
+  int max_iterations = 10;
+  double tolerance_rad = 1e-6;  // stop when the attitude changes by less
+};
+
 struct GpsAttitudeConfig {
   Eigen::Vector3d baseline_body = Eigen::Vector3d(1.0, 0.0, 0.0);  // nominal, m
   AntennaMount mount;
@@ -53,8 +78,12 @@ struct GpsAttitudeConfig {
   double known_line_bias_cycles = 0.0;
   double survey_duration_s = 3600.0;
   double survey_theta_rad = 0.0;  // the known attitude during the self-survey
+  // The attitude is known to stay at survey_theta_rad (a fixed table): the directions and
+  // residuals reported for a look-up-table survey are taken at it rather than at the estimate.
+  bool attitude_known = false;
   double max_adop = 20.0;
   AmbiguityConfig ambiguity;
+  LutConfig lut;
 };
 
 enum class SolutionStatus {
@@ -80,6 +109,23 @@ struct GpsAttitudeSolution {
   std::array<bool, kMaxTrackedSatellites> fixed{};
   std::array<std::int64_t, kMaxTrackedSatellites> integer{};
   std::array<double, kMaxTrackedSatellites> corrected_phase_cycles{};
+
+  // With a look-up table, or with the attitude known (else not computed): per fixed
+  // observation, its direction of arrival in the antenna frame at the reference attitude (the
+  // known one, else the uncompensated solution) and its residual there, Δφ + m − bias −
+  // b(θ)·s/λ, before any compensation (what a look-up-table survey tabulates).
+  std::array<double, kMaxTrackedSatellites> antenna_azimuth_rad{};
+  std::array<double, kMaxTrackedSatellites> antenna_elevation_rad{};
+  std::array<double, kMaxTrackedSatellites> reference_residual_cycles{};
+  // The compensation: the correction subtracted from each observation (0: none or an empty
+  // cell), the bound and the exact eigenvalue gᵀk at the uncompensated attitude, the passes
+  // made (1: no iteration) and whether it iterated.
+  std::array<double, kMaxTrackedSatellites> lut_correction_cycles{};
+  int lut_corrected = 0;
+  double lut_bound = 0.0;
+  double lut_eigenvalue = 0.0;
+  int lut_iterations = 0;
+  bool lut_iterated = false;
 };
 
 class GpsAttitudeSolver {
@@ -104,16 +150,23 @@ class GpsAttitudeSolver {
   bool solve_single_axis(const GpsMeasurements& gps, double bias, double& theta);
   bool solve_three_dimensional(const GpsMeasurements& gps, double bias, double& theta);
   void survey(const MeasurementRecord& record);
+  void compensate(const GpsMeasurements& gps, double bias, double& theta);
+  // Azimuth and elevation in the antenna frame at θ, and their rates ∂/∂θ.
+  void direction(const Eigen::Vector3d& s_reference, double theta, double& azimuth,
+                 double& elevation, double& d_azimuth, double& d_elevation) const;
 
   GpsAttitudeConfig config_;
   double baseline_length_;
   Eigen::Matrix3d heading_;                                 // R_z(heading)
   Eigen::Vector3d w_;                                       // R_x(inner tilt)ᵀ b_body
+  Eigen::Matrix3d tilt_;                                    // R_x(inner tilt)
   std::array<PhaseModel, kMaxTrackedSatellites> models_{};  // this epoch's, index for index
   std::array<Fix, 33> fixes_{};                             // by PRN
   GpsAttitudeSolution solution_;
   bool have_theta_ = false;
   double last_theta_ = 0.0;
+  double normal_00_ = 0.0, normal_01_ = 0.0, normal_11_ = 1.0;  // HᵀH of the last solution
+  double newton_00_ = 0.0;  // its θθ entry with the residuals' curvature
   std::complex<double> survey_sum_{0.0, 0.0};
   std::int64_t survey_samples_ = 0;
   double surveyed_bias_cycles_ = 0.0;

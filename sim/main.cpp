@@ -11,6 +11,7 @@
 
 #include "sim/identify.hpp"
 #include "sim/integrators.hpp"
+#include "sim/lut.hpp"
 #include "sim/output_files.hpp"
 #include "sim/report.hpp"
 #include "sim/run.hpp"
@@ -90,6 +91,39 @@ int main(int argc, char** argv) {
       ->allow_extra_args(false);
   tune->add_option("--seed", seed, "Seed, overriding the scenario's");
 
+  CLI::App* lut = app.add_subcommand("lut", "The multipath look-up table: build, apply, study");
+  lut->require_subcommand(1);
+  gpsatt::LutCommandOptions lut_options;
+  std::string lut_table;
+  int lut_day = 0;
+  std::string lut_out;
+  const auto lut_common = [&](CLI::App* c) {
+    c->add_option("--out", lut_out, "Output folder (default: results/<name>-lut-<command>)");
+    c->add_option("--set", overrides, "Override a key: path.to.key=value (repeatable)")
+        ->allow_extra_args(false);
+    c->add_option("--seed", seed, "Seed, overriding the scenario's");
+  };
+  CLI::App* lut_build =
+      lut->add_subcommand("build", "Survey at the known attitude and write the tables");
+  lut_build->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+  lut_build->add_option("--cells", lut_options.cells_deg, "Cell sizes, deg (default lut.cell_deg)")
+      ->delimiter(',');
+  lut_common(lut_build);
+  CLI::App* lut_apply = lut->add_subcommand("apply", "Run the apply day with a table");
+  lut_apply->add_option("table", lut_table, "Look-up table file (from lut build)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  lut_apply->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+  lut_apply->add_option("--day", lut_day, "Day to run (default lut.apply_day)")
+      ->check(CLI::Range(1, 366));
+  lut_common(lut_apply);
+  CLI::App* lut_study = lut->add_subcommand(
+      "study", "Build, apply, grid study and error budget (the paper's LUT section)");
+  lut_study->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+  lut_study->add_option("--cells", lut_options.cells_deg, "Cell sizes, deg (default c, 2c, 4c)")
+      ->delimiter(',');
+  lut_common(lut_study);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -104,6 +138,15 @@ int main(int argc, char** argv) {
     }
     if (identify->parsed()) {
       std::cout << gpsatt::identify_run(run_dir, identify_options);
+      return 0;
+    }
+    if (lut->parsed()) {
+      lut_options.scenario_path = scenario_path;
+      lut_options.overrides = overrides_with_seed(overrides, seed);
+      lut_options.out_dir = lut_out;
+      if (lut_build->parsed()) std::cout << gpsatt::lut_build(lut_options);
+      if (lut_apply->parsed()) std::cout << gpsatt::lut_apply(lut_options, lut_table, lut_day);
+      if (lut_study->parsed()) std::cout << gpsatt::lut_study(lut_options);
       return 0;
     }
     const gpsatt::LoadedScenario loaded =

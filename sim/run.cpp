@@ -27,6 +27,8 @@ class RunRecorder final : public EpochObserver {
         every_(scenario.output.timeseries_every),
         skip_until_ns_(static_cast<TimeNs>(scenario.metrics_skip_initial_s * 1e9)),
         gps_(scenario.gps.enabled),
+        lut_(scenario.gps.enabled && scenario.gps.software.lut.table != nullptr),
+        directions_(lut_ || (scenario.gps.enabled && scenario.gps.software.attitude_known)),
         statistical_raw_(scenario.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
     estimator_errors_deg.resize(scenario.estimators.size());
     estimator_nis.resize(scenario.estimators.size());
@@ -52,7 +54,8 @@ class RunRecorder final : public EpochObserver {
       observations_->write(
           "t_s,prn,azimuth_deg,elevation_deg,differential_phase_cycles,cn0_antenna1_dbhz,"
           "cn0_antenna2_dbhz,fixed,software_integer,truth_geometric_cycles,truth_multipath_deg,"
-          "truth_noise_deg,truth_integer,truth_phase_error_deg\n");
+          "truth_noise_deg,truth_integer,truth_phase_error_deg,antenna_azimuth_deg,"
+          "antenna_elevation_deg,reference_residual_deg,lut_correction_deg\n");
     }
   }
 
@@ -97,6 +100,15 @@ class RunRecorder final : public EpochObserver {
   RunningStatistics raw_error_deg;
   RunningStatistics phase_error_deg;
   std::array<RunningStatistics, 33> phase_error_by_prn_deg;
+  RunningStatistics phase_lut_error_deg;
+  std::array<RunningStatistics, 33> phase_lut_error_by_prn_deg;
+  RunningStatistics lut_bound;
+  RunningStatistics lut_eigenvalue;
+  RunningStatistics lut_iterations;
+  std::int64_t lut_epochs = 0;
+  std::int64_t lut_iterated_epochs = 0;
+  std::int64_t lut_bound_below_one = 0;
+  std::int64_t lut_corrected_observations = 0;
   RunningStatistics truth_phase_noise_deg;
   RunningStatistics truth_phase_multipath_deg;
   RunningStatistics adop;
@@ -140,6 +152,13 @@ class RunRecorder final : public EpochObserver {
       if (sol.valid) {
         phase_error_deg.add(error);
         phase_error_by_prn_deg[static_cast<std::size_t>(tr.prn)].add(error);
+        if (lut_) {
+          // After compensation: the error less the correction the software subtracted.
+          const double after =
+              error - sol.lut_correction_cycles[static_cast<std::size_t>(j)] * 360.0;
+          phase_lut_error_deg.add(after);
+          phase_lut_error_by_prn_deg[static_cast<std::size_t>(tr.prn)].add(after);
+        }
       }
     }
     wrong_fixes += wrong_here;
@@ -150,6 +169,15 @@ class RunRecorder final : public EpochObserver {
     }
     if (!sol.valid) return;
     ++valid_epochs;
+    if (lut_ && sol.lut_iterations > 0) {
+      ++lut_epochs;
+      lut_bound.add(sol.lut_bound);
+      lut_eigenvalue.add(sol.lut_eigenvalue);
+      lut_iterations.add(sol.lut_iterations);
+      lut_iterated_epochs += sol.lut_iterated ? 1 : 0;
+      lut_bound_below_one += sol.lut_bound < 1.0 ? 1 : 0;
+      lut_corrected_observations += sol.lut_corrected;
+    }
     raw_error_deg.add(std::remainder(sol.theta_rad - e.antenna_theta_rad, 2 * std::numbers::pi) *
                       kToDeg);
     adop.add(sol.adop);
@@ -245,6 +273,15 @@ class RunRecorder final : public EpochObserver {
       } else {
         add_text("");
       }
+      if (fixed && directions_) {
+        const auto jj = static_cast<std::size_t>(j);
+        add(e.gps_solution.antenna_azimuth_rad[jj] * kToDeg);
+        add(e.gps_solution.antenna_elevation_rad[jj] * kToDeg);
+        add(e.gps_solution.reference_residual_cycles[jj] * 360.0);
+        add(e.gps_solution.lut_correction_cycles[jj] * 360.0);
+      } else {
+        add_text(",,,");
+      }
       line_ += '\n';
     }
     observations_->write(line_);
@@ -255,6 +292,8 @@ class RunRecorder final : public EpochObserver {
   std::int64_t every_;
   TimeNs skip_until_ns_;
   bool gps_;
+  bool lut_;
+  bool directions_;
   bool statistical_raw_;
   std::int64_t epoch_index_ = 0;
   std::string line_;
@@ -330,6 +369,28 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
       if (stats.count() > 0) phase["per_prn"][std::to_string(prn)] = stats.to_json("deg");
     }
     summary["metrics"]["phase"] = phase;
+    if (s.gps.software.lut.table) {
+      nlohmann::ordered_json after = recorder.phase_lut_error_deg.to_json("deg");
+      for (int prn = 1; prn <= 32; ++prn) {
+        const auto& stats = recorder.phase_lut_error_by_prn_deg[static_cast<std::size_t>(prn)];
+        if (stats.count() > 0) after["per_prn"][std::to_string(prn)] = stats.to_json("deg");
+      }
+      summary["metrics"]["phase_lut"] = after;
+      nlohmann::ordered_json lut;
+      lut["cell_deg"] = s.gps.software.lut.table->cell_deg();
+      lut["filled_cells"] = s.gps.software.lut.table->filled_cells();
+      lut["mean_adjacent_difference_deg"] =
+          s.gps.software.lut.table->mean_adjacent_difference_cycles() * 360.0;
+      lut["epochs"] = recorder.lut_epochs;
+      lut["corrected_observations"] = recorder.lut_corrected_observations;
+      lut["epochs_bound_below_1"] = recorder.lut_bound_below_one;
+      lut["epochs_iterated"] = recorder.lut_iterated_epochs;
+      lut["iterations_mean"] = recorder.lut_iterations.mean();
+      lut["bound_mean"] = recorder.lut_bound.mean();
+      lut["bound_max"] = recorder.lut_bound.max_abs();
+      lut["eigenvalue_max_abs"] = recorder.lut_eigenvalue.max_abs();
+      summary["lut"] = lut;
+    }
     nlohmann::ordered_json gps;
     gps["constellation"] = s.gps.almanac.source;
     gps["satellites_in_almanac"] = s.gps.almanac.satellites.size();
@@ -414,6 +475,9 @@ std::string format_run_table(const RunReport& report) {
     row("diff. phase error", j["metrics"]["phase"], "deg");
     row("  of which noise", j["truth"]["phase_noise"], "deg");
     row("  of which multipath", j["truth"]["phase_multipath"], "deg");
+    if (j["metrics"].contains("phase_lut")) {
+      row("diff. phase error, table", j["metrics"]["phase_lut"], "deg");
+    }
   } else if (j["metrics"].contains("raw")) {
     row("raw attitude error", j["metrics"]["raw"], "deg");
   }

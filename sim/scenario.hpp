@@ -9,6 +9,7 @@
 #include "estimators/attitude_feedback.hpp"
 #include "estimators/attitude_filters.hpp"
 #include "estimators/gps_attitude.hpp"
+#include "estimators/lut_builder.hpp"
 #include "models/antenna.hpp"
 #include "models/attitude_sensor.hpp"
 #include "models/controller.hpp"
@@ -75,6 +76,16 @@ struct GpsConfig {
   GpsAttitudeConfig software;
 };
 
+// The look-up-table survey and study (`gpsatt lut build`, `gpsatt lut study`).
+struct LutStudyConfig {
+  int survey_days = 4;  // the table is built from these days, one run
+  int apply_day = 5;    // and applied on this day (its own seed: seed + apply_day − 1)
+  double cell_deg = 1.0;
+  int min_samples = 10;  // a cell with fewer is empty
+  FirConfig fir;
+  double budget_average_s = 4.0;  // the white-noise filter of the error budget: a mean over
+};
+
 struct Scenario {
   std::string name;
   std::uint64_t seed = 0;
@@ -95,6 +106,7 @@ struct Scenario {
   RawAttitudeConfig raw_attitude;
   std::vector<AttitudeFilterConfig> estimators;
   OutputConfig output;
+  LutStudyConfig lut;
 
   std::int64_t epochs() const { return duration_ns / sample_time_ns; }
 };

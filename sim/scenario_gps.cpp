@@ -1,9 +1,11 @@
 #include "sim/scenario_gps.hpp"
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include "models/gps/gps_time.hpp"
+#include "sim/lut_file.hpp"
 
 namespace gpsatt {
 namespace {
@@ -168,7 +170,11 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     MapReader c = gps.map("constellation");
     const std::string source = c.choice("source", "builtin", {"builtin", "yuma", "sem"});
     if (source == "builtin") {
-      g.almanac = walker_constellation(g.start_week, g.start_tow_s);
+      // Its reference epoch: gps.start unless given (a later day of the same sky, as the
+      // look-up-table study's apply day, keeps the survey's).
+      const int week = static_cast<int>(c.integer("week", g.start_week, Bounds::closed(0, 1e5)));
+      const double toa = c.number("toa_s", g.start_tow_s, Bounds{0.0, 604800.0, false, true});
+      g.almanac = walker_constellation(week, toa);
     } else {
       const std::string path = c.required_path("file");
       try {
@@ -266,6 +272,25 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       c.survey_duration_s = b.number("survey_duration_s", 3600.0, Bounds::non_negative());
       c.survey_theta_rad = b.number("survey_attitude_deg", 0.0) * kDeg;
       b.finish();
+    }
+    c.attitude_known = s.flag("attitude_known", false);
+    {
+      MapReader l = s.map("lut");
+      LutConfig& t = c.lut;
+      if (l.has("file")) {
+        t.table = std::make_shared<const MultipathTable>(read_table(l.required_path("file")));
+      }
+      t.interpolation = l.choice("interpolation", "bilinear", {"nearest", "bilinear"}) == "nearest"
+                            ? LutInterpolation::nearest
+                            : LutInterpolation::bilinear;
+      t.lookup_at_known_attitude = l.choice("lookup", "estimate", {"estimate", "known"}) == "known";
+      t.iterate = l.flag("iterate", true);
+      t.max_iterations = static_cast<int>(l.integer("max_iterations", 10, Bounds::closed(1, 100)));
+      t.tolerance_rad = l.number("tolerance_deg", 1e-4, Bounds::positive()) * kDeg;
+      if (t.table && c.three_dimensional) {
+        l.fail("file", "look-up-table compensation needs the single-axis solution");
+      }
+      l.finish();
     }
     {
       MapReader a = s.map("ambiguity");

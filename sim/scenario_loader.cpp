@@ -344,6 +344,33 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
     r.finish();
   }
   {
+    MapReader r = top.map("lut");
+    LutStudyConfig& l = s.lut;
+    l.survey_days = static_cast<int>(r.integer("survey_days", 4, Bounds::closed(1, 60)));
+    l.apply_day =
+        static_cast<int>(r.integer("apply_day", l.survey_days + 1, Bounds::closed(1, 366)));
+    l.cell_deg = r.number("cell_deg", 1.0, Bounds{0.0, 90.0, true, false});
+    l.min_samples = static_cast<int>(r.integer("min_samples", 10, Bounds::closed(1, 1e9)));
+    {
+      MapReader f = r.map("fir");
+      l.fir.cutoff_hz = f.number("cutoff_hz", 0.01, Bounds::positive());
+      l.fir.order = static_cast<int>(f.integer("order", 600, Bounds::closed(2, 100000)));
+      if (l.fir.order % 2 != 0) f.fail("order", "must be even (a symmetric, zero-phase kernel)");
+      if (l.fir.cutoff_hz * s.sample_time_s >= 0.5) {
+        f.fail("cutoff_hz", "must lie below the Nyquist frequency of the sample time");
+      }
+      const std::string w =
+          f.choice("window", "hamming", {"rectangular", "hann", "hamming", "blackman"});
+      l.fir.window = w == "rectangular" ? FirWindow::rectangular
+                     : w == "hann"      ? FirWindow::hann
+                     : w == "hamming"   ? FirWindow::hamming
+                                        : FirWindow::blackman;
+      f.finish();
+    }
+    l.budget_average_s = r.number("budget_average_s", 4.0, Bounds::positive());
+    r.finish();
+  }
+  {
     MapReader r = top.map("output");
     s.output.timeseries = r.flag("timeseries", true);
     s.output.timeseries_every =

@@ -22,7 +22,8 @@ add_executable(test_estimators
   estimators/test_attitude_feedback.cpp
   estimators/test_attitude_filters.cpp
   estimators/test_gps_attitude.cpp
-  estimators/test_identification.cpp)
+  estimators/test_identification.cpp
+  estimators/test_multipath_table.cpp)
 target_link_libraries(test_estimators PRIVATE gpsatt_test_main gpsatt_estimators gpsatt_warnings)
 
 add_executable(test_sim

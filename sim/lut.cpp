@@ -1,0 +1,437 @@
+#include "sim/lut.hpp"
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "estimators/lut_builder.hpp"
+#include "sim/closed_loop.hpp"
+#include "sim/lut_file.hpp"
+#include "sim/output_files.hpp"
+#include "sim/run.hpp"
+#include "sim/scenario_loader.hpp"
+#include "sim/statistics.hpp"
+#include "sim/yaml_reader.hpp"
+
+namespace gpsatt {
+namespace {
+
+constexpr double kDaySeconds = 86400.0;
+
+LoadedScenario load(const LutCommandOptions& o, const std::vector<std::string>& extra) {
+  std::vector<std::string> overrides = o.overrides;
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  return load_scenario_file(o.scenario_path, overrides);
+}
+
+std::string table_name(double cell_deg) { return "lut_" + format_double(cell_deg) + "deg.csv"; }
+
+std::vector<double> cells_of(const LutCommandOptions& o, const Scenario& s) {
+  if (o.cells_deg.empty()) return {s.lut.cell_deg};
+  for (double c : o.cells_deg) {
+    if (!(c > 0.0) || c > 90.0) {
+      throw InputError("--cells: a cell size must lie in (0, 90] deg, got " + format_double(c));
+    }
+  }
+  return o.cells_deg;
+}
+
+void require_survey_scenario(const Scenario& s, const std::string& path) {
+  if (!s.gps.enabled) throw InputError(path + ": the look-up table needs a GPS chain (gps:)");
+  if (!s.gps.software.attitude_known) {
+    throw InputError(path +
+                     ": the survey needs the attitude known to the software "
+                     "(receiver.software.attitude_known: true, a fixed table)");
+  }
+  if (s.gps.software.three_dimensional) {
+    throw InputError(path + ": look-up-table compensation needs the single-axis solution");
+  }
+}
+
+// Collects each satellite's pass of residuals against the known attitude, one sample per
+// epoch, and hands finished passes (a new pass, a gap, the end) to the builder.
+class SurveyCollector final : public EpochObserver {
+ public:
+  SurveyCollector(LutBuilder& builder, TimeNs sample_ns) : builder_(builder), dt_(sample_ns) {}
+
+  void on_epoch(const EpochRecord& e) override {
+    if (!e.has_gps) return;
+    const GpsAttitudeSolution& sol = e.gps_solution;
+    std::array<bool, 33> seen{};
+    if (sol.valid && sol.status == SolutionStatus::ok) {
+      for (int j = 0; j < e.measurements.gps.count; ++j) {
+        const auto jj = static_cast<std::size_t>(j);
+        if (!sol.fixed[jj]) continue;
+        const GpsObservation& o = e.measurements.gps.observations[jj];
+        Segment& s = segments_[static_cast<std::size_t>(o.prn)];
+        if (!s.residual.empty() && (o.pass != s.pass || e.t_ns - s.last_ns != dt_)) flush(s);
+        s.pass = o.pass;
+        s.last_ns = e.t_ns;
+        s.azimuth.push_back(sol.antenna_azimuth_rad[jj]);
+        s.elevation.push_back(sol.antenna_elevation_rad[jj]);
+        s.residual.push_back(sol.reference_residual_cycles[jj]);
+        seen[static_cast<std::size_t>(o.prn)] = true;
+      }
+    }
+    for (std::size_t prn = 0; prn < segments_.size(); ++prn) {
+      if (!seen[prn] && !segments_[prn].residual.empty()) flush(segments_[prn]);
+    }
+  }
+  void finish() {
+    for (Segment& s : segments_) {
+      if (!s.residual.empty()) flush(s);
+    }
+  }
+
+ private:
+  struct Segment {
+    std::uint32_t pass = 0;
+    TimeNs last_ns = 0;
+    std::vector<double> azimuth, elevation, residual;
+  };
+  void flush(Segment& s) {
+    builder_.add_pass(s.azimuth, s.elevation, s.residual);
+    s.azimuth.clear();
+    s.elevation.clear();
+    s.residual.clear();
+  }
+  LutBuilder& builder_;
+  TimeNs dt_;
+  std::array<Segment, 33> segments_{};
+};
+
+// The apply day's differential-phase error before and after compensation, overall and per
+// satellite, and after a mean over blocks of `block` consecutive samples of a pass (the error
+// budget's white-noise filtering).
+class StudyObserver final : public EpochObserver {
+ public:
+  StudyObserver(int block, TimeNs sample_ns) : block_(block), dt_(sample_ns) {}
+
+  void on_epoch(const EpochRecord& e) override {
+    if (!e.has_gps) return;
+    const GpsAttitudeSolution& sol = e.gps_solution;
+    if (!sol.valid || sol.status != SolutionStatus::ok) return;
+    for (int j = 0; j < e.gps_truth.count; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      if (!sol.fixed[jj]) continue;
+      const auto& tr = e.gps_truth.observations[jj];
+      const double error_before = (sol.corrected_phase_cycles[jj] - tr.geometric_cycles) * 360.0;
+      const double error_after = error_before - sol.lut_correction_cycles[jj] * 360.0;
+      before.add(error_before);
+      after.add(error_after);
+      before_by_prn[tr.prn].add(error_before);
+      after_by_prn[tr.prn].add(error_after);
+      Block& b = blocks_[static_cast<std::size_t>(tr.prn)];
+      if (b.count > 0 && e.t_ns - b.last_ns != dt_) b = Block{};
+      b.sum += error_after;
+      b.last_ns = e.t_ns;
+      if (++b.count == block_) {
+        after_block_mean.add(b.sum / block_);
+        b = Block{};
+      }
+    }
+    if (sol.lut_iterations > 0) {
+      bound.add(sol.lut_bound);
+      iterations.add(sol.lut_iterations);
+      iterated += sol.lut_iterated ? 1 : 0;
+      below_one += sol.lut_bound < 1.0 ? 1 : 0;
+      ++epochs;
+    }
+  }
+
+  RunningStatistics before, after, after_block_mean, bound, iterations;
+  std::map<int, RunningStatistics> before_by_prn, after_by_prn;
+  std::int64_t iterated = 0, below_one = 0, epochs = 0;
+
+ private:
+  struct Block {
+    int count = 0;
+    double sum = 0.0;
+    TimeNs last_ns = 0;
+  };
+  int block_;
+  TimeNs dt_;
+  std::array<Block, 33> blocks_{};
+};
+
+// The overrides that make one apply day of the scenario: its start moved on by whole days,
+// one day long, its own seed, and the table (if any) with its lookup.
+std::vector<std::string> apply_day_overrides(const Scenario& base, int day,
+                                             const std::string& table_path,
+                                             const std::string& lookup, bool iterate) {
+  int week = base.gps.start_week;
+  double tow = base.gps.start_tow_s + (day - 1) * kDaySeconds;
+  while (tow >= 604800.0) {
+    tow -= 604800.0;
+    ++week;
+  }
+  std::vector<std::string> o = {
+      "duration_s=" + format_double(kDaySeconds),
+      "gps.start={week: " + std::to_string(week) + ", tow_s: " + format_double(tow) + "}",
+      "seed=" + std::to_string(base.seed + static_cast<std::uint64_t>(day - 1))};
+  if (base.gps.almanac.source.rfind("builtin", 0) == 0) {
+    // The built-in constellation stays the survey's: the same orbits, days later.
+    o.push_back("gps.constellation.week=" + std::to_string(base.gps.start_week));
+    o.push_back("gps.constellation.toa_s=" + format_double(base.gps.start_tow_s));
+  }
+  if (!table_path.empty()) {
+    const std::string absolute = std::filesystem::absolute(table_path).lexically_normal().string();
+    o.push_back("receiver.software.lut.file=\"" + absolute + "\"");
+    o.push_back("receiver.software.lut.lookup=" + lookup);
+    o.push_back(std::string("receiver.software.lut.iterate=") + (iterate ? "true" : "false"));
+  }
+  return o;
+}
+
+std::filesystem::path folder_of(const LutCommandOptions& o, const Scenario& s,
+                                const char* command) {
+  return o.out_dir.empty() ? std::filesystem::path("results") / (s.name + "-lut-" + command)
+                           : o.out_dir;
+}
+
+struct BuiltTables {
+  std::vector<double> cells;
+  std::vector<MultipathTable> tables;
+  long samples = 0, passes = 0, dropped = 0;
+};
+
+BuiltTables build_tables(const LutCommandOptions& o, const LoadedScenario& base,
+                         const std::vector<double>& cells) {
+  const Scenario& b = base.scenario;
+  const LoadedScenario survey =
+      load(o, {"duration_s=" + format_double(b.lut.survey_days * kDaySeconds),
+               "seed=" + std::to_string(b.seed), "output.observations=false"});
+  require_survey_scenario(survey.scenario, o.scenario_path);
+  LutBuilder builder(survey.scenario.lut.fir, survey.scenario.sample_time_s);
+  SurveyCollector collector(builder, survey.scenario.sample_time_ns);
+  run_closed_loop(survey.scenario, 0, collector);
+  collector.finish();
+  BuiltTables out;
+  out.cells = cells;
+  out.samples = static_cast<long>(builder.samples().size());
+  out.passes = builder.passes();
+  out.dropped = builder.dropped_samples();
+  const FirConfig& fir = survey.scenario.lut.fir;
+  for (double c : cells) {
+    MultipathTable t = builder.build(c, survey.scenario.lut.min_samples);
+    t.provenance = {"scenario " + survey.scenario.name + " (" + o.scenario_path + "), seed " +
+                        std::to_string(survey.scenario.seed) + ", survey " +
+                        std::to_string(survey.scenario.lut.survey_days) +
+                        " days at the known attitude " +
+                        format_double(survey.scenario.gps.software.survey_theta_rad * 180.0 /
+                                      3.14159265358979323846) +
+                        " deg",
+                    "residual against the known attitude, zero-phase FIR low-pass: cut-off " +
+                        format_double(fir.cutoff_hz) + " Hz, order " + std::to_string(fir.order) +
+                        ", " + to_string(fir.window) + " window; " + std::to_string(out.passes) +
+                        " passes, " + std::to_string(out.samples) + " samples (" +
+                        std::to_string(out.dropped) + " dropped at pass ends)"};
+    out.tables.push_back(std::move(t));
+  }
+  return out;
+}
+
+nlohmann::ordered_json table_json(const MultipathTable& t) {
+  nlohmann::ordered_json j;
+  j["cell_deg"] = t.cell_deg();
+  j["filled_cells"] = t.filled_cells();
+  long pairs = 0;
+  j["mean_adjacent_difference_deg"] = t.mean_adjacent_difference_cycles(&pairs) * 360.0;
+  j["adjacent_pairs"] = pairs;
+  return j;
+}
+
+void write_tables(const BuiltTables& built, int min_samples, const std::filesystem::path& folder) {
+  for (std::size_t k = 0; k < built.tables.size(); ++k) {
+    write_file_atomically(folder, table_name(built.cells[k]),
+                          format_table(built.tables[k], min_samples));
+  }
+}
+
+}  // namespace
+
+std::string lut_build(const LutCommandOptions& o) {
+  const LoadedScenario base = load(o, {});
+  require_survey_scenario(base.scenario, o.scenario_path);
+  const std::vector<double> cells = cells_of(o, base.scenario);
+  OutputFolder folder(folder_of(o, base.scenario, "build"));
+  const BuiltTables built = build_tables(o, base, cells);
+  write_tables(built, base.scenario.lut.min_samples, folder.path());
+  nlohmann::ordered_json j;
+  j["schema"] = "gpsatt.lut_build.v1";
+  j["scenario"] = base.scenario.name;
+  j["seed"] = base.scenario.seed;
+  j["survey_days"] = base.scenario.lut.survey_days;
+  j["passes"] = built.passes;
+  j["samples"] = built.samples;
+  j["dropped_samples"] = built.dropped;
+  for (const MultipathTable& t : built.tables) j["tables"].push_back(table_json(t));
+  write_file_atomically(folder.path(), "build.json", j.dump(2) + "\n");
+  folder.keep();
+  std::ostringstream text;
+  text << "survey: " << base.scenario.lut.survey_days << " days, " << built.passes << " passes, "
+       << built.samples << " samples\n";
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    text << (folder.path() / table_name(cells[k])).string() << ": "
+         << built.tables[k].filled_cells() << " cells, mean adjacent difference "
+         << format_double(std::round(built.tables[k].mean_adjacent_difference_cycles() * 3600.0) /
+                          10.0)
+         << " deg\n";
+  }
+  return text.str();
+}
+
+std::string lut_apply(const LutCommandOptions& o, const std::string& table_path, int day) {
+  const LoadedScenario base = load(o, {});
+  const int d = day > 0 ? day : base.scenario.lut.apply_day;
+  const LoadedScenario loaded =
+      load(o, apply_day_overrides(
+                  base.scenario, d, table_path,
+                  base.scenario.gps.software.lut.lookup_at_known_attitude ? "known" : "estimate",
+                  base.scenario.gps.software.lut.iterate));
+  const RunReport report = run_scenario(loaded, folder_of(o, base.scenario, "apply"));
+  return format_run_table(report);
+}
+
+std::string lut_study(const LutCommandOptions& o) {
+  const LoadedScenario base = load(o, {});
+  require_survey_scenario(base.scenario, o.scenario_path);
+  const Scenario& b = base.scenario;
+  std::vector<double> cells = cells_of(o, b);
+  if (o.cells_deg.empty()) cells = {b.lut.cell_deg, 2.0 * b.lut.cell_deg, 4.0 * b.lut.cell_deg};
+  OutputFolder folder(folder_of(o, b, "study"));
+  const BuiltTables built = build_tables(o, base, cells);
+  write_tables(built, b.lut.min_samples, folder.path());
+
+  const int block =
+      std::max(1, static_cast<int>(std::lround(b.lut.budget_average_s / b.sample_time_s)));
+  const auto run_day = [&](const std::string& table, const std::string& lookup, bool iterate) {
+    const LoadedScenario day =
+        load(o, apply_day_overrides(b, b.lut.apply_day, table, lookup, iterate));
+    StudyObserver observer(block, day.scenario.sample_time_ns);
+    run_closed_loop(day.scenario, 0, observer);
+    return observer;
+  };
+  const auto path_of = [&](double c) { return (folder.path() / table_name(c)).string(); };
+  const StudyObserver none = run_day("", "estimate", false);
+  std::vector<StudyObserver> known;
+  for (double c : cells) known.push_back(run_day(path_of(c), "known", false));
+  const StudyObserver estimate = run_day(path_of(cells[0]), "estimate", false);
+  const StudyObserver iterated = run_day(path_of(cells[0]), "estimate", true);
+  // The standard output folder of the main case (the finest table, attitude known).
+  {
+    const LoadedScenario day =
+        load(o, apply_day_overrides(b, b.lut.apply_day, path_of(cells[0]), "known", false));
+    run_scenario(day, folder.path() / "apply");
+  }
+
+  // One satellite for the grid study: the one observed longest on the apply day.
+  int prn = 0;
+  std::int64_t most = -1;
+  for (const auto& [p, stats] : none.before_by_prn) {
+    if (stats.count() > most) most = stats.count(), prn = p;
+  }
+  const StudyObserver& main = known[0];
+  const double before = main.before.sigma();
+  const double after = main.after.sigma();
+  const double filtered = main.after_block_mean.sigma();
+  const double attitude_term =
+      std::sqrt(std::max(estimate.after.sigma() * estimate.after.sigma() - after * after, 0.0));
+  const double adjacent = built.tables[0].mean_adjacent_difference_cycles() * 360.0;
+
+  nlohmann::ordered_json j;
+  j["schema"] = "gpsatt.lut_study.v1";
+  j["scenario"] = b.name;
+  j["seed"] = b.seed;
+  j["survey_days"] = b.lut.survey_days;
+  j["apply_day"] = b.lut.apply_day;
+  j["metrics"]["phase"] = main.before.to_json("deg");
+  j["metrics"]["phase_lut"] = main.after.to_json("deg");
+  for (const auto& [p, stats] : main.before_by_prn) {
+    j["metrics"]["phase"]["per_prn"][std::to_string(p)] = stats.to_json("deg");
+    j["metrics"]["phase_lut"]["per_prn"][std::to_string(p)] =
+        main.after_by_prn.at(p).to_json("deg");
+  }
+  j["metrics"]["phase_lut_estimate"] = estimate.after.to_json("deg");
+  j["metrics"]["phase_lut_iterated"] = iterated.after.to_json("deg");
+  nlohmann::ordered_json grid;
+  grid["prn"] = prn;
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    nlohmann::ordered_json row = table_json(built.tables[k]);
+    row["sigma_deg"] = known[k].after.sigma();
+    row["prn_sigma_deg"] =
+        known[k].after_by_prn.count(prn) ? known[k].after_by_prn.at(prn).sigma() : 0.0;
+    grid["tables"].push_back(row);
+  }
+  grid["none"] = {{"sigma_deg", none.before.sigma()},
+                  {"prn_sigma_deg", none.before_by_prn.at(prn).sigma()}};
+  j["grid"] = grid;
+  j["budget_deg"] = {
+      {"before", before},
+      {"after", after},
+      {"after_white_noise_filtering", filtered},
+      {"white_noise_filter", "mean over " + std::to_string(block) + " samples of a pass"},
+      {"initial_attitude_uncertainty", attitude_term},
+      {"initial_attitude_uncertainty_paper_rule", 0.5 * adjacent},
+      {"total", std::sqrt(filtered * filtered + attitude_term * attitude_term)}};
+  j["iteration"] = {{"epochs", iterated.epochs},
+                    {"epochs_bound_below_1", iterated.below_one},
+                    {"epochs_iterated", iterated.iterated},
+                    {"iterations_mean", iterated.iterations.mean()},
+                    {"bound_mean", iterated.bound.mean()},
+                    {"bound_max", iterated.bound.max_abs()},
+                    {"sigma_one_pass_deg", estimate.after.sigma()},
+                    {"sigma_iterated_deg", iterated.after.sigma()},
+                    {"sigma_known_attitude_deg", after}};
+  write_file_atomically(folder.path(), "summary.json", j.dump(2) + "\n");
+
+  const auto f = [](double x) {
+    std::ostringstream s;
+    s.precision(3);
+    s << x;
+    return s.str();
+  };
+  std::ostringstream md;
+  md << "# Look-up-table study: " << b.name << "\n\n"
+     << "Built from " << b.lut.survey_days << " days (" << built.passes << " passes, "
+     << built.samples << " samples), applied on day " << b.lut.apply_day
+     << ". Differential-phase error, 1σ, deg.\n\n"
+     << "| | all satellites | PRN " << prn << " | mean adjacent-cell difference |\n"
+     << "|---|---|---|---|\n";
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    md << "| " << format_double(cells[k]) << " × " << format_double(cells[k]) << " deg | "
+       << f(known[k].after.sigma()) << " | "
+       << f(known[k].after_by_prn.count(prn) ? known[k].after_by_prn.at(prn).sigma() : 0.0) << " | "
+       << f(built.tables[k].mean_adjacent_difference_cycles() * 360.0) << " |\n";
+  }
+  md << "| none | " << f(none.before.sigma()) << " | " << f(none.before_by_prn.at(prn).sigma())
+     << " | |\n\n"
+     << "Error budget (" << format_double(cells[0]) << " deg cells):\n\n"
+     << "| item | deg |\n|---|---|\n"
+     << "| 1 before compensation | " << f(before) << " |\n"
+     << "| 2 after compensation (attitude known) | " << f(after) << " |\n"
+     << "| 3 after white-noise filtering (mean of " << block << " samples) | " << f(filtered)
+     << " |\n"
+     << "| 4 from the initial-attitude uncertainty (one pass from the LS attitude) | "
+     << f(attitude_term) << " (paper's rule, ½ × adjacent difference: " << f(0.5 * adjacent)
+     << ") |\n"
+     << "| 5 total (3 ⊕ 4) | " << f(std::sqrt(filtered * filtered + attitude_term * attitude_term))
+     << " |\n\n"
+     << "Iterated from the LS attitude: " << f(iterated.after.sigma()) << " deg (one pass "
+     << f(estimate.after.sigma()) << ", attitude known " << f(after) << "); bound below 1 in "
+     << iterated.below_one << " of " << iterated.epochs << " epochs, iterated in "
+     << iterated.iterated << ", " << f(iterated.iterations.mean()) << " passes on average.\n\n"
+     << "Per satellite (" << format_double(cells[0]) << " deg cells, attitude known):\n\n"
+     << "| PRN | before | after | samples |\n|---|---|---|---|\n";
+  for (const auto& [p, stats] : main.before_by_prn) {
+    md << "| " << p << " | " << f(stats.sigma()) << " | " << f(main.after_by_prn.at(p).sigma())
+       << " | " << stats.count() << " |\n";
+  }
+  write_file_atomically(folder.path(), "study.md", md.str());
+  folder.keep();
+  return md.str();
+}
+
+}  // namespace gpsatt
