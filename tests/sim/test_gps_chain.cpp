@@ -180,7 +180,7 @@ TEST_CASE("ambiguity success per epoch at 3 mm with multipath, five or more sate
     o.push_back("receiver.software.ambiguity.search_every_epoch=true");
     const auto s = summary_of(leo, o);
     INFO("success " << rate(s) << ", wrong fixes " << s["gps"]["wrong_fixes"]);
-    CHECK(rate(s) >= 0.97);  // measured 0.981: the ratio test refuses the near-ambiguous epochs
+    CHECK(rate(s) >= 0.97);  // measured 0.989: the ratio test refuses the near-ambiguous epochs
     CHECK(s["gps"]["wrong_fixes"].get<int>() == 0);
   }
 }
