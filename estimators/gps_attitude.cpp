@@ -312,7 +312,7 @@ void GpsAttitudeSolver::compensate(const GpsMeasurements& gps, double bias, doub
     return found;
   };
   // The bound and the exact eigenvalue at the uncompensated attitude.
-  look_up(theta0);
+  const int found_at_start = look_up(theta0);
   {
     const double c = std::cos(theta0), s = std::sin(theta0);
     const double det_newton = newton_00_ * normal_11_ - normal_01_ * normal_01_;
@@ -342,7 +342,8 @@ void GpsAttitudeSolver::compensate(const GpsMeasurements& gps, double bias, doub
   const double bound = solution_.lut_bound, eigenvalue = solution_.lut_eigenvalue;
   int iterations = 0;
   for (;;) {
-    const int found = look_up(at);
+    // The first pass from the uncompensated attitude reuses the lookups of the bound.
+    const int found = iterations == 0 && at == theta0 ? found_at_start : look_up(at);
     for (int j = 0; j < n; ++j) {
       const auto jj = static_cast<std::size_t>(j);
       solution_.corrected_phase_cycles[jj] = uncompensated[jj] - correction[jj];

@@ -137,13 +137,14 @@ class StudyObserver final : public EpochObserver {
       iterations.add(sol.lut_iterations);
       iterated += sol.lut_iterated ? 1 : 0;
       below_one += sol.lut_bound < 1.0 ? 1 : 0;
+      eigenvalue_above_one += std::abs(sol.lut_eigenvalue) >= 1.0 ? 1 : 0;
       ++epochs;
     }
   }
 
   RunningStatistics before, after, after_block_mean, bound, iterations;
   std::map<int, RunningStatistics> before_by_prn, after_by_prn;
-  std::int64_t iterated = 0, below_one = 0, epochs = 0;
+  std::int64_t iterated = 0, below_one = 0, eigenvalue_above_one = 0, epochs = 0;
 
  private:
   struct Block {
@@ -320,12 +321,26 @@ std::string lut_study(const LutCommandOptions& o) {
   for (double c : cells) known.push_back(run_day(path_of(c), "known", false));
   const StudyObserver estimate = run_day(path_of(cells[0]), "estimate", false);
   const StudyObserver iterated = run_day(path_of(cells[0]), "estimate", true);
-  // The standard output folder of the main case (the finest table, attitude known).
-  {
-    const LoadedScenario day =
-        load(o, apply_day_overrides(b, b.lut.apply_day, path_of(cells[0]), "known", false));
-    run_scenario(day, folder.path() / "apply");
-  }
+  // Where the geometry is poorer (a higher mask), the bound can exceed 1: those epochs are
+  // compensated in one pass; the exact eigenvalue shows whether iterating would have diverged.
+  StudyObserver stress = [&] {
+    std::vector<std::string> extra =
+        apply_day_overrides(b, b.lut.apply_day, path_of(cells[0]), "estimate", true);
+    extra.push_back("gps.antennas.elevation_mask_deg=" + format_double(b.lut.stress_mask_deg));
+    const LoadedScenario day = load(o, extra);
+    StudyObserver observer(block, day.scenario.sample_time_ns);
+    run_closed_loop(day.scenario, 0, observer);
+    return observer;
+  }();
+  // The standard output folders of the apply day: without a table, and with the finest
+  // table under the scenario's own lookup and iteration settings.
+  const LutConfig& own = b.gps.software.lut;
+  run_scenario(load(o, apply_day_overrides(b, b.lut.apply_day, "", "estimate", false)),
+               folder.path() / "apply_none");
+  run_scenario(load(o, apply_day_overrides(b, b.lut.apply_day, path_of(cells[0]),
+                                           own.lookup_at_known_attitude ? "known" : "estimate",
+                                           own.iterate)),
+               folder.path() / "apply");
 
   // One satellite for the grid study: the one observed longest on the apply day.
   int prn = 0;
@@ -385,6 +400,14 @@ std::string lut_study(const LutCommandOptions& o) {
                     {"sigma_one_pass_deg", estimate.after.sigma()},
                     {"sigma_iterated_deg", iterated.after.sigma()},
                     {"sigma_known_attitude_deg", after}};
+  j["iteration_poor_geometry"] = {{"elevation_mask_deg", b.lut.stress_mask_deg},
+                                  {"epochs", stress.epochs},
+                                  {"epochs_bound_below_1", stress.below_one},
+                                  {"epochs_eigenvalue_above_1", stress.eigenvalue_above_one},
+                                  {"epochs_iterated", stress.iterated},
+                                  {"bound_max", stress.bound.max_abs()},
+                                  {"sigma_before_deg", stress.before.sigma()},
+                                  {"sigma_after_deg", stress.after.sigma()}};
   write_file_atomically(folder.path(), "summary.json", j.dump(2) + "\n");
 
   const auto f = [](double x) {
@@ -422,7 +445,13 @@ std::string lut_study(const LutCommandOptions& o) {
      << "Iterated from the LS attitude: " << f(iterated.after.sigma()) << " deg (one pass "
      << f(estimate.after.sigma()) << ", attitude known " << f(after) << "); bound below 1 in "
      << iterated.below_one << " of " << iterated.epochs << " epochs, iterated in "
-     << iterated.iterated << ", " << f(iterated.iterations.mean()) << " passes on average.\n\n"
+     << iterated.iterated << ", " << f(iterated.iterations.mean()) << " passes on average.\n"
+     << "With the mask at " << format_double(b.lut.stress_mask_deg) << " deg (fewer satellites): "
+     << "the bound is 1 or more in " << stress.epochs - stress.below_one << " of " << stress.epochs
+     << " epochs (largest " << f(stress.bound.max_abs())
+     << "), where one pass is made; |gᵀk| ≥ 1, where iterating would diverge, in "
+     << stress.eigenvalue_above_one << "; error " << f(stress.before.sigma()) << " → "
+     << f(stress.after.sigma()) << " deg.\n\n"
      << "Per satellite (" << format_double(cells[0]) << " deg cells, attitude known):\n\n"
      << "| PRN | before | after | samples |\n|---|---|---|---|\n";
   for (const auto& [p, stats] : main.before_by_prn) {

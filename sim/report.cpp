@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "estimators/identification.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/csv_table.hpp"
+#include "sim/lut_file.hpp"
 #include "sim/output_files.hpp"
 #include "sim/scenario_loader.hpp"
 #include "sim/statistics.hpp"
@@ -47,9 +49,141 @@ std::string quote(const std::filesystem::path& p) {
   return q;
 }
 
+// Runs gnuplot on a script; the data folder is removed either way.
+void run_gnuplot(const std::string& script_text, const std::filesystem::path& data) {
+  const std::filesystem::path script = data / "figures.gp";
+  std::ofstream(script) << script_text;
+  const std::string command = "gnuplot " + quote(script) + " 2>" + quote(data / "gnuplot.log");
+  const int status = std::system(command.c_str());
+  std::string log;
+  {
+    std::ifstream l(data / "gnuplot.log");
+    std::stringstream b;
+    b << l.rdbuf();
+    log = b.str();
+  }
+  std::error_code ignored;
+  std::filesystem::remove_all(data, ignored);
+  if (status != 0) {
+    throw std::runtime_error(
+        "gnuplot failed (is gnuplot-nox installed? scripts/setup installs it): " + log);
+  }
+}
+
+// The figures of a look-up-table study (`gpsatt lut study`): one satellite's error before
+// and after compensation on the apply day (the paper's Fig. 7), the table as a sky map, and
+// the error against the cell size.
+std::string report_lut_study(const std::filesystem::path& dir, const nlohmann::json& summary) {
+  const int prn = summary["grid"]["prn"].get<int>();
+  const std::filesystem::path figures = dir / "figures";
+  OutputFolder folder(figures);
+  const std::filesystem::path data = figures / (".data." + std::to_string(::getpid()));
+  std::filesystem::create_directories(data);
+  const std::filesystem::path observations = dir / "apply" / "observations.csv";
+  bool fig7 = false;
+  if (std::filesystem::exists(observations)) {
+    // Streamed: a day's observations are too many rows to hold as text.
+    std::ifstream in(observations);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    {
+      std::stringstream ss(line);
+      std::string f;
+      while (std::getline(ss, f, ',')) header.push_back(f);
+    }
+    const auto col = [&](const char* name) {
+      for (std::size_t k = 0; k < header.size(); ++k)
+        if (header[k] == name) return static_cast<int>(k);
+      throw InputError(observations.string() + ": no column " + name);
+    };
+    const int c_t = col("t_s"), c_prn = col("prn"), c_before = col("truth_phase_error_deg"),
+              c_corr = col("lut_correction_deg");
+    std::ofstream out(data / "fig7.dat");
+    std::vector<std::string> f;
+    while (std::getline(in, line)) {
+      f.clear();
+      std::stringstream ss(line);
+      std::string x;
+      while (std::getline(ss, x, ',')) f.push_back(x);
+      while (f.size() < header.size()) f.emplace_back();
+      if (std::stoi(f[static_cast<std::size_t>(c_prn)]) != prn) continue;
+      const std::string& b = f[static_cast<std::size_t>(c_before)];
+      const std::string& c = f[static_cast<std::size_t>(c_corr)];
+      if (b.empty() || c.empty()) continue;
+      out << f[static_cast<std::size_t>(c_t)] << ' ' << b << ' '
+          << format_double(std::stod(b) - std::stod(c)) << '\n';
+      fig7 = true;
+    }
+  }
+  // The finest table as a sky map.
+  const double cell = summary["grid"]["tables"][0]["cell_deg"].get<double>();
+  const MultipathTable table =
+      read_table((dir / ("lut_" + format_double(cell) + "deg.csv")).string());
+  {
+    std::ofstream out(data / "sky.dat");
+    for (int j = 0; j < table.elevation_cells(); ++j)
+      for (int i = 0; i < table.azimuth_cells(); ++i)
+        if (table.has(i, j))
+          out << format_double((i + 0.5) * cell) << ' ' << format_double((j + 0.5) * cell - 90.0)
+              << ' ' << format_double(table.value(i, j) * 360.0) << '\n';
+  }
+  {
+    std::ofstream out(data / "cells.dat");
+    for (const auto& t : summary["grid"]["tables"]) {
+      out << format_double(t["cell_deg"].get<double>()) << ' '
+          << format_double(t["sigma_deg"].get<double>()) << ' '
+          << format_double(t["prn_sigma_deg"].get<double>()) << '\n';
+    }
+  }
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1000,600 font 'sans,11' noenhanced\nset grid\n";
+  if (fig7) {
+    gp << "set output " << quote(figures / "fig7_lut_before_after.png") << "\n"
+       << "set title 'PRN " << prn << ": differential-phase error before and after the table'\n"
+       << "set xlabel 'time (s)'\nset ylabel 'error (deg of phase)'\nset key outside right\n"
+       << "plot " << quote(data / "fig7.dat") << " using 1:2 with dots title 'before', "
+       << quote(data / "fig7.dat") << " using 1:3 with dots title 'after'\n";
+  }
+  gp << "set output " << quote(figures / "lut_sky_map.png") << "\n"
+     << "set title 'Look-up table, " << format_double(cell)
+     << " deg cells: expected error (deg of phase) by direction in the antenna frame'\n"
+     << "set xlabel 'azimuth (deg)'\nset ylabel 'elevation (deg)'\nset xrange [0:360]\n"
+     << "set yrange [0:90]\nset palette defined (-1 'blue', 0 'white', 1 'red')\n"
+     << "set cbrange [-30:30]\nunset key\n"
+     << "plot " << quote(data / "sky.dat") << " using 1:2:3 with points pt 5 ps 0.4 palette\n";
+  const double none = summary["grid"]["none"]["sigma_deg"].get<double>();
+  const double none_prn = summary["grid"]["none"]["prn_sigma_deg"].get<double>();
+  gp << "set output " << quote(figures / "lut_error_vs_cell.png") << "\n"
+     << "set title 'Error after compensation against cell size (dashed: no table)'\n"
+     << "set xlabel 'cell size (deg)'\nset ylabel 'error, 1 sigma (deg of phase)'\n"
+     << "set autoscale\nset yrange [0:*]\nset key outside right\nunset colorbox\n"
+     << "plot " << quote(data / "cells.dat")
+     << " using 1:2 with linespoints lw 2 title 'all satellites', " << quote(data / "cells.dat")
+     << " using 1:3 with linespoints lw 2 title 'PRN " << prn << "', " << format_double(none)
+     << " with lines dt 2 title 'all, none', " << format_double(none_prn)
+     << " with lines dt 2 title 'PRN, none'\n";
+  run_gnuplot(gp.str(), data);
+  folder.keep();
+  std::string listing = "wrote " + figures.string() + "/:";
+  for (const char* f : {"fig7_lut_before_after.png", "lut_sky_map.png", "lut_error_vs_cell.png"}) {
+    if (std::filesystem::exists(figures / f)) listing += std::string(" ") + f;
+  }
+  return listing + "\n";
+}
+
 }  // namespace
 
 std::string report_run(const std::filesystem::path& dir) {
+  {
+    std::ifstream in(dir / "summary.json");
+    if (in) {
+      nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
+      if (!summary.is_discarded() && summary.value("schema", "") == "gpsatt.lut_study.v1") {
+        return report_lut_study(dir, summary);
+      }
+    }
+  }
   const Table t = read_csv_table(dir / "timeseries.csv");
   if (t.rows.size() < 16)
     throw InputError((dir / "timeseries.csv").string() + ": error: too short to plot");
@@ -198,23 +332,7 @@ std::string report_run(const std::filesystem::path& dir) {
     }
     gp << "\n";
   }
-  const std::filesystem::path script = data / "figures.gp";
-  std::ofstream(script) << gp.str();
-  const std::string command = "gnuplot " + quote(script) + " 2>" + quote(data / "gnuplot.log");
-  const int status = std::system(command.c_str());
-  std::string log;
-  {
-    std::ifstream l(data / "gnuplot.log");
-    std::stringstream b;
-    b << l.rdbuf();
-    log = b.str();
-  }
-  std::error_code ignored;
-  std::filesystem::remove_all(data, ignored);
-  if (status != 0) {
-    throw std::runtime_error(
-        "gnuplot failed (is gnuplot-nox installed? scripts/setup installs it): " + log);
-  }
+  run_gnuplot(gp.str(), data);
   folder.keep();
   std::string listing = "wrote " + figures.string() + "/:";
   for (const char* f :

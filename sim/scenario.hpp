@@ -83,7 +83,8 @@ struct LutStudyConfig {
   double cell_deg = 1.0;
   int min_samples = 10;  // a cell with fewer is empty
   FirConfig fir;
-  double budget_average_s = 4.0;  // the white-noise filter of the error budget: a mean over
+  double stress_mask_deg = 30.0;  // the study's poorer geometry, for the bound beyond 1
+  double budget_average_s = 4.0;  // the error budget's white-noise filter: a mean over this span
 };
 
 struct Scenario {

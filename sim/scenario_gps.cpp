@@ -85,8 +85,12 @@ void read_multipath(MapReader& top, MultipathParams& m) {
 // The paper's facility (ENU site frame, origin on the roof below the table, antennas 1.3 m up):
 // a wall 7.5 m to the east, the parapet 2.2 m to the south and 0.95 m high (below the antenna
 // plane: its top edge scatters), a lightning rod about 0.6 m outside the radome, and the metallic
-// motor casing under the antenna support (body frame). Coefficients are chosen so that the
-// differential-phase error is about the paper's 10.8 deg (1σ) with 2.5 mm receiver noise.
+// motor casing under the antenna support (body frame). The paper gives no coefficients. They
+// are chosen for its two facts: a differential-phase error of about 10.8 deg (1σ) with 2.5 mm
+// receiver noise, and a residual near the receiver noise after a 1 deg look-up table (6.1
+// deg). The second needs the wall weak (it is covered in plastic sheets): its reflection,
+// 7.5 m away, fringes with a period of minutes, faster than 1 deg cells can follow, and at
+// 0.25 it left 7.0 deg after the table.
 MultipathParams estec_facility_reflectors() {
   MultipathParams m;
   PlaneReflector wall;
@@ -95,14 +99,14 @@ MultipathParams estec_facility_reflectors() {
   wall.axis_u = {0.0, 1.0, 0.0};
   wall.half_u_m = 15.0;
   wall.half_v_m = 3.0;
-  wall.coefficient = 0.25;
+  wall.coefficient = 0.08;
   m.planes.push_back(wall);
   // The parapet's face is below the antenna plane, where a vertical plane cannot give a
   // specular point (the reflected ray keeps its elevation, so it would meet the face above its
   // top): what reaches the antennas comes from its top edge, modelled as a scatterer there.
   PointScatterer parapet;
   parapet.position = {0.0, -2.2, 0.95};
-  parapet.coefficient = 0.1;
+  parapet.coefficient = 0.12;
   m.points.push_back(parapet);
   PlaneReflector casing;
   casing.frame = ReflectorFrame::body;
@@ -111,11 +115,11 @@ MultipathParams estec_facility_reflectors() {
   casing.axis_u = {1.0, 0.0, 0.0};
   casing.half_u_m = 0.3;
   casing.half_v_m = 0.3;
-  casing.coefficient = 0.34;
+  casing.coefficient = 0.38;
   m.planes.push_back(casing);
   PointScatterer rod;
   rod.position = {-1.4, 0.3, 1.9};
-  rod.coefficient = 0.14;
+  rod.coefficient = 0.17;
   m.points.push_back(rod);
   return m;
 }

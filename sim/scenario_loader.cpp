@@ -368,6 +368,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
       f.finish();
     }
     l.budget_average_s = r.number("budget_average_s", 4.0, Bounds::positive());
+    l.stress_mask_deg = r.number("stress_mask_deg", 30.0, Bounds::closed(-10, 89));
     r.finish();
   }
   {

@@ -30,6 +30,7 @@ add_executable(test_sim
   sim/test_closed_loop_truth.cpp
   sim/test_estimators_loop.cpp
   sim/test_gps_chain.cpp
+  sim/test_lut_file.cpp
   sim/test_scenario_loader.cpp
   sim/test_statistics.cpp)
 target_link_libraries(test_sim PRIVATE gpsatt_test_main gpsatt_sim gpsatt_warnings)

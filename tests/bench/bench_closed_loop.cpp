@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "estimators/attitude_filters.hpp"
 #include "estimators/gps_attitude.hpp"
+#include "estimators/multipath_table.hpp"
 #include "models/gps/receiver_model.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/scenario_loader.hpp"
@@ -90,6 +92,50 @@ void BM_GpsChainEpoch(benchmark::State& state) {
       static_cast<double>(g.multipath.planes.size() + g.multipath.points.size());
 }
 
+// The receiver software alone on recorded GPS epochs (the LEO chain of BM_GpsChainEpoch, 2000
+// epochs generated beforehand), without a look-up table (0), with one (a 1 deg table filled
+// with a smooth field) in one pass (1), and iterated where the bound allows (2): what the
+// lookup and the extra LS solutions cost per epoch.
+void BM_LutSoftwareEpoch(benchmark::State& state) {
+  const std::string text =
+      "name: bench\nseed: 1\nduration_s: 10\ngps:\n  start: {date: \"2020-01-01T00:00:00\"}\n"
+      "multipath:\n  - {type: preset, name: leo_spacecraft}\n";
+  const gpsatt::Scenario s = gpsatt::load_scenario_text(text, "<bench>").scenario;
+  const gpsatt::GpsConfig& g = s.gps;
+  gpsatt::GpsReceiverModel receiver(g.almanac, g.start_week, g.start_tow_s, g.platform, g.antennas,
+                                    g.mount, g.multipath, g.receiver, {1, 0});
+  std::vector<gpsatt::MeasurementRecord> records(2000);
+  gpsatt::GpsTruth truth;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    const double t = static_cast<double>(k);
+    records[k].t_ns = static_cast<gpsatt::TimeNs>(t * 1e9);
+    receiver.measure(t, 0.001 * std::sin(0.01 * t), records[k].gps, truth);
+  }
+  gpsatt::GpsAttitudeConfig config = g.software;
+  const int mode = static_cast<int>(state.range(0));
+  if (mode > 0) {
+    auto table = std::make_shared<gpsatt::MultipathTable>(1.0);
+    constexpr double deg = 3.14159265358979323846 / 180.0;
+    for (int j = 0; j < table->elevation_cells(); ++j)
+      for (int i = 0; i < table->azimuth_cells(); ++i)
+        table->set(i, j, 0.03 * std::sin(3.0 * (i + 0.5) * deg) * std::cos(2.0 * (j - 89.5) * deg),
+                   100);
+    config.lut.table = table;
+    config.lut.iterate = mode == 2;
+  }
+  gpsatt::GpsAttitudeSolver software(config);
+  std::size_t k = 0;
+  double passes = 0.0;
+  for (auto _ : state) {
+    const auto& sol = software.update(records[k]);
+    benchmark::DoNotOptimize(sol.theta_rad);
+    passes += sol.lut_iterations;
+    if (++k == records.size()) k = 0;
+  }
+  state.counters["passes"] = passes / static_cast<double>(state.iterations());
+  state.SetLabel(mode == 0 ? "no table" : mode == 1 ? "table, one pass" : "table, iterated");
+}
+
 // The LEO closed loop for 24 h with everything on (no files).
 void run_leo_day(benchmark::State& state, const std::string& method) {
   const gpsatt::Scenario scenario =
@@ -130,6 +176,7 @@ BENCHMARK(BM_Day_CvodeBdfDeviation)->Unit(benchmark::kMillisecond)->MinTime(3.0)
 
 BENCHMARK(BM_FilterEpoch)->DenseRange(0, 4)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_GpsChainEpoch)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_LutSoftwareEpoch)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_LeoDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_LeoDay_CvodeAdams)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 

@@ -169,3 +169,58 @@ TEST_CASE("the convergence bound holds against the Jacobian of f by finite diffe
     CHECK(std::abs(largest - std::abs(base.lut_eigenvalue)) < 0.01 * largest);
   }
 }
+
+TEST_CASE("the iteration reaches the fixed point where the bound is below 1, one pass above") {
+  // The converged attitude θ* must satisfy θ* = θ_LS(Δφ − c(θ*)): one pass with the lookup at
+  // θ* taken as the known attitude returns θ* again (to the tolerance / (1 − |gᵀk|)). With the
+  // field scaled up until the bound exceeds 1, the software makes one pass and says so.
+  std::vector<Eigen::Vector3d> los;
+  for (auto [a, e] : std::vector<std::pair<double, double>>{
+           {10, 60}, {100, 35}, {200, 20}, {290, 45}, {45, 15}, {160, 75}}) {
+    los.emplace_back(std::cos(e * kDeg) * std::sin(a * kDeg),
+                     std::cos(e * kDeg) * std::cos(a * kDeg), std::sin(e * kDeg));
+  }
+  for (double scale : {4.0, 400.0}) {
+    auto table = std::make_shared<gpsatt::MultipathTable>(1.0);
+    for (int j = 0; j < table->elevation_cells(); ++j)
+      for (int i = 0; i < table->azimuth_cells(); ++i)
+        table->set(i, j, scale * field((i + 0.5) * kDeg, (j + 0.5 - 90.0) * kDeg), 100);
+    gpsatt::GpsAttitudeConfig c;
+    c.lut.table = table;
+    c.lut.tolerance_rad = 1e-10;
+    c.lut.max_iterations = 100;
+    const double theta = -2.0 * kDeg;
+    const Eigen::Vector3d b =
+        gpsatt::body_from_reference(theta, c.mount).transpose() * c.baseline_body;
+    gpsatt::MeasurementRecord r;
+    for (std::size_t j = 0; j < los.size(); ++j) {
+      auto& o = r.gps.observations[j];
+      o.prn = static_cast<int>(j) + 1;
+      o.pass = 1;
+      o.line_of_sight = los[j];
+      o.differential_phase_cycles = b.dot(los[j]) / gpsatt::kL1WavelengthM + 0.02;
+    }
+    r.gps.count = static_cast<int>(los.size());
+    gpsatt::GpsAttitudeSolver solver(c);
+    const auto sol = solver.update(r);
+    REQUIRE(sol.valid);
+    INFO("scale " << scale << ": bound " << sol.lut_bound << ", gᵀk " << sol.lut_eigenvalue
+                  << ", passes " << sol.lut_iterations);
+    if (scale < 100.0) {
+      REQUIRE(sol.lut_bound < 1.0);
+      CHECK(sol.lut_iterated);
+      gpsatt::GpsAttitudeConfig at_fixed_point = c;
+      at_fixed_point.lut.lookup_at_known_attitude = true;
+      at_fixed_point.survey_theta_rad = sol.theta_rad;
+      gpsatt::GpsAttitudeSolver check(at_fixed_point);
+      const auto again = check.update(r);
+      REQUIRE(again.valid);
+      CHECK(std::abs(again.theta_rad - sol.theta_rad) <
+            1e-10 / (1.0 - std::abs(sol.lut_eigenvalue)) + 1e-12);
+    } else {
+      REQUIRE(sol.lut_bound >= 1.0);
+      CHECK_FALSE(sol.lut_iterated);
+      CHECK(sol.lut_iterations == 1);
+    }
+  }
+}

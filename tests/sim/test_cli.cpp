@@ -290,3 +290,63 @@ TEST_CASE("every scenario of the project validates") {
   }
   CHECK(count >= 8);
 }
+
+TEST_CASE("lut: a table file with an error is named by file and line, exit 2, nothing written") {
+  Sandbox box;
+  const std::string scenario = std::string(GPSATT_SOURCE_DIR) + "/scenarios/lut_ground.yaml";
+  const fs::path bad = box.write("bad.csv",
+                                 "# gpsatt multipath look-up table\n# format: 1\n# cell_deg: 1\n"
+                                 "azimuth_lo_deg,elevation_lo_deg,samples,value_cycles\n"
+                                 "10,20,15,0.01\n10,20.5,15,0.01\n");
+  const Result r =
+      box.gpsatt("run " + scenario + " --set duration_s=10 --out " + box.path("out").string() +
+                 " --set receiver.software.lut.file=" + bad.string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.err, Contains("bad.csv:6") && Contains("not on the 1 deg grid"));
+  CHECK_FALSE(fs::exists(box.path("out")));
+  // A survey that does not know its attitude is refused before any work.
+  const Result s =
+      box.gpsatt("lut build " + scenario + " --set receiver.software.attitude_known=false --out " +
+                 box.path("tables").string());
+  CHECK(s.exit_code == 2);
+  CHECK_THAT(s.err, Contains("attitude_known"));
+  CHECK_FALSE(fs::exists(box.path("tables")));
+  // An unknown key of the lut section, with the nearest valid one.
+  const Result k = box.gpsatt("validate " + scenario + " --set lut.survey_dayz=2");
+  CHECK(k.exit_code == 2);
+  CHECK_THAT(k.err, Contains("survey_days"));
+}
+
+TEST_CASE("lut build writes a table that a run reads back and compensates with") {
+  // One survey day at 2 deg cells (short enough for a test), applied on day 2: the table
+  // file reads back, and the run's summary carries phase and phase_lut with phase_lut lower
+  // (the study's figure is 10.9 → 5.6 deg at 2 deg from four days; from one day the table
+  // must still take a fifth off).
+  Sandbox box;
+  const std::string scenario = std::string(GPSATT_SOURCE_DIR) + "/scenarios/lut_ground.yaml";
+  const Result b =
+      box.gpsatt("lut build " + scenario + " --set lut.survey_days=1 --cells 2 --out " +
+                 box.path("tables").string());
+  REQUIRE(b.exit_code == 0);
+  REQUIRE(fs::exists(box.path("tables") / "lut_2deg.csv"));
+  REQUIRE(fs::exists(box.path("tables") / "build.json"));
+  const std::string table = slurp(box.path("tables") / "lut_2deg.csv");
+  CHECK_THAT(table, Contains("# cell_deg: 2") && Contains("# provenance: scenario lut_ground"));
+  const Result a =
+      box.gpsatt("lut apply " + (box.path("tables") / "lut_2deg.csv").string() + " " + scenario +
+                 " --day 2 --set lut.survey_days=1 --out " + box.path("apply").string());
+  REQUIRE(a.exit_code == 0);
+  const std::string summary = slurp(box.path("apply") / "summary.json");
+  CHECK_THAT(summary, Contains("\"phase_lut\"") && Contains("\"lut\""));
+  const auto sigma = [&](const std::string& metric) {
+    const auto at = summary.find("\"" + metric + "\"");
+    REQUIRE(at != std::string::npos);
+    const auto s = summary.find("\"sigma_deg\"", at);
+    return std::stod(summary.substr(summary.find(':', s) + 1));
+  };
+  const double before = sigma("phase"), after = sigma("phase_lut");
+  INFO("before " << before << ", after " << after);
+  CHECK(after < 0.8 * before);
+  // The resolved scenario of the apply run names the table and replays the run.
+  CHECK_THAT(slurp(box.path("apply") / "scenario.yaml"), Contains("lut_2deg.csv"));
+}

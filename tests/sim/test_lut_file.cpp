@@ -1,0 +1,31 @@
+// The look-up table file: what lut build writes reads back cell for cell, bit for bit.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "sim/lut_file.hpp"
+
+TEST_CASE("a table file reads back the table it was written from") {
+  gpsatt::MultipathTable t(2.0);
+  t.set(3, 50, 0.0123456789012345, 40);
+  t.set(4, 50, -0.1, 12);
+  t.set(179, 89, 1e-17, 10);
+  t.set(10, 60, std::nan(""), 3);  // too few samples: empty, says so
+  t.provenance = {"a test"};
+  const auto path = std::filesystem::temp_directory_path() / "gpsatt-test-table.csv";
+  std::ofstream(path) << gpsatt::format_table(t, 10);
+  const gpsatt::MultipathTable r = gpsatt::read_table(path.string());
+  std::filesystem::remove(path);
+  CHECK(r.cell_deg() == 2.0);
+  CHECK(r.filled_cells() == 3);
+  CHECK(r.value(3, 50) == t.value(3, 50));
+  CHECK(r.value(4, 50) == -0.1);
+  CHECK(r.value(179, 89) == 1e-17);
+  CHECK(r.samples(3, 50) == 40);
+  CHECK_FALSE(r.has(10, 60));
+  CHECK(r.samples(10, 60) == 3);
+  REQUIRE(r.provenance.size() == 1);
+  CHECK(r.provenance[0] == "a test");
+  CHECK(std::abs(r.mean_adjacent_difference_cycles() - t.mean_adjacent_difference_cycles()) == 0.0);
+}
