@@ -42,6 +42,8 @@ class RunRecorder final : public EpochObserver {
         timeseries_->write(
             ",truth_antenna_theta_deg,raw_theta_deg,raw_valid,raw_status,adop,gps_tracked,"
             "gps_used,line_bias_mm");
+        if (lut_)
+          timeseries_->write(",lut_bound,lut_eigenvalue,lut_passes,lut_iterated,lut_corrected");
       }
       if (statistical_raw_) timeseries_->write(",raw_theta_deg,truth_raw_multipath_deg");
       for (const AttitudeFilterConfig& c : scenario.estimators) {
@@ -219,6 +221,15 @@ class RunRecorder final : public EpochObserver {
       add(e.gps_truth.count);
       add(sol.satellites_used);
       add(sol.line_bias_cycles * kL1WavelengthM * 1e3);
+      if (lut_) {
+        // Per epoch: the bound and gᵀk at the uncompensated attitude, the passes made (0: no
+        // compensation this epoch), whether it iterated, the satellites corrected.
+        add(sol.lut_bound);
+        add(sol.lut_eigenvalue);
+        add(static_cast<double>(sol.lut_iterations));
+        add_text(sol.lut_iterated ? "1" : "0");
+        add(static_cast<double>(sol.lut_corrected));
+      }
     }
     if (statistical_raw_) {
       add(e.raw_theta_rad * kToDeg);
