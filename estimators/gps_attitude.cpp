@@ -302,7 +302,14 @@ void GpsAttitudeSolver::compensate(const GpsMeasurements& gps, double bias, doub
       k[jj] = 0.0;
       if (!solution_.fixed[jj]) continue;
       double az, el, d_az, d_el;
-      direction(gps.observations[jj].line_of_sight, at, az, el, d_az, d_el);
+      if (at == reference_theta_) {  // the directions of the reference block, already computed
+        az = solution_.antenna_azimuth_rad[jj];
+        el = solution_.antenna_elevation_rad[jj];
+        d_az = reference_d_azimuth_[jj];
+        d_el = reference_d_elevation_[jj];
+      } else {
+        direction(gps.observations[jj].line_of_sight, at, az, el, d_az, d_el);
+      }
       const LutLookup v = table.lookup(az, el, lut.interpolation);
       if (!v.found) continue;
       correction[jj] = v.value_cycles;
@@ -542,13 +549,14 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
   if (config_.lut.table || config_.attitude_known) {
     // Directions and residuals at the reference attitude, before any compensation.
     const double at = config_.attitude_known ? config_.survey_theta_rad : theta;
+    reference_theta_ = at;
     const double c = std::cos(at), s = std::sin(at);
     for (int j = 0; j < n; ++j) {
       const auto jj = static_cast<std::size_t>(j);
       if (!solution_.fixed[jj]) continue;
-      double d_az, d_el;
       direction(gps.observations[jj].line_of_sight, at, solution_.antenna_azimuth_rad[jj],
-                solution_.antenna_elevation_rad[jj], d_az, d_el);
+                solution_.antenna_elevation_rad[jj], reference_d_azimuth_[jj],
+                reference_d_elevation_[jj]);
       solution_.reference_residual_cycles[jj] =
           solution_.corrected_phase_cycles[jj] - models_[jj].at(c, s);
     }

@@ -167,6 +167,10 @@ class GpsAttitudeSolver {
   double last_theta_ = 0.0;
   double normal_00_ = 0.0, normal_01_ = 0.0, normal_11_ = 1.0;  // HᵀH of the last solution
   double newton_00_ = 0.0;  // its θθ entry with the residuals' curvature
+  // The reference block's attitude and direction rates, reused by the compensation.
+  double reference_theta_ = 0.0;
+  std::array<double, kMaxTrackedSatellites> reference_d_azimuth_{};
+  std::array<double, kMaxTrackedSatellites> reference_d_elevation_{};
   std::complex<double> survey_sum_{0.0, 0.0};
   std::int64_t survey_samples_ = 0;
   double surveyed_bias_cycles_ = 0.0;
