@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -198,6 +199,74 @@ struct BuiltTables {
   long samples = 0, passes = 0, dropped = 0;
 };
 
+// A recorded survey: a run folder's observations.csv (written with the attitude known), read
+// as a stream. Each satellite's rows at consecutive epochs make a pass; rows without the
+// antenna-frame columns (not fixed) and the self-survey's first span are left out.
+void add_recorded_run(LutBuilder& builder, const std::filesystem::path& run,
+                      const Scenario& scenario) {
+  const std::filesystem::path file = run / "observations.csv";
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot open (a run folder with observations)");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header, f;
+  {
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) header.push_back(x);
+  }
+  const auto col = [&](const char* name) {
+    for (std::size_t k = 0; k < header.size(); ++k)
+      if (header[k] == name) return k;
+    throw InputError(file.string() + ":1: no column '" + name +
+                     "' (record the survey with receiver.software.attitude_known: true)");
+  };
+  const std::size_t c_t = col("t_s"), c_prn = col("prn"), c_az = col("antenna_azimuth_deg"),
+                    c_el = col("antenna_elevation_deg"), c_r = col("reference_residual_deg");
+  const double skip_s = scenario.gps.software.line_bias_mode == LineBiasMode::self_survey
+                            ? scenario.gps.software.survey_duration_s
+                            : 0.0;
+  struct Pass {
+    double last_t = -1e300;
+    std::vector<double> az, el, r;
+  };
+  std::array<Pass, 33> passes{};
+  const auto flush = [&](Pass& p) {
+    if (!p.r.empty()) builder.add_pass(p.az, p.el, p.r);
+    p.az.clear();
+    p.el.clear();
+    p.r.clear();
+  };
+  constexpr double deg = 3.14159265358979323846 / 180.0;
+  long number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    f.clear();
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    while (f.size() < header.size()) f.emplace_back();
+    try {
+      if (f[c_az].empty() || f[c_r].empty()) continue;
+      const double t = std::stod(f[c_t]);
+      const int prn = std::stoi(f[c_prn]);
+      if (prn < 1 || prn > 32) throw std::out_of_range("prn");
+      if (t < skip_s) continue;
+      Pass& p = passes[static_cast<std::size_t>(prn)];
+      if (!p.r.empty() && std::abs(t - p.last_t - scenario.sample_time_s) > 1e-6) flush(p);
+      p.last_t = t;
+      p.az.push_back(std::stod(f[c_az]) * deg);
+      p.el.push_back(std::stod(f[c_el]) * deg);
+      p.r.push_back(std::stod(f[c_r]) / 360.0);
+    } catch (const std::logic_error&) {
+      throw InputError(file.string() + ":" + std::to_string(number) +
+                       ": not a number where one "
+                       "was expected");
+    }
+  }
+  for (Pass& p : passes) flush(p);
+}
+
 BuiltTables build_tables(const LutCommandOptions& o, const LoadedScenario& base,
                          const std::vector<double>& cells) {
   const Scenario& b = base.scenario;
@@ -206,9 +275,15 @@ BuiltTables build_tables(const LutCommandOptions& o, const LoadedScenario& base,
                "seed=" + std::to_string(b.seed), "output.observations=false"});
   require_survey_scenario(survey.scenario, o.scenario_path);
   LutBuilder builder(survey.scenario.lut.fir, survey.scenario.sample_time_s);
-  SurveyCollector collector(builder, survey.scenario.sample_time_ns);
-  run_closed_loop(survey.scenario, 0, collector);
-  collector.finish();
+  if (o.from_runs.empty()) {
+    SurveyCollector collector(builder, survey.scenario.sample_time_ns);
+    run_closed_loop(survey.scenario, 0, collector);
+    collector.finish();
+  } else {
+    for (const auto& run : o.from_runs) {
+      add_recorded_run(builder, run, survey.scenario);
+    }
+  }
   BuiltTables out;
   out.cells = cells;
   out.samples = static_cast<long>(builder.samples().size());

@@ -1,7 +1,8 @@
 // gpsatt lut: the look-up-table technique end to end.
 //   build  runs the scenario's survey (lut.survey_days at the fixed, known attitude, one run),
-//          low-passes each pass's residual against the known attitude with the zero-phase FIR,
-//          and writes one table per cell size (lut_<c>deg.csv) with build.json;
+//          or reads recorded ones (--from RUN_DIR: their observations.csv), low-passes each pass's
+//          residual against the known attitude with the zero-phase FIR, and writes one table per
+//          cell size (lut_<c>deg.csv) with build.json;
 //   apply  runs one day of the scenario (lut.apply_day: its start moved on by whole days, its
 //          seed seed + day − 1, so the noise is independent of the survey's) with a table in
 //          the receiver software; summary.json carries metrics.phase and metrics.phase_lut;
@@ -22,6 +23,8 @@ struct LutCommandOptions {
   std::vector<std::string> overrides;  // --set and --seed, as for `gpsatt run`
   std::vector<double> cells_deg;       // empty: the scenario's lut.cell_deg
   std::filesystem::path out_dir;       // empty: results/<name>-lut-<command>
+  // build: recorded survey runs (folders with observations.csv) instead of simulating one.
+  std::vector<std::filesystem::path> from_runs;
 };
 
 // Each returns the text printed. Throw InputError for bad input.

@@ -108,6 +108,11 @@ int main(int argc, char** argv) {
   lut_build->add_option("scenario", scenario_path, "Scenario YAML file")->required();
   lut_build->add_option("--cells", lut_options.cells_deg, "Cell sizes, deg (default lut.cell_deg)")
       ->delimiter(',');
+  std::vector<std::string> lut_from;
+  lut_build
+      ->add_option("--from", lut_from,
+                   "Recorded survey run folders (observations.csv with the attitude known)")
+      ->check(CLI::ExistingDirectory);
   lut_common(lut_build);
   CLI::App* lut_apply = lut->add_subcommand("apply", "Run the apply day with a table");
   lut_apply->add_option("table", lut_table, "Look-up table file (from lut build)")
@@ -144,6 +149,7 @@ int main(int argc, char** argv) {
       lut_options.scenario_path = scenario_path;
       lut_options.overrides = overrides_with_seed(overrides, seed);
       lut_options.out_dir = lut_out;
+      for (const auto& f : lut_from) lut_options.from_runs.emplace_back(f);
       if (lut_build->parsed()) std::cout << gpsatt::lut_build(lut_options);
       if (lut_apply->parsed()) std::cout << gpsatt::lut_apply(lut_options, lut_table, lut_day);
       if (lut_study->parsed()) std::cout << gpsatt::lut_study(lut_options);

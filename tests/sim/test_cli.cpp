@@ -1,6 +1,7 @@
 // The gpsatt command as a user runs it: exit codes, messages, and the files it writes or not.
 #include <sys/wait.h>
 
+#include <array>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -349,4 +351,54 @@ TEST_CASE("lut build writes a table that a run reads back and compensates with")
   CHECK(after < 0.8 * before);
   // The resolved scenario of the apply run names the table and replays the run.
   CHECK_THAT(slurp(box.path("apply") / "scenario.yaml"), Contains("lut_2deg.csv"));
+}
+
+TEST_CASE("lut build from a recorded survey run gives the table of the simulated survey") {
+  // The same day, once recorded (observations.csv) and read back, once simulated in place:
+  // the same passes and samples, the cells equal to the CSV's round trip (deg → cycles, 1e-15).
+  Sandbox box;
+  const std::string scenario = std::string(GPSATT_SOURCE_DIR) + "/scenarios/lut_ground.yaml";
+  REQUIRE(box.gpsatt("run " + scenario + " --quiet --out " + box.path("rec").string()).exit_code ==
+          0);
+  REQUIRE(box.gpsatt("lut build " + scenario + " --from " + box.path("rec").string() +
+                     " --set lut.survey_days=1 --cells 4 --out " + box.path("from").string())
+              .exit_code == 0);
+  REQUIRE(box.gpsatt("lut build " + scenario + " --set lut.survey_days=1 --cells 4 --out " +
+                     box.path("sim").string())
+              .exit_code == 0);
+  const auto rows = [](const std::string& text) {
+    std::vector<std::array<double, 4>> out;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == 'a') continue;
+      std::array<double, 4> r{};
+      std::istringstream f(line);
+      std::string x;
+      for (double& v : r) {
+        std::getline(f, x, ',');
+        v = x == "empty" ? 1e9 : std::stod(x);
+      }
+      out.push_back(r);
+    }
+    return out;
+  };
+  const auto a = rows(slurp(box.path("from") / "lut_4deg.csv"));
+  const auto b = rows(slurp(box.path("sim") / "lut_4deg.csv"));
+  REQUIRE(a.size() == b.size());
+  REQUIRE(a.size() > 100);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i][0] == b[i][0]);
+    CHECK(a[i][1] == b[i][1]);
+    CHECK(a[i][2] == b[i][2]);
+    worst = std::max(worst, std::abs(a[i][3] - b[i][3]));
+  }
+  CHECK(worst < 1e-15);
+  // A folder without observations is bad input.
+  const Result bad = box.gpsatt("lut build " + scenario + " --from " + box.path("from").string() +
+                                " --out " + box.path("never").string());
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.err, Contains("observations.csv"));
+  CHECK_FALSE(fs::exists(box.path("never")));
 }
