@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace gpsatt {
@@ -189,7 +190,11 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
     const double n11 = with_bias ? used : 1.0;
     if (!with_bias) n01 = r1 = 0.0;
     if (used < (with_bias ? 2 : 1) || std::abs(n00 * n11 - n01 * n01) < 1e-12) return false;
-    const double m00 = curvature > -0.5 * n00 ? n00 + curvature : n00;
+    // The curvature may only lower the θθ entry of the matrix by half of what θ alone is
+    // determined by, the Schur complement n00 − n01²/n11 (n00 without the bias): the matrix
+    // then stays positive definite and the step goes downhill.
+    const double schur = n00 - n01 * n01 / n11;
+    const double m00 = curvature > -0.5 * schur ? n00 + curvature : n00;
     const double det = m00 * n11 - n01 * n01;
     const double delta_theta = (n11 * r0 - n01 * r1) / det;
     theta += delta_theta;
@@ -367,6 +372,9 @@ void GpsAttitudeSolver::compensate(const GpsMeasurements& gps, double bias, doub
     }
     solution_.lut_corrected = found;
     solution_.lut_correction_cycles = correction;
+    // The pass's bias unknown is relative to the phases of the first solution, from which
+    // that solution's own bias estimate was already taken out.
+    solution_.line_bias_cycles += before.line_bias_cycles - bias;
     const double change = std::abs(std::remainder(next - at, 2.0 * std::numbers::pi));
     theta = next;
     if (!iterate || change < lut.tolerance_rad || iterations >= lut.max_iterations) break;
@@ -391,6 +399,9 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
   solution_.integer.fill(0);
   solution_.corrected_phase_cycles.fill(0.0);
   solution_.lut_correction_cycles.fill(0.0);
+  solution_.antenna_azimuth_rad.fill(std::numeric_limits<double>::quiet_NaN());
+  solution_.antenna_elevation_rad.fill(std::numeric_limits<double>::quiet_NaN());
+  solution_.reference_residual_cycles.fill(std::numeric_limits<double>::quiet_NaN());
   solution_.lut_corrected = 0;
   solution_.lut_bound = 0.0;
   solution_.lut_eigenvalue = 0.0;

@@ -9,17 +9,28 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 }  // namespace
 
+bool MultipathTable::valid_cell_deg(double cell_deg) {
+  if (!(cell_deg >= 0.1) || cell_deg > 90.0) return false;
+  const double cells = 180.0 / cell_deg;
+  return std::abs(cells - std::round(cells)) < 1e-9 * cells;
+}
+
+namespace {
+int cells_over(double cell_deg, double span_deg) {
+  if (!MultipathTable::valid_cell_deg(cell_deg)) {
+    throw std::invalid_argument("look-up table cell size must lie in [0.1, 90] deg and divide 180");
+  }
+  return static_cast<int>(std::lround(span_deg / cell_deg));
+}
+}  // namespace
+
 MultipathTable::MultipathTable(double cell_deg)
     : cell_deg_(cell_deg),
-      n_azimuth_(static_cast<int>(std::ceil(360.0 / cell_deg - 1e-9))),
-      n_elevation_(static_cast<int>(std::ceil(180.0 / cell_deg - 1e-9))),
+      n_azimuth_(cells_over(cell_deg, 360.0)),
+      n_elevation_(cells_over(cell_deg, 180.0)),
       values_(static_cast<std::size_t>(n_azimuth_) * static_cast<std::size_t>(n_elevation_),
               std::numeric_limits<double>::quiet_NaN()),
-      samples_(values_.size(), 0) {
-  if (!(cell_deg > 0.0) || cell_deg > 90.0) {
-    throw std::invalid_argument("look-up table cell size must be in (0, 90] deg");
-  }
-}
+      samples_(values_.size(), 0) {}
 
 int MultipathTable::azimuth_index(double azimuth_rad) const {
   double a = std::fmod(azimuth_rad / kDeg, 360.0);
@@ -64,30 +75,36 @@ LutLookup MultipathTable::lookup(double azimuth_rad, double elevation_rad,
   }
   const double cell_rad = cell_deg_ * kDeg;
   // Bilinear over the corners that hold a value, the weights renormalised over them (a survey
-  // track fills a band of cells, so a corner across it is often empty): V = Σ w v / Σ w, and
-  // its gradient by the quotient rule, ∂V = (∂N − V ∂D) / D.
+  // track fills a band of cells, so a corner across it is often empty). The gradient: the
+  // bilinear one where all four corners hold a value; else each direction's differences over
+  // the edges whose two ends hold one, weighted as bilinear weights them (the quotient rule's
+  // gradient of the renormalised surface grows without bound next to an empty corner).
   const int ci[4] = {i0, i1, i0, i1}, cj[4] = {j0, j0, j1, j1};
   const double w[4] = {(1.0 - fu) * (1.0 - fv), fu * (1.0 - fv), (1.0 - fu) * fv, fu * fv};
-  const double w_u[4] = {-(1.0 - fv), 1.0 - fv, -fv, fv};
-  const double w_v[4] = {-(1.0 - fu), -fu, 1.0 - fu, fu};
-  double num = 0.0, den = 0.0, num_u = 0.0, den_u = 0.0, num_v = 0.0, den_v = 0.0;
+  bool present[4];
+  double x[4];
+  double num = 0.0, den = 0.0;
   for (int k = 0; k < 4; ++k) {
-    if (!has(ci[k], cj[k])) continue;
-    const double x = value(ci[k], cj[k]);
-    num += w[k] * x;
+    present[k] = has(ci[k], cj[k]);
+    x[k] = present[k] ? value(ci[k], cj[k]) : 0.0;
+    if (!present[k]) continue;
+    num += w[k] * x[k];
     den += w[k];
-    num_u += w_u[k] * x;
-    den_u += w_u[k];
-    num_v += w_v[k] * x;
-    den_v += w_v[k];
   }
   if (den > 1e-12) {
-    const double v_hat = num / den;
-    out.d_azimuth = (num_u - v_hat * den_u) / den / cell_rad;
-    out.d_elevation = clamped ? 0.0 : (num_v - v_hat * den_v) / den / cell_rad;
+    // Azimuth edges (0,1) at weight 1 − fv and (2,3) at fv; elevation edges (0,2), (1,3).
+    const auto edges = [&](int a0, int a1, double wa, int b0, int b1, double wb) {
+      double sum = 0.0, weight = 0.0;
+      if (present[a0] && present[a1]) sum += wa * (x[a1] - x[a0]), weight += wa;
+      if (present[b0] && present[b1]) sum += wb * (x[b1] - x[b0]), weight += wb;
+      return weight > 0.0 ? sum / weight : 0.0;
+    };
+    // With all four present the weights sum to 1 and this is the bilinear gradient exactly.
+    out.d_azimuth = edges(0, 1, 1.0 - fv, 2, 3, fv) / cell_rad;
+    out.d_elevation = clamped ? 0.0 : edges(0, 2, 1.0 - fu, 1, 3, fu) / cell_rad;
     if (mode == LutInterpolation::bilinear) {
       out.found = true;
-      out.value_cycles = v_hat;
+      out.value_cycles = num / den;
       return out;
     }
   }

@@ -28,7 +28,10 @@ struct LutLookup {
 
 class MultipathTable {
  public:
+  // cell_deg in [0.1, 90] deg and dividing 180 (so the grid is uniform all round); else
+  // std::invalid_argument.
   explicit MultipathTable(double cell_deg);
+  static bool valid_cell_deg(double cell_deg);
 
   double cell_deg() const { return cell_deg_; }
   int azimuth_cells() const { return n_azimuth_; }

@@ -32,8 +32,9 @@ std::string table_name(double cell_deg) { return "lut_" + format_double(cell_deg
 std::vector<double> cells_of(const LutCommandOptions& o, const Scenario& s) {
   if (o.cells_deg.empty()) return {s.lut.cell_deg};
   for (double c : o.cells_deg) {
-    if (!(c > 0.0) || c > 90.0) {
-      throw InputError("--cells: a cell size must lie in (0, 90] deg, got " + format_double(c));
+    if (!MultipathTable::valid_cell_deg(c)) {
+      throw InputError("--cells: a cell size must lie in [0.1, 90] deg and divide 180, got " +
+                       format_double(c));
     }
   }
   return o.cells_deg;
@@ -376,7 +377,13 @@ std::string lut_study(const LutCommandOptions& o) {
   require_survey_scenario(base.scenario, o.scenario_path);
   const Scenario& b = base.scenario;
   std::vector<double> cells = cells_of(o, b);
-  if (o.cells_deg.empty()) cells = {b.lut.cell_deg, 2.0 * b.lut.cell_deg, 4.0 * b.lut.cell_deg};
+  if (o.cells_deg.empty()) {
+    // c, 2c and 4c, as far as they make a grid.
+    cells = {b.lut.cell_deg};
+    for (double m : {2.0, 4.0}) {
+      if (MultipathTable::valid_cell_deg(m * b.lut.cell_deg)) cells.push_back(m * b.lut.cell_deg);
+    }
+  }
   OutputFolder folder(folder_of(o, b, "study"));
   const BuiltTables built = build_tables(o, base, cells);
   write_tables(built, b.lut.min_samples, folder.path());
@@ -417,6 +424,9 @@ std::string lut_study(const LutCommandOptions& o) {
                                            own.iterate)),
                folder.path() / "apply");
 
+  if (none.before.count() == 0 || known[0].after.count() == 0) {
+    throw std::runtime_error("the apply day has no valid solution to compare: nothing to study");
+  }
   // One satellite for the grid study: the one observed longest on the apply day.
   int prn = 0;
   std::int64_t most = -1;

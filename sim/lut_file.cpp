@@ -78,8 +78,9 @@ MultipathTable read_table(const std::string& path) {
         fail(path, number, "format '" + value + "' is not one this version reads (1)");
       }
       if (key == "cell_deg") {
-        if (!parse_double(value, cell_deg) || cell_deg <= 0.0 || cell_deg > 90.0) {
-          fail(path, number, "cell_deg must be a number in (0, 90], got '" + value + "'");
+        if (!parse_double(value, cell_deg) || !MultipathTable::valid_cell_deg(cell_deg)) {
+          fail(path, number,
+               "cell_deg must be a number in [0.1, 90] that divides 180, got '" + value + "'");
         }
         have_cell = true;
       }
@@ -94,6 +95,7 @@ MultipathTable read_table(const std::string& path) {
       have_columns = true;
       continue;
     }
+    if (line.back() == ',') fail(path, number, "a trailing comma: expected 4 fields");
     rows.push_back(line);
     row_lines.push_back(number);
   }
@@ -116,22 +118,26 @@ MultipathTable read_table(const std::string& path) {
     if (!parse_double(fields[1], el) || el < -90.0 || el >= 90.0) {
       fail(path, at, "elevation_lo_deg must be a number in [-90, 90), got '" + fields[1] + "'");
     }
-    if (!parse_double(fields[2], samples) || samples < 0.0 || samples != std::floor(samples)) {
-      fail(path, at, "samples must be a whole number, got '" + fields[2] + "'");
+    if (!parse_double(fields[2], samples) || samples < 1.0 || samples > 2147483647.0 ||
+        samples != std::floor(samples)) {
+      fail(path, at,
+           "samples must be a whole number from 1 to 2147483647, got '" + fields[2] + "'");
     }
     const double ia = az / cell_deg, ie = (el + 90.0) / cell_deg;
     if (std::abs(ia - std::round(ia)) > 1e-6 || std::abs(ie - std::round(ie)) > 1e-6) {
       fail(path, at, "the cell's corner is not on the " + format_double(cell_deg) + " deg grid");
     }
     double value = std::nan("");
-    if (fields[3] != "empty" && !parse_double(fields[3], value)) {
-      fail(path, at, "value_cycles must be a number or 'empty', got '" + fields[3] + "'");
+    if (fields[3] != "empty" && (!parse_double(fields[3], value) || std::abs(value) > 0.5)) {
+      // A multipath error beyond half a cycle is not one a phase can show.
+      fail(path, at,
+           "value_cycles must be a number in [-0.5, 0.5] or 'empty', got '" + fields[3] + "'");
     }
     const int i = static_cast<int>(std::lround(ia)), j = static_cast<int>(std::lround(ie));
     if (i >= table.azimuth_cells() || j >= table.elevation_cells()) {
       fail(path, at, "the cell lies outside the grid");
     }
-    if (table.samples(i, j) != 0 || table.has(i, j)) fail(path, at, "a second row for this cell");
+    if (table.samples(i, j) != 0) fail(path, at, "a second row for this cell");
     table.set(i, j, value, static_cast<int>(samples));
   }
   return table;

@@ -284,7 +284,8 @@ class RunRecorder final : public EpochObserver {
       } else {
         add_text("");
       }
-      if (fixed && directions_) {
+      if (fixed && directions_ && e.gps_solution.valid &&
+          !std::isnan(e.gps_solution.antenna_azimuth_rad[static_cast<std::size_t>(j)])) {
         const auto jj = static_cast<std::size_t>(j);
         add(e.gps_solution.antenna_azimuth_rad[jj] * kToDeg);
         add(e.gps_solution.antenna_elevation_rad[jj] * kToDeg);

@@ -349,7 +349,8 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
     l.survey_days = static_cast<int>(r.integer("survey_days", 4, Bounds::closed(1, 60)));
     l.apply_day =
         static_cast<int>(r.integer("apply_day", l.survey_days + 1, Bounds::closed(1, 366)));
-    l.cell_deg = r.number("cell_deg", 1.0, Bounds{0.0, 90.0, true, false});
+    l.cell_deg = r.number("cell_deg", 1.0, Bounds::closed(0.1, 90.0));
+    if (!MultipathTable::valid_cell_deg(l.cell_deg)) r.fail("cell_deg", "must divide 180");
     l.min_samples = static_cast<int>(r.integer("min_samples", 10, Bounds::closed(1, 1e9)));
     {
       MapReader f = r.map("fir");

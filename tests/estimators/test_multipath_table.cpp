@@ -221,6 +221,85 @@ TEST_CASE("the iteration reaches the fixed point where the bound is below 1, one
       REQUIRE(sol.lut_bound >= 1.0);
       CHECK_FALSE(sol.lut_iterated);
       CHECK(sol.lut_iterations == 1);
+      // Iterating by hand (each pass's lookup at the previous pass's attitude) does not
+      // settle where |gᵀk| exceeds 1: the steps do not shrink below the tolerance.
+      REQUIRE(std::abs(sol.lut_eigenvalue) > 1.0);
+      double at = sol.theta_rad, last_step = 0.0;
+      gpsatt::GpsAttitudeConfig by_hand = c;
+      by_hand.lut.lookup_at_known_attitude = true;
+      for (int k = 0; k < 20; ++k) {
+        by_hand.survey_theta_rad = at;
+        gpsatt::GpsAttitudeSolver pass(by_hand);
+        const auto next = pass.update(r);
+        REQUIRE(next.valid);
+        last_step = std::abs(next.theta_rad - at);
+        at = next.theta_rad;
+      }
+      CHECK(last_step > 1e-6);
     }
   }
+}
+
+TEST_CASE("lookups near empty cells keep a bounded gradient; grids must divide the sphere") {
+  // Two diagonal corners filled, 0 and 0.05 cycles: near the empty corners the renormalised
+  // value is finite, and the gradient must stay within the largest edge difference over a
+  // cell (no edge holds two values here, so zero), not grow as 1/distance.
+  gpsatt::MultipathTable t(1.0);
+  t.set(10, 100, 0.0, 20);
+  t.set(11, 101, 0.05, 20);
+  const double cell_rad = kDeg;
+  for (double eps : {1e-2, 1e-4, 1e-6, 1e-8}) {
+    const auto v = t.lookup((10.5 + 1.0 - eps) * kDeg, (100.5 - 90.0 + eps) * kDeg,
+                            gpsatt::LutInterpolation::bilinear);
+    REQUIRE(v.found);
+    CHECK(std::abs(v.d_azimuth) <= 0.05 / cell_rad);
+    CHECK(std::abs(v.d_elevation) <= 0.05 / cell_rad);
+  }
+  // An edge with both ends filled gives its own difference.
+  t.set(11, 100, 0.02, 20);
+  const auto e =
+      t.lookup(10.9 * kDeg, (100.5 - 90.0 + 1e-6) * kDeg, gpsatt::LutInterpolation::bilinear);
+  CHECK(std::abs(e.d_azimuth - 0.02 / cell_rad) < 1e-9 / cell_rad + 1e-6 * 0.05 / cell_rad);
+  CHECK_THROWS(gpsatt::MultipathTable(7.0));   // 180/7 is not whole: a short last cell
+  CHECK_THROWS(gpsatt::MultipathTable(0.01));  // 6.5e8 cells
+  CHECK_NOTHROW(gpsatt::MultipathTable(1.5));
+}
+
+TEST_CASE("compensation keeps the line bias the first solution estimated") {
+  // With a table of zeros the compensated solution must be the uncompensated one: θ and the
+  // bias estimate (the first solution's part and the pass's) alike.
+  std::vector<Eigen::Vector3d> los;
+  for (auto [a, e] : std::vector<std::pair<double, double>>{
+           {10, 60}, {100, 35}, {200, 20}, {290, 45}, {45, 15}, {160, 75}}) {
+    los.emplace_back(std::cos(e * kDeg) * std::sin(a * kDeg),
+                     std::cos(e * kDeg) * std::cos(a * kDeg), std::sin(e * kDeg));
+  }
+  auto zeros = std::make_shared<gpsatt::MultipathTable>(1.0);
+  for (int j = 0; j < zeros->elevation_cells(); ++j)
+    for (int i = 0; i < zeros->azimuth_cells(); ++i) zeros->set(i, j, 0.0, 100);
+  gpsatt::GpsAttitudeConfig plain;
+  plain.estimate_line_bias = true;
+  gpsatt::GpsAttitudeConfig with_table = plain;
+  with_table.lut.table = zeros;
+  const double theta = 1.0 * kDeg;
+  const Eigen::Vector3d b =
+      gpsatt::body_from_reference(theta, plain.mount).transpose() * plain.baseline_body;
+  gpsatt::MeasurementRecord r;
+  for (std::size_t j = 0; j < los.size(); ++j) {
+    auto& o = r.gps.observations[j];
+    o.prn = static_cast<int>(j) + 1;
+    o.pass = 1;
+    o.line_of_sight = los[j];
+    o.differential_phase_cycles =
+        b.dot(los[j]) / gpsatt::kL1WavelengthM + 0.07 + 0.01 * std::sin(static_cast<double>(j));
+  }
+  r.gps.count = static_cast<int>(los.size());
+  gpsatt::GpsAttitudeSolver a(plain), c(with_table);
+  const auto sa = a.update(r);
+  const auto sc = c.update(r);
+  REQUIRE(sa.valid);
+  REQUIRE(sc.valid);
+  CHECK(std::abs(sa.line_bias_cycles - 0.07) < 0.02);
+  CHECK(std::abs(sc.line_bias_cycles - sa.line_bias_cycles) < 1e-12);
+  CHECK(std::abs(sc.theta_rad - sa.theta_rad) < 1e-12);
 }
