@@ -1,5 +1,6 @@
 #include "sim/lut.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -200,12 +201,27 @@ struct BuiltTables {
   long samples = 0, passes = 0, dropped = 0;
 };
 
-// A recorded survey: a run folder's observations.csv (written with the attitude known), read
-// as a stream. Each satellite's rows at consecutive epochs make a pass; rows without the
-// antenna-frame columns (not fixed) and the self-survey's first span are left out.
-void add_recorded_run(LutBuilder& builder, const std::filesystem::path& run,
-                      const Scenario& scenario) {
+// A recorded survey: a run folder's observations.csv, read as a stream, with the run's own
+// resolved scenario.yaml for what the rows mean (it must have been made with the attitude
+// known; its sample time must be the build's, its self-survey span is left out). Each
+// satellite's rows at consecutive epochs make a pass; rows without the antenna-frame columns
+// (not fixed) are skipped. Anything else malformed is an error at its line.
+void add_recorded_run(LutBuilder& builder, const std::filesystem::path& run, double interval_s) {
   const std::filesystem::path file = run / "observations.csv";
+  const std::filesystem::path resolved = run / "scenario.yaml";
+  if (!std::filesystem::exists(resolved)) {
+    throw InputError(resolved.string() + ": missing (a run folder written by gpsatt run)");
+  }
+  const Scenario recorded = load_scenario_file(resolved.string()).scenario;
+  if (!recorded.gps.enabled || !recorded.gps.software.attitude_known) {
+    throw InputError(resolved.string() +
+                     ": the run was not made with the attitude known "
+                     "(receiver.software.attitude_known: true): its residuals are not a survey's");
+  }
+  if (std::abs(recorded.sample_time_s - interval_s) > 1e-12) {
+    throw InputError(resolved.string() + ": sample time " + format_double(recorded.sample_time_s) +
+                     " s, not the build scenario's " + format_double(interval_s) + " s");
+  }
   std::ifstream in(file);
   if (!in) throw InputError(file.string() + ": cannot open (a run folder with observations)");
   std::string line;
@@ -219,13 +235,12 @@ void add_recorded_run(LutBuilder& builder, const std::filesystem::path& run,
   const auto col = [&](const char* name) {
     for (std::size_t k = 0; k < header.size(); ++k)
       if (header[k] == name) return k;
-    throw InputError(file.string() + ":1: no column '" + name +
-                     "' (record the survey with receiver.software.attitude_known: true)");
+    throw InputError(file.string() + ":1: no column '" + name + "'");
   };
   const std::size_t c_t = col("t_s"), c_prn = col("prn"), c_az = col("antenna_azimuth_deg"),
                     c_el = col("antenna_elevation_deg"), c_r = col("reference_residual_deg");
-  const double skip_s = scenario.gps.software.line_bias_mode == LineBiasMode::self_survey
-                            ? scenario.gps.software.survey_duration_s
+  const double skip_s = recorded.gps.software.line_bias_mode == LineBiasMode::self_survey
+                            ? recorded.gps.software.survey_duration_s
                             : 0.0;
   struct Pass {
     double last_t = -1e300;
@@ -242,28 +257,48 @@ void add_recorded_run(LutBuilder& builder, const std::filesystem::path& run,
   long number = 1;
   while (std::getline(in, line)) {
     ++number;
-    f.clear();
-    std::stringstream ss(line);
-    std::string x;
-    while (std::getline(ss, x, ',')) f.push_back(x);
-    while (f.size() < header.size()) f.emplace_back();
-    try {
-      if (f[c_az].empty() || f[c_r].empty()) continue;
-      const double t = std::stod(f[c_t]);
-      const int prn = std::stoi(f[c_prn]);
-      if (prn < 1 || prn > 32) throw std::out_of_range("prn");
-      if (t < skip_s) continue;
-      Pass& p = passes[static_cast<std::size_t>(prn)];
-      if (!p.r.empty() && std::abs(t - p.last_t - scenario.sample_time_s) > 1e-6) flush(p);
-      p.last_t = t;
-      p.az.push_back(std::stod(f[c_az]) * deg);
-      p.el.push_back(std::stod(f[c_el]) * deg);
-      p.r.push_back(std::stod(f[c_r]) / 360.0);
-    } catch (const std::logic_error&) {
-      throw InputError(file.string() + ":" + std::to_string(number) +
-                       ": not a number where one "
-                       "was expected");
+    const auto bad = [&](const std::string& what) {
+      throw InputError(file.string() + ":" + std::to_string(number) + ": " + what);
+    };
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1 != header.size()) {
+      bad("expected " + std::to_string(header.size()) + " fields");
     }
+    f.clear();
+    std::size_t start = 0;
+    for (;;) {
+      const std::size_t comma = line.find(',', start);
+      f.push_back(
+          line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    double t = 0.0, prn_value = 0.0, az = 0.0, el = 0.0, r = 0.0;
+    if (!parse_finite_double(f[c_t], t)) bad("t_s is not a number");
+    if (!parse_finite_double(f[c_prn], prn_value) || prn_value != std::floor(prn_value) ||
+        prn_value < 1.0 || prn_value > 32.0) {
+      bad("prn must be a whole number from 1 to 32, got '" + f[c_prn] + "'");
+    }
+    Pass& p = passes[static_cast<std::size_t>(prn_value)];
+    if (t <= p.last_t) bad("time does not increase for PRN " + f[c_prn]);
+    if (f[c_az].empty() && f[c_el].empty() && f[c_r].empty()) {
+      p.last_t = t;
+      continue;  // not fixed: no residual
+    }
+    if (!parse_finite_double(f[c_az], az) || !parse_finite_double(f[c_el], el) ||
+        !parse_finite_double(f[c_r], r) || az < -360.0 || az > 360.0 || el < -90.0 || el > 90.0) {
+      bad("antenna_azimuth_deg, antenna_elevation_deg and reference_residual_deg must be "
+          "numbers (azimuth within ±360, elevation within ±90)");
+    }
+    if (t < skip_s) {
+      p.last_t = t;
+      continue;
+    }
+    if (!p.r.empty() && std::abs(t - p.last_t - interval_s) > 1e-6) flush(p);
+    p.last_t = t;
+    p.az.push_back(az * deg);
+    p.el.push_back(el * deg);
+    p.r.push_back(r / 360.0);
   }
   for (Pass& p : passes) flush(p);
 }
@@ -282,8 +317,12 @@ BuiltTables build_tables(const LutCommandOptions& o, const LoadedScenario& base,
     collector.finish();
   } else {
     for (const auto& run : o.from_runs) {
-      add_recorded_run(builder, run, survey.scenario);
+      add_recorded_run(builder, run, survey.scenario.sample_time_s);
     }
+  }
+  if (builder.samples().empty()) {
+    throw InputError(std::string("the survey left no samples: no pass reached the FIR's ") +
+                     std::to_string(survey.scenario.lut.fir.order + 1) + " epochs");
   }
   BuiltTables out;
   out.cells = cells;
@@ -293,13 +332,22 @@ BuiltTables build_tables(const LutCommandOptions& o, const LoadedScenario& base,
   const FirConfig& fir = survey.scenario.lut.fir;
   for (double c : cells) {
     MultipathTable t = builder.build(c, survey.scenario.lut.min_samples);
-    t.provenance = {"scenario " + survey.scenario.name + " (" + o.scenario_path + "), seed " +
-                        std::to_string(survey.scenario.seed) + ", survey " +
-                        std::to_string(survey.scenario.lut.survey_days) +
-                        " days at the known attitude " +
-                        format_double(survey.scenario.gps.software.survey_theta_rad * 180.0 /
-                                      3.14159265358979323846) +
-                        " deg",
+    std::string source;
+    if (o.from_runs.empty()) {
+      source = "scenario " + survey.scenario.name + " (" + o.scenario_path + "), seed " +
+               std::to_string(survey.scenario.seed) + ", survey " +
+               std::to_string(survey.scenario.lut.survey_days) + " days at the known attitude " +
+               format_double(survey.scenario.gps.software.survey_theta_rad * 180.0 /
+                             3.14159265358979323846) +
+               " deg";
+    } else {
+      source = "recorded survey runs:";
+      for (const auto& run : o.from_runs) {
+        source.push_back(' ');  // (appending: " " + s trips g++ 12's false -Wrestrict)
+        source.append(run.string());
+      }
+    }
+    t.provenance = {source,
                     "residual against the known attitude, zero-phase FIR low-pass: cut-off " +
                         format_double(fir.cutoff_hz) + " Hz, order " + std::to_string(fir.order) +
                         ", " + to_string(fir.window) + " window; " + std::to_string(out.passes) +

@@ -45,13 +45,13 @@ namespace {
   throw InputError(path + ":" + std::to_string(line) + ": " + message);
 }
 
-bool parse_double(const std::string& text, double& value) {
+}  // namespace
+
+bool parse_finite_double(const std::string& text, double& value) {
   const char* end = text.data() + text.size();
   const auto r = std::from_chars(text.data(), end, value);
   return r.ec == std::errc() && r.ptr == end && std::isfinite(value);
 }
-
-}  // namespace
 
 MultipathTable read_table(const std::string& path) {
   std::ifstream in(path);
@@ -59,7 +59,7 @@ MultipathTable read_table(const std::string& path) {
   std::string line;
   int number = 0;
   double cell_deg = 0.0;
-  bool have_cell = false, have_columns = false;
+  bool have_cell = false, have_columns = false, have_format = false;
   std::vector<std::string> provenance;
   std::vector<std::string> rows;
   std::vector<int> row_lines;
@@ -68,17 +68,23 @@ MultipathTable read_table(const std::string& path) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     if (line[0] == '#') {
+      if (have_columns) fail(path, number, "a header line after the column line");
       const auto colon = line.find(':');
       if (colon == std::string::npos) continue;
       std::string key = line.substr(1, colon - 1);
       std::string value = line.substr(colon + 1);
       key.erase(0, key.find_first_not_of(' '));
       value.erase(0, value.find_first_not_of(' '));
-      if (key == "format" && value != "1") {
-        fail(path, number, "format '" + value + "' is not one this version reads (1)");
+      if ((key == "format" && have_format) || (key == "cell_deg" && have_cell)) {
+        fail(path, number, "a second '# " + key + ":' line");
+      }
+      if (key == "format") {
+        if (value != "1")
+          fail(path, number, "format '" + value + "' is not one this version reads (1)");
+        have_format = true;
       }
       if (key == "cell_deg") {
-        if (!parse_double(value, cell_deg) || !MultipathTable::valid_cell_deg(cell_deg)) {
+        if (!parse_finite_double(value, cell_deg) || !MultipathTable::valid_cell_deg(cell_deg)) {
           fail(path, number,
                "cell_deg must be a number in [0.1, 90] that divides 180, got '" + value + "'");
         }
@@ -99,6 +105,7 @@ MultipathTable read_table(const std::string& path) {
     rows.push_back(line);
     row_lines.push_back(number);
   }
+  if (!have_format) fail(path, number, "no '# format:' line: not a look-up table file");
   if (!have_cell) fail(path, number, "no '# cell_deg:' line in the header");
   if (!have_columns) fail(path, number, "no column line: not a look-up table file");
   MultipathTable table(cell_deg);
@@ -112,13 +119,13 @@ MultipathTable read_table(const std::string& path) {
     if (fields.size() != 4)
       fail(path, at, "expected 4 fields, got " + std::to_string(fields.size()));
     double az, el, samples;
-    if (!parse_double(fields[0], az) || az < 0.0 || az >= 360.0) {
+    if (!parse_finite_double(fields[0], az) || az < 0.0 || az >= 360.0) {
       fail(path, at, "azimuth_lo_deg must be a number in [0, 360), got '" + fields[0] + "'");
     }
-    if (!parse_double(fields[1], el) || el < -90.0 || el >= 90.0) {
+    if (!parse_finite_double(fields[1], el) || el < -90.0 || el >= 90.0) {
       fail(path, at, "elevation_lo_deg must be a number in [-90, 90), got '" + fields[1] + "'");
     }
-    if (!parse_double(fields[2], samples) || samples < 1.0 || samples > 2147483647.0 ||
+    if (!parse_finite_double(fields[2], samples) || samples < 1.0 || samples > 2147483647.0 ||
         samples != std::floor(samples)) {
       fail(path, at,
            "samples must be a whole number from 1 to 2147483647, got '" + fields[2] + "'");
@@ -128,7 +135,7 @@ MultipathTable read_table(const std::string& path) {
       fail(path, at, "the cell's corner is not on the " + format_double(cell_deg) + " deg grid");
     }
     double value = std::nan("");
-    if (fields[3] != "empty" && (!parse_double(fields[3], value) || std::abs(value) > 0.5)) {
+    if (fields[3] != "empty" && (!parse_finite_double(fields[3], value) || std::abs(value) > 0.5)) {
       // A multipath error beyond half a cycle is not one a phase can show.
       fail(path, at,
            "value_cycles must be a number in [-0.5, 0.5] or 'empty', got '" + fields[3] + "'");

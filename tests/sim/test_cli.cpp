@@ -399,6 +399,40 @@ TEST_CASE("lut build from a recorded survey run gives the table of the simulated
   const Result bad = box.gpsatt("lut build " + scenario + " --from " + box.path("from").string() +
                                 " --out " + box.path("never").string());
   CHECK(bad.exit_code == 2);
-  CHECK_THAT(bad.err, Contains("observations.csv"));
+  CHECK_THAT(bad.err, Contains("scenario.yaml"));
+  CHECK_FALSE(fs::exists(box.path("never")));
+  // A run whose software did not know the attitude is no survey.
+  REQUIRE(box.gpsatt("run " + scenario + " --quiet --set duration_s=100 " +
+                     "--set receiver.software.attitude_known=false --out " +
+                     box.path("unknown").string())
+              .exit_code == 0);
+  const Result unknown =
+      box.gpsatt("lut build " + scenario + " --from " + box.path("unknown").string() + " --out " +
+                 box.path("never").string());
+  CHECK(unknown.exit_code == 2);
+  CHECK_THAT(unknown.err, Contains("attitude known"));
+  // A malformed row is reported at its line: a NaN azimuth on line 3.
+  fs::create_directories(box.path("broken"));
+  fs::copy_file(box.path("rec") / "scenario.yaml", box.path("broken") / "scenario.yaml");
+  {
+    std::ifstream in(box.path("rec") / "observations.csv");
+    std::ofstream out(box.path("broken") / "observations.csv");
+    std::string line;
+    for (int n = 1; n <= 5 && std::getline(in, line); ++n) {
+      if (n == 3) {
+        // The antenna azimuth is the fourth field from the end.
+        std::size_t cut = line.size();
+        for (int k = 0; k < 4; ++k) cut = line.rfind(',', cut - 1);
+        const std::size_t next = line.find(',', cut + 1);
+        line = line.substr(0, cut + 1) + "nan" + line.substr(next);
+      }
+      out << line << '\n';
+    }
+  }
+  const Result broken =
+      box.gpsatt("lut build " + scenario + " --from " + box.path("broken").string() + " --out " +
+                 box.path("never").string());
+  CHECK(broken.exit_code == 2);
+  CHECK_THAT(broken.err, Contains("observations.csv:3:"));
   CHECK_FALSE(fs::exists(box.path("never")));
 }

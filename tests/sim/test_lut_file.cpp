@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "sim/lut_file.hpp"
+#include "sim/yaml_reader.hpp"
 
 TEST_CASE("a table file reads back the table it was written from") {
   gpsatt::MultipathTable t(2.0);
@@ -28,4 +29,28 @@ TEST_CASE("a table file reads back the table it was written from") {
   REQUIRE(r.provenance.size() == 1);
   CHECK(r.provenance[0] == "a test");
   CHECK(std::abs(r.mean_adjacent_difference_cycles() - t.mean_adjacent_difference_cycles()) == 0.0);
+}
+
+TEST_CASE("a table file's header cannot be overridden or moved") {
+  const auto path = std::filesystem::temp_directory_path() / "gpsatt-test-table-bad.csv";
+  const std::string head = "# format: 1\n# cell_deg: 4\n";
+  const std::string columns = "azimuth_lo_deg,elevation_lo_deg,samples,value_cycles\n";
+  const auto message = [&](const std::string& text) {
+    std::ofstream(path) << text;
+    try {
+      gpsatt::read_table(path.string());
+    } catch (const gpsatt::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  using Catch::Matchers::Contains;
+  CHECK_THAT(message(head + columns + "0,2,5,0.01\n# cell_deg: 2\n"),
+             Contains(":5:") && Contains("after the column line"));
+  CHECK_THAT(message(head + "# cell_deg: 2\n" + columns), Contains(":3:") && Contains("second"));
+  CHECK_THAT(message("# cell_deg: 4\n" + columns), Contains("format"));
+  CHECK_THAT(message(head + columns + "0,2,5,0.6\n"), Contains(":4:") && Contains("[-0.5, 0.5]"));
+  CHECK_THAT(message(head + columns + "0,2,0,0.1\n"), Contains(":4:") && Contains("samples"));
+  CHECK_THAT(message("# format: 1\n# cell_deg: 7\n" + columns), Contains("divides 180"));
+  std::filesystem::remove(path);
 }
