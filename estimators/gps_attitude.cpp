@@ -166,8 +166,8 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
   // curvature Σ r (a cos θ + b sin θ), so convergence stays quadratic with multipath in the
   // residuals (Gauss–Newton alone converges only linearly then, by their share of the
   // curvature). Two iterations at 1 Hz; it stops once a step is below 1e-10 rad, which
-  // leaves an error of the order of its square. Where the curvature term would make the
-  // matrix less than half HᵀH (far from the solution), it is left out: a Gauss–Newton step.
+  // leaves an error of the order of its square. Far from the solution the curvature can be
+  // negative enough to spoil the step; there it is left out (a Gauss–Newton step, see below).
   // The 2 × 2 system is solved in closed form.
   for (int iteration = 0; iteration < 10; ++iteration) {
     const double c = std::cos(theta), s = std::sin(theta);
