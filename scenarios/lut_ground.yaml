@@ -10,8 +10,9 @@
 #                                                 study 1, 2, 4 deg and none, the error budget
 #   gpsatt lut build scenarios/lut_ground.yaml    the tables alone
 #   gpsatt lut apply TABLE scenarios/lut_ground.yaml   day 5 with a table, a run's outputs
-# It reproduces: 10.8 → 6.1 deg (1σ) with 1 deg cells, the grid study 5.06 / 6.09 / 7.13 /
-# 9.99 deg for one satellite, and the budget 10.8 / 6.1 / 3.1 / 4.4 / 5.4 deg.
+# The paper: 10.8 → 6.1 deg (1σ) with 1 deg cells, the grid study 5.06 / 6.09 / 7.13 / 9.99
+# deg for one satellite, the budget 10.8 / 6.1 / 3.1 / 4.4 / 5.4 deg. Measured (seed 1):
+# 10.9 → 5.36 deg; PRN 11 5.02 / 5.48 / 6.85 / 11.6; budget 10.9 / 5.36 / 3.45 / 0.48 / 3.48.
 name: lut_ground
 seed: 1
 duration_s: 86400
