@@ -328,23 +328,17 @@ void GpsAttitudeSolver::compensate(const GpsMeasurements& gps, double bias, doub
   {
     const double c = std::cos(theta0), s = std::sin(theta0);
     const double det_newton = newton_00_ * normal_11_ - normal_01_ * normal_01_;
-    double k_norm2 = 0.0, eigenvalue = 0.0;
+    double k_norm2 = 0.0, g_norm2 = 0.0, eigenvalue = 0.0;
     for (int j = 0; j < n; ++j) {
       const auto jj = static_cast<std::size_t>(j);
       if (!solution_.fixed[jj]) continue;
       // ∂θ/∂Δφ_j, the θ row of the Newton matrix's inverse times h_j (with the residuals'
       // curvature, which Δφ moves too: it is the derivative of the solution actually found).
+      // ‖g‖ = √(Σ g_j²); for the Gauss–Newton matrix it would be σ_θ = √((HᵀH)⁻¹_θθ).
       const double g = (normal_11_ * models_[jj].rate(c, s) - normal_01_) / det_newton;
       k_norm2 += k[jj] * k[jj];
-      eigenvalue += g * k[jj];
-    }
-    // ‖g‖ = √(Σ g_j²); for the Gauss–Newton matrix it is σ_θ = √((HᵀH)⁻¹_θθ).
-    double g_norm2 = 0.0;
-    for (int j = 0; j < n; ++j) {
-      const auto jj = static_cast<std::size_t>(j);
-      if (!solution_.fixed[jj]) continue;
-      const double g = (normal_11_ * models_[jj].rate(c, s) - normal_01_) / det_newton;
       g_norm2 += g * g;
+      eigenvalue += g * k[jj];
     }
     solution_.lut_bound = std::sqrt(g_norm2) * std::sqrt(k_norm2);
     solution_.lut_eigenvalue = eigenvalue;

@@ -56,11 +56,14 @@ ReflectedRay point_scattering(const PointScatterer& point, const Eigen::Vector3d
   return ray;
 }
 
-CompositeSignal composite(std::complex<double> sum) {
-  const std::complex<double> total = 1.0 + sum;
-  // √(re² + im²) rather than std::abs (hypot): no overflow is possible near 1, and it is faster.
-  return {std::atan2(total.imag(), total.real()),
-          std::sqrt(total.real() * total.real() + total.imag() * total.imag())};
+DifferentialComposite differential_composite(std::complex<double> sum_1,
+                                             std::complex<double> sum_2) {
+  const std::complex<double> z1 = 1.0 + sum_1, z2 = 1.0 + sum_2;
+  const std::complex<double> product = z1 * std::conj(z2);
+  // atan(y/x) where x > 0 (always, but for coefficients summing near 1): a third cheaper.
+  return {product.real() > 0.0 ? std::atan(product.imag() / product.real())
+                               : std::atan2(product.imag(), product.real()),
+          {std::norm(z1), std::norm(z2)}};
 }
 
 double RecordedStream::at(double t) const {

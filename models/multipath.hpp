@@ -66,13 +66,16 @@ std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
 ReflectedRay point_scattering(const PointScatterer& point, const Eigen::Vector3d& antenna,
                               const Eigen::Vector3d& line_of_sight);
 
-// Composite of the direct signal and the reflections Σ α_i e^{jβ_i}: phase error
-// ψ = arg(1 + Σ) and amplitude factor |1 + Σ|.
-struct CompositeSignal {
+// The composite of the direct signal and the reflections at each antenna, z_a = 1 + Σ α e^{jβ}:
+// the differential phase error ψ1 − ψ2 = arg(z1 z̄2) (one arctangent in place of two; equal
+// to arg z1 − arg z2 while |ψ1 − ψ2| < π, which holds whenever the coefficients sum below 1)
+// and each antenna's power factor |z_a|² (what C/N0 moves by).
+struct DifferentialComposite {
   double phase_error_rad = 0.0;
-  double amplitude_factor = 1.0;
+  std::array<double, 2> power_factor = {1.0, 1.0};
 };
-CompositeSignal composite(std::complex<double> reflections_sum);
+DifferentialComposite differential_composite(std::complex<double> reflections_sum_1,
+                                             std::complex<double> reflections_sum_2);
 
 struct Ar1Params {
   double a = 0.98;

@@ -144,17 +144,9 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
           phasor(point.coefficient * relative_gain(ray, site), ray.extra_path_m, point.phase_rad);
     }
   }
-  // The composite of the direct signal and the reflections, z = 1 + Σ α e^{jβ}, at each
-  // antenna: its power |z|², and ψ1 − ψ2 = arg(z1 z̄2), one atan2 in place of two (see
-  // composite() for one antenna); the two agree while |ψ1 − ψ2| < π, which holds whenever the
-  // coefficients sum below 1.
-  const std::complex<double> z0 = 1.0 + sum[0], z1 = 1.0 + sum[1];
-  power = {std::norm(z0), std::norm(z1)};
-  const std::complex<double> product = z0 * std::conj(z1);
-  // atan(y/x) where x > 0 (always, but for coefficients summing near 1): a third cheaper.
-  differential_cycles = (product.real() > 0.0 ? std::atan(product.imag() / product.real())
-                                              : std::atan2(product.imag(), product.real())) /
-                        two_pi;
+  const DifferentialComposite c = differential_composite(sum[0], sum[1]);
+  power = c.power_factor;
+  differential_cycles = c.phase_error_rad / two_pi;
 }
 
 namespace {

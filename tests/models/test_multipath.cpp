@@ -73,9 +73,17 @@ TEST_CASE("the composite of direct and reflected signals is the two-ray phase an
         in_phase += signal * std::cos(wt) * 2.0 / 64.0;
         quadrature -= signal * std::sin(wt) * 2.0 / 64.0;
       }
-      const auto c = gpsatt::composite(std::polar(alpha, beta));
+      // At antenna 1; antenna 2 sees no reflection, so the differential error is antenna 1's.
+      const auto c = gpsatt::differential_composite(std::polar(alpha, beta), 0.0);
       CHECK_THAT(c.phase_error_rad, WithinAbs(std::atan2(quadrature, in_phase), 1e-12));
-      CHECK_THAT(c.amplitude_factor, WithinAbs(std::hypot(in_phase, quadrature), 1e-12));
+      CHECK_THAT(std::sqrt(c.power_factor[0]), WithinAbs(std::hypot(in_phase, quadrature), 1e-12));
+      CHECK(c.power_factor[1] == 1.0);
+      // Both antennas reflected: the difference of the two one-antenna errors.
+      const auto d =
+          gpsatt::differential_composite(std::polar(alpha, beta), std::polar(alpha, beta + 0.7));
+      CHECK_THAT(d.phase_error_rad, WithinAbs(std::arg(1.0 + std::polar(alpha, beta)) -
+                                                  std::arg(1.0 + std::polar(alpha, beta + 0.7)),
+                                              1e-12));
     }
   }
 }
