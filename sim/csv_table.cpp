@@ -1,20 +1,23 @@
 #include "sim/csv_table.hpp"
 
-#include <fstream>
-#include <sstream>
-
 #include "sim/yaml_reader.hpp"
 
 namespace gpsatt {
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
+// Fields of one line (no allocation once `fields` has grown); a trailing comma ends with an
+// empty field, and a carriage return is dropped.
+void split(std::string& line, std::vector<std::string>& fields) {
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  fields.clear();
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    fields.emplace_back(line, start,
+                        comma == std::string::npos ? std::string::npos : comma - start);
+    if (comma == std::string::npos) return;
+    start = comma + 1;
+  }
 }
 
 }  // namespace
@@ -26,24 +29,36 @@ int CsvTable::column(const std::string& name) const {
   return -1;
 }
 
-CsvTable read_csv_table(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in)
-    throw InputError(path.string() + ": error: cannot open (not a run folder with a time series?)");
-  CsvTable table;
-  std::string line;
-  std::getline(in, line);
-  table.header = split(line);
-  int number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    table.rows.push_back(split(line));
-    if (table.rows.back().size() != table.header.size()) {
-      throw InputError(path.string() + ":" + std::to_string(number) +
-                       ": error: " + std::to_string(table.rows.back().size()) +
-                       " fields, the header has " + std::to_string(table.header.size()));
-    }
+CsvReader::CsvReader(const std::filesystem::path& path) : path_(path), in_(path) {
+  if (!in_) throw InputError(path.string() + ": error: cannot open (not a run folder?)");
+  std::getline(in_, text_);
+  split(text_, header_);
+}
+
+std::size_t CsvReader::column(const std::string& name) const {
+  for (std::size_t i = 0; i < header_.size(); ++i) {
+    if (header_[i] == name) return i;
   }
+  throw InputError(path_.string() + ":1: error: no column '" + name + "'");
+}
+
+bool CsvReader::next() {
+  if (!std::getline(in_, text_)) return false;
+  ++line_;
+  split(text_, fields_);
+  if (fields_.size() != header_.size()) {
+    throw InputError(path_.string() + ":" + std::to_string(line_) +
+                     ": error: " + std::to_string(fields_.size()) + " fields, the header has " +
+                     std::to_string(header_.size()));
+  }
+  return true;
+}
+
+CsvTable read_csv_table(const std::filesystem::path& path) {
+  CsvReader reader(path);
+  CsvTable table;
+  table.header = reader.header();
+  while (reader.next()) table.rows.push_back(reader.fields());
   return table;
 }
 

@@ -10,6 +10,7 @@
 
 #include "estimators/lut_builder.hpp"
 #include "sim/closed_loop.hpp"
+#include "sim/csv_table.hpp"
 #include "sim/lut_file.hpp"
 #include "sim/output_files.hpp"
 #include "sim/run.hpp"
@@ -222,23 +223,11 @@ void add_recorded_run(LutBuilder& builder, const std::filesystem::path& run, dou
     throw InputError(resolved.string() + ": sample time " + format_double(recorded.sample_time_s) +
                      " s, not the build scenario's " + format_double(interval_s) + " s");
   }
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot open (a run folder with observations)");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header, f;
-  {
-    std::stringstream ss(line);
-    std::string x;
-    while (std::getline(ss, x, ',')) header.push_back(x);
-  }
-  const auto col = [&](const char* name) {
-    for (std::size_t k = 0; k < header.size(); ++k)
-      if (header[k] == name) return k;
-    throw InputError(file.string() + ":1: no column '" + name + "'");
-  };
-  const std::size_t c_t = col("t_s"), c_prn = col("prn"), c_az = col("antenna_azimuth_deg"),
-                    c_el = col("antenna_elevation_deg"), c_r = col("reference_residual_deg");
+  CsvReader csv(file);
+  const std::size_t c_t = csv.column("t_s"), c_prn = csv.column("prn"),
+                    c_az = csv.column("antenna_azimuth_deg"),
+                    c_el = csv.column("antenna_elevation_deg"),
+                    c_r = csv.column("reference_residual_deg");
   const double skip_s = recorded.gps.software.line_bias_mode == LineBiasMode::self_survey
                             ? recorded.gps.software.survey_duration_s
                             : 0.0;
@@ -254,25 +243,11 @@ void add_recorded_run(LutBuilder& builder, const std::filesystem::path& run, dou
     p.r.clear();
   };
   constexpr double deg = 3.14159265358979323846 / 180.0;
-  long number = 1;
-  while (std::getline(in, line)) {
-    ++number;
+  while (csv.next()) {
     const auto bad = [&](const std::string& what) {
-      throw InputError(file.string() + ":" + std::to_string(number) + ": " + what);
+      throw InputError(file.string() + ":" + std::to_string(csv.line()) + ": " + what);
     };
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1 != header.size()) {
-      bad("expected " + std::to_string(header.size()) + " fields");
-    }
-    f.clear();
-    std::size_t start = 0;
-    for (;;) {
-      const std::size_t comma = line.find(',', start);
-      f.push_back(
-          line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
+    const std::vector<std::string>& f = csv.fields();
     double t = 0.0, prn_value = 0.0, az = 0.0, el = 0.0, r = 0.0;
     if (!parse_finite_double(f[c_t], t)) bad("t_s is not a number");
     if (!parse_finite_double(f[c_prn], prn_value) || prn_value != std::floor(prn_value) ||

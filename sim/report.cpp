@@ -82,37 +82,17 @@ std::string report_lut_study(const std::filesystem::path& dir, const nlohmann::j
   const std::filesystem::path observations = dir / "apply" / "observations.csv";
   bool fig7 = false;
   if (std::filesystem::exists(observations)) {
-    // Streamed: a day's observations are too many rows to hold as text.
-    std::ifstream in(observations);
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> header;
-    {
-      std::stringstream ss(line);
-      std::string f;
-      while (std::getline(ss, f, ',')) header.push_back(f);
-    }
-    const auto col = [&](const char* name) {
-      for (std::size_t k = 0; k < header.size(); ++k)
-        if (header[k] == name) return static_cast<int>(k);
-      throw InputError(observations.string() + ": no column " + name);
-    };
-    const int c_t = col("t_s"), c_prn = col("prn"), c_before = col("truth_phase_error_deg"),
-              c_corr = col("lut_correction_deg");
+    CsvReader csv(observations);  // streamed: a day's observations are many rows
+    const std::size_t c_t = csv.column("t_s"), c_prn = csv.column("prn"),
+                      c_before = csv.column("truth_phase_error_deg"),
+                      c_corr = csv.column("lut_correction_deg");
+    const std::string prn_text = std::to_string(prn);
     std::ofstream out(data / "fig7.dat");
-    std::vector<std::string> f;
-    while (std::getline(in, line)) {
-      f.clear();
-      std::stringstream ss(line);
-      std::string x;
-      while (std::getline(ss, x, ',')) f.push_back(x);
-      while (f.size() < header.size()) f.emplace_back();
-      if (std::stoi(f[static_cast<std::size_t>(c_prn)]) != prn) continue;
-      const std::string& b = f[static_cast<std::size_t>(c_before)];
-      const std::string& c = f[static_cast<std::size_t>(c_corr)];
-      if (b.empty() || c.empty()) continue;
-      out << f[static_cast<std::size_t>(c_t)] << ' ' << b << ' '
-          << format_double(std::stod(b) - std::stod(c)) << '\n';
+    while (csv.next()) {
+      const std::vector<std::string>& f = csv.fields();
+      if (f[c_prn] != prn_text || f[c_before].empty() || f[c_corr].empty()) continue;
+      out << f[c_t] << ' ' << f[c_before] << ' '
+          << format_double(std::stod(f[c_before]) - std::stod(f[c_corr])) << '\n';
       fig7 = true;
     }
   }
