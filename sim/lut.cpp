@@ -54,11 +54,54 @@ void require_survey_scenario(const Scenario& s, const std::string& path) {
   }
 }
 
-// Collects each satellite's pass of residuals against the known attitude, one sample per
-// epoch, and hands finished passes (a new pass, a gap, the end) to the builder.
+// Cuts each satellite's survey samples into passes for the builder: a pass ends where the
+// satellite's pass number changes, a sample is missing (the next is not one interval later),
+// or at the end.
+class PassSplitter {
+ public:
+  PassSplitter(LutBuilder& builder, double interval_s) : builder_(builder), dt_(interval_s) {}
+
+  void add(int prn, std::uint32_t pass, double t_s, double azimuth_rad, double elevation_rad,
+           double residual_cycles) {
+    Pass& p = passes_[static_cast<std::size_t>(prn)];
+    if (!p.residual.empty() && (pass != p.pass || std::abs(t_s - p.last_t_s - dt_) > 1e-6)) {
+      flush(p);
+    }
+    p.pass = pass;
+    p.last_t_s = t_s;
+    p.azimuth.push_back(azimuth_rad);
+    p.elevation.push_back(elevation_rad);
+    p.residual.push_back(residual_cycles);
+  }
+  // The satellite's pass ends here (it was not seen this epoch).
+  void end(int prn) { flush(passes_[static_cast<std::size_t>(prn)]); }
+  void finish() {
+    for (Pass& p : passes_) flush(p);
+  }
+
+ private:
+  struct Pass {
+    std::uint32_t pass = 0;
+    double last_t_s = 0.0;
+    std::vector<double> azimuth, elevation, residual;
+  };
+  void flush(Pass& p) {
+    if (p.residual.empty()) return;
+    builder_.add_pass(p.azimuth, p.elevation, p.residual);
+    p.azimuth.clear();
+    p.elevation.clear();
+    p.residual.clear();
+  }
+  LutBuilder& builder_;
+  double dt_;
+  std::array<Pass, 33> passes_{};
+};
+
+// The simulated survey: each epoch's fixed satellites, their residuals against the known
+// attitude, into passes.
 class SurveyCollector final : public EpochObserver {
  public:
-  SurveyCollector(LutBuilder& builder, TimeNs sample_ns) : builder_(builder), dt_(sample_ns) {}
+  explicit SurveyCollector(PassSplitter& passes) : passes_(passes) {}
 
   void on_epoch(const EpochRecord& e) override {
     if (!e.has_gps) return;
@@ -69,41 +112,18 @@ class SurveyCollector final : public EpochObserver {
         const auto jj = static_cast<std::size_t>(j);
         if (!sol.fixed[jj]) continue;
         const GpsObservation& o = e.measurements.gps.observations[jj];
-        Segment& s = segments_[static_cast<std::size_t>(o.prn)];
-        if (!s.residual.empty() && (o.pass != s.pass || e.t_ns - s.last_ns != dt_)) flush(s);
-        s.pass = o.pass;
-        s.last_ns = e.t_ns;
-        s.azimuth.push_back(sol.antenna_azimuth_rad[jj]);
-        s.elevation.push_back(sol.antenna_elevation_rad[jj]);
-        s.residual.push_back(sol.reference_residual_cycles[jj]);
+        passes_.add(o.prn, o.pass, to_seconds(e.t_ns), sol.antenna_azimuth_rad[jj],
+                    sol.antenna_elevation_rad[jj], sol.reference_residual_cycles[jj]);
         seen[static_cast<std::size_t>(o.prn)] = true;
       }
     }
-    for (std::size_t prn = 0; prn < segments_.size(); ++prn) {
-      if (!seen[prn] && !segments_[prn].residual.empty()) flush(segments_[prn]);
-    }
-  }
-  void finish() {
-    for (Segment& s : segments_) {
-      if (!s.residual.empty()) flush(s);
+    for (int prn = 1; prn <= 32; ++prn) {
+      if (!seen[static_cast<std::size_t>(prn)]) passes_.end(prn);
     }
   }
 
  private:
-  struct Segment {
-    std::uint32_t pass = 0;
-    TimeNs last_ns = 0;
-    std::vector<double> azimuth, elevation, residual;
-  };
-  void flush(Segment& s) {
-    builder_.add_pass(s.azimuth, s.elevation, s.residual);
-    s.azimuth.clear();
-    s.elevation.clear();
-    s.residual.clear();
-  }
-  LutBuilder& builder_;
-  TimeNs dt_;
-  std::array<Segment, 33> segments_{};
+  PassSplitter& passes_;
 };
 
 // The apply day's differential-phase error before and after compensation, overall and per
@@ -231,17 +251,9 @@ void add_recorded_run(LutBuilder& builder, const std::filesystem::path& run, dou
   const double skip_s = recorded.gps.software.line_bias_mode == LineBiasMode::self_survey
                             ? recorded.gps.software.survey_duration_s
                             : 0.0;
-  struct Pass {
-    double last_t = -1e300;
-    std::vector<double> az, el, r;
-  };
-  std::array<Pass, 33> passes{};
-  const auto flush = [&](Pass& p) {
-    if (!p.r.empty()) builder.add_pass(p.az, p.el, p.r);
-    p.az.clear();
-    p.el.clear();
-    p.r.clear();
-  };
+  PassSplitter passes(builder, interval_s);
+  std::array<double, 33> last_t{};
+  last_t.fill(-1e300);
   constexpr double deg = 3.14159265358979323846 / 180.0;
   while (csv.next()) {
     const auto bad = [&](const std::string& what) {
@@ -254,28 +266,20 @@ void add_recorded_run(LutBuilder& builder, const std::filesystem::path& run, dou
         prn_value < 1.0 || prn_value > 32.0) {
       bad("prn must be a whole number from 1 to 32, got '" + f[c_prn] + "'");
     }
-    Pass& p = passes[static_cast<std::size_t>(prn_value)];
-    if (t <= p.last_t) bad("time does not increase for PRN " + f[c_prn]);
-    if (f[c_az].empty() && f[c_el].empty() && f[c_r].empty()) {
-      p.last_t = t;
-      continue;  // not fixed: no residual
-    }
+    const int prn = static_cast<int>(prn_value);
+    if (t <= last_t[static_cast<std::size_t>(prn)])
+      bad("time does not increase for PRN " + f[c_prn]);
+    last_t[static_cast<std::size_t>(prn)] = t;
+    if (f[c_az].empty() && f[c_el].empty() && f[c_r].empty()) continue;  // not fixed
     if (!parse_finite_double(f[c_az], az) || !parse_finite_double(f[c_el], el) ||
         !parse_finite_double(f[c_r], r) || az < -360.0 || az > 360.0 || el < -90.0 || el > 90.0) {
       bad("antenna_azimuth_deg, antenna_elevation_deg and reference_residual_deg must be "
           "numbers (azimuth within ±360, elevation within ±90)");
     }
-    if (t < skip_s) {
-      p.last_t = t;
-      continue;
-    }
-    if (!p.r.empty() && std::abs(t - p.last_t - interval_s) > 1e-6) flush(p);
-    p.last_t = t;
-    p.az.push_back(az * deg);
-    p.el.push_back(el * deg);
-    p.r.push_back(r / 360.0);
+    if (t < skip_s) continue;
+    passes.add(prn, 0, t, az * deg, el * deg, r / 360.0);
   }
-  for (Pass& p : passes) flush(p);
+  passes.finish();
 }
 
 BuiltTables build_tables(const LutCommandOptions& o, const LoadedScenario& base,
@@ -287,9 +291,10 @@ BuiltTables build_tables(const LutCommandOptions& o, const LoadedScenario& base,
   require_survey_scenario(survey.scenario, o.scenario_path);
   LutBuilder builder(survey.scenario.lut.fir, survey.scenario.sample_time_s);
   if (o.from_runs.empty()) {
-    SurveyCollector collector(builder, survey.scenario.sample_time_ns);
+    PassSplitter passes(builder, survey.scenario.sample_time_s);
+    SurveyCollector collector(passes);
     run_closed_loop(survey.scenario, 0, collector);
-    collector.finish();
+    passes.finish();
   } else {
     for (const auto& run : o.from_runs) {
       add_recorded_run(builder, run, survey.scenario.sample_time_s);
