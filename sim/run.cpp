@@ -375,19 +375,21 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
   }
   if (s.gps.enabled) {
     summary["metrics"]["raw"] = recorder.raw_error_deg.to_json("deg");
-    nlohmann::ordered_json phase = recorder.phase_error_deg.to_json("deg");
-    for (int prn = 1; prn <= 32; ++prn) {
-      const auto& stats = recorder.phase_error_by_prn_deg[static_cast<std::size_t>(prn)];
-      if (stats.count() > 0) phase["per_prn"][std::to_string(prn)] = stats.to_json("deg");
-    }
-    summary["metrics"]["phase"] = phase;
-    if (s.gps.software.lut.table) {
-      nlohmann::ordered_json after = recorder.phase_lut_error_deg.to_json("deg");
+    // A phase metric: overall, and per PRN where the PRN was seen.
+    const auto with_per_prn = [](const RunningStatistics& all,
+                                 const std::array<RunningStatistics, 33>& by_prn) {
+      nlohmann::ordered_json m = all.to_json("deg");
       for (int prn = 1; prn <= 32; ++prn) {
-        const auto& stats = recorder.phase_lut_error_by_prn_deg[static_cast<std::size_t>(prn)];
-        if (stats.count() > 0) after["per_prn"][std::to_string(prn)] = stats.to_json("deg");
+        const auto& stats = by_prn[static_cast<std::size_t>(prn)];
+        if (stats.count() > 0) m["per_prn"][std::to_string(prn)] = stats.to_json("deg");
       }
-      summary["metrics"]["phase_lut"] = after;
+      return m;
+    };
+    summary["metrics"]["phase"] =
+        with_per_prn(recorder.phase_error_deg, recorder.phase_error_by_prn_deg);
+    if (s.gps.software.lut.table) {
+      summary["metrics"]["phase_lut"] =
+          with_per_prn(recorder.phase_lut_error_deg, recorder.phase_lut_error_by_prn_deg);
       nlohmann::ordered_json lut;
       lut["cell_deg"] = s.gps.software.lut.table->cell_deg();
       lut["filled_cells"] = s.gps.software.lut.table->filled_cells();
