@@ -19,6 +19,46 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // A smooth direction-only error field, cycles: amplitude 0.03 (about 11 deg of phase).
 double field(double az, double el) { return 0.03 * std::sin(3.0 * az) * std::cos(2.0 * el); }
 
+// A 1 deg table holding scale × field at every cell centre (scale 0: a table of zeros).
+std::shared_ptr<gpsatt::MultipathTable> field_table(double scale) {
+  auto table = std::make_shared<gpsatt::MultipathTable>(1.0);
+  for (int j = 0; j < table->elevation_cells(); ++j)
+    for (int i = 0; i < table->azimuth_cells(); ++i)
+      table->set(i, j, scale * field((i + 0.5) * kDeg, (j + 0.5 - 90.0) * kDeg), 100);
+  return table;
+}
+
+// The first n of seven lines of sight (azimuth, elevation) in the reference frame.
+std::vector<Eigen::Vector3d> sky(std::size_t n) {
+  const std::pair<double, double> az_el[] = {{10, 60}, {100, 35}, {200, 20}, {290, 45},
+                                             {45, 15}, {160, 75}, {250, 30}};
+  std::vector<Eigen::Vector3d> los;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto [a, e] = az_el[k];
+    los.emplace_back(std::cos(e * kDeg) * std::sin(a * kDeg),
+                     std::cos(e * kDeg) * std::cos(a * kDeg), std::sin(e * kDeg));
+  }
+  return los;
+}
+
+// Exact phases b(θ)·s/λ plus extra(j) cycles for satellite j (PRN j + 1, one pass).
+template <class Extra>
+gpsatt::MeasurementRecord record(const std::vector<Eigen::Vector3d>& los,
+                                 const gpsatt::GpsAttitudeConfig& c, double theta, Extra extra) {
+  const Eigen::Vector3d b =
+      gpsatt::body_from_reference(theta, c.mount).transpose() * c.baseline_body;
+  gpsatt::MeasurementRecord r;
+  for (std::size_t j = 0; j < los.size(); ++j) {
+    auto& o = r.gps.observations[j];
+    o.prn = static_cast<int>(j) + 1;
+    o.pass = 1;
+    o.line_of_sight = los[j];
+    o.differential_phase_cycles = b.dot(los[j]) / gpsatt::kL1WavelengthM + extra(j);
+  }
+  r.gps.count = static_cast<int>(los.size());
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("the zero-phase FIR passes a tone in its pass band with no lag and unit gain") {
@@ -107,16 +147,8 @@ TEST_CASE("the convergence bound holds against the Jacobian of f by finite diffe
   // magnitude, and the largest must equal gᵀk (the solver's rank-one eigenvalue) within 1 %:
   // the bilinear surface's gradient jumps at cell edges, which central differences of 1e-6
   // cycles straddle in places.
-  auto table = std::make_shared<gpsatt::MultipathTable>(1.0);
-  for (int j = 0; j < table->elevation_cells(); ++j)
-    for (int i = 0; i < table->azimuth_cells(); ++i)
-      table->set(i, j, 4.0 * field((i + 0.5) * kDeg, (j + 0.5 - 90.0) * kDeg), 100);
-  std::vector<Eigen::Vector3d> los;
-  for (auto [a, e] : std::vector<std::pair<double, double>>{
-           {10, 60}, {100, 35}, {200, 20}, {290, 45}, {45, 15}, {160, 75}, {250, 30}}) {
-    los.emplace_back(std::cos(e * kDeg) * std::sin(a * kDeg),
-                     std::cos(e * kDeg) * std::cos(a * kDeg), std::sin(e * kDeg));
-  }
+  const auto table = field_table(4.0);
+  const std::vector<Eigen::Vector3d> los = sky(7);
   for (bool with_bias : {false, true}) {
     gpsatt::GpsAttitudeConfig c;
     c.mount.heading_rad = 30 * kDeg;
@@ -124,21 +156,10 @@ TEST_CASE("the convergence bound holds against the Jacobian of f by finite diffe
     c.lut.table = table;
     c.lut.iterate = false;
     const double theta = 3.0 * kDeg;
-    const Eigen::Vector3d b =
-        gpsatt::body_from_reference(theta, c.mount).transpose() * c.baseline_body;
     const auto phases = [&](int perturbed, double eps) {
-      gpsatt::MeasurementRecord r;
-      for (std::size_t j = 0; j < los.size(); ++j) {
-        auto& o = r.gps.observations[j];
-        o.prn = static_cast<int>(j) + 1;
-        o.pass = 1;
-        o.line_of_sight = los[j];
-        o.differential_phase_cycles = b.dot(los[j]) / gpsatt::kL1WavelengthM +
-                                      0.01 * static_cast<double>(j) +
-                                      (static_cast<int>(j) == perturbed ? eps : 0.0);
-      }
-      r.gps.count = static_cast<int>(los.size());
-      return r;
+      return record(los, c, theta, [&](std::size_t j) {
+        return 0.01 * static_cast<double>(j) + (static_cast<int>(j) == perturbed ? eps : 0.0);
+      });
     };
     const int n = static_cast<int>(los.size());
     gpsatt::GpsAttitudeSolver base_solver(c);
@@ -174,33 +195,13 @@ TEST_CASE("the iteration reaches the fixed point where the bound is below 1, one
   // The converged attitude θ* must satisfy θ* = θ_LS(Δφ − c(θ*)): one pass with the lookup at
   // θ* taken as the known attitude returns θ* again (to the tolerance / (1 − |gᵀk|)). With the
   // field scaled up until the bound exceeds 1, the software makes one pass and says so.
-  std::vector<Eigen::Vector3d> los;
-  for (auto [a, e] : std::vector<std::pair<double, double>>{
-           {10, 60}, {100, 35}, {200, 20}, {290, 45}, {45, 15}, {160, 75}}) {
-    los.emplace_back(std::cos(e * kDeg) * std::sin(a * kDeg),
-                     std::cos(e * kDeg) * std::cos(a * kDeg), std::sin(e * kDeg));
-  }
+  const std::vector<Eigen::Vector3d> los = sky(6);
   for (double scale : {4.0, 400.0}) {
-    auto table = std::make_shared<gpsatt::MultipathTable>(1.0);
-    for (int j = 0; j < table->elevation_cells(); ++j)
-      for (int i = 0; i < table->azimuth_cells(); ++i)
-        table->set(i, j, scale * field((i + 0.5) * kDeg, (j + 0.5 - 90.0) * kDeg), 100);
     gpsatt::GpsAttitudeConfig c;
-    c.lut.table = table;
+    c.lut.table = field_table(scale);
     c.lut.tolerance_rad = 1e-10;
     c.lut.max_iterations = 100;
-    const double theta = -2.0 * kDeg;
-    const Eigen::Vector3d b =
-        gpsatt::body_from_reference(theta, c.mount).transpose() * c.baseline_body;
-    gpsatt::MeasurementRecord r;
-    for (std::size_t j = 0; j < los.size(); ++j) {
-      auto& o = r.gps.observations[j];
-      o.prn = static_cast<int>(j) + 1;
-      o.pass = 1;
-      o.line_of_sight = los[j];
-      o.differential_phase_cycles = b.dot(los[j]) / gpsatt::kL1WavelengthM + 0.02;
-    }
-    r.gps.count = static_cast<int>(los.size());
+    const auto r = record(los, c, -2.0 * kDeg, [](std::size_t) { return 0.02; });
     gpsatt::GpsAttitudeSolver solver(c);
     const auto sol = solver.update(r);
     REQUIRE(sol.valid);
@@ -268,32 +269,13 @@ TEST_CASE("lookups near empty cells keep a bounded gradient; grids must divide t
 TEST_CASE("compensation keeps the line bias the first solution estimated") {
   // With a table of zeros the compensated solution must be the uncompensated one: θ and the
   // bias estimate (the first solution's part and the pass's) alike.
-  std::vector<Eigen::Vector3d> los;
-  for (auto [a, e] : std::vector<std::pair<double, double>>{
-           {10, 60}, {100, 35}, {200, 20}, {290, 45}, {45, 15}, {160, 75}}) {
-    los.emplace_back(std::cos(e * kDeg) * std::sin(a * kDeg),
-                     std::cos(e * kDeg) * std::cos(a * kDeg), std::sin(e * kDeg));
-  }
-  auto zeros = std::make_shared<gpsatt::MultipathTable>(1.0);
-  for (int j = 0; j < zeros->elevation_cells(); ++j)
-    for (int i = 0; i < zeros->azimuth_cells(); ++i) zeros->set(i, j, 0.0, 100);
   gpsatt::GpsAttitudeConfig plain;
   plain.estimate_line_bias = true;
   gpsatt::GpsAttitudeConfig with_table = plain;
-  with_table.lut.table = zeros;
-  const double theta = 1.0 * kDeg;
-  const Eigen::Vector3d b =
-      gpsatt::body_from_reference(theta, plain.mount).transpose() * plain.baseline_body;
-  gpsatt::MeasurementRecord r;
-  for (std::size_t j = 0; j < los.size(); ++j) {
-    auto& o = r.gps.observations[j];
-    o.prn = static_cast<int>(j) + 1;
-    o.pass = 1;
-    o.line_of_sight = los[j];
-    o.differential_phase_cycles =
-        b.dot(los[j]) / gpsatt::kL1WavelengthM + 0.07 + 0.01 * std::sin(static_cast<double>(j));
-  }
-  r.gps.count = static_cast<int>(los.size());
+  with_table.lut.table = field_table(0.0);
+  const auto r = record(sky(6), plain, 1.0 * kDeg, [](std::size_t j) {
+    return 0.07 + 0.01 * std::sin(static_cast<double>(j));
+  });
   gpsatt::GpsAttitudeSolver a(plain), c(with_table);
   const auto sa = a.update(r);
   const auto sc = c.update(r);
