@@ -56,16 +56,6 @@ ReflectedRay point_scattering(const PointScatterer& point, const Eigen::Vector3d
   return ray;
 }
 
-DifferentialComposite differential_composite(std::complex<double> sum_1,
-                                             std::complex<double> sum_2) {
-  const std::complex<double> z1 = 1.0 + sum_1, z2 = 1.0 + sum_2;
-  const std::complex<double> product = z1 * std::conj(z2);
-  // atan(y/x) where x > 0 (always, but for coefficients summing near 1): a third cheaper.
-  return {product.real() > 0.0 ? std::atan(product.imag() / product.real())
-                               : std::atan2(product.imag(), product.real()),
-          {std::norm(z1), std::norm(z2)}};
-}
-
 double RecordedStream::at(double t) const {
   double ts = t * time_scale;
   const double span = t_s.back() - t_s.front();

@@ -74,8 +74,16 @@ struct DifferentialComposite {
   double phase_error_rad = 0.0;
   std::array<double, 2> power_factor = {1.0, 1.0};
 };
-DifferentialComposite differential_composite(std::complex<double> reflections_sum_1,
-                                             std::complex<double> reflections_sum_2);
+// Inline: it runs for every tracked satellite of every epoch.
+inline DifferentialComposite differential_composite(std::complex<double> reflections_sum_1,
+                                                    std::complex<double> reflections_sum_2) {
+  const std::complex<double> z1 = 1.0 + reflections_sum_1, z2 = 1.0 + reflections_sum_2;
+  const std::complex<double> product = z1 * std::conj(z2);
+  // atan(y/x) where x > 0 (always, but for coefficients summing near 1): a third cheaper.
+  return {product.real() > 0.0 ? std::atan(product.imag() / product.real())
+                               : std::atan2(product.imag(), product.real()),
+          {std::norm(z1), std::norm(z2)}};
+}
 
 struct Ar1Params {
   double a = 0.98;

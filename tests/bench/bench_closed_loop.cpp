@@ -59,7 +59,9 @@ void BM_Day_CvodeBdfDeviation(benchmark::State& s) { run_paper_day(s, "bdf", "de
 // The GPS chain alone, one epoch: the receiver model (constellation, visibility, multipath
 // from three reflectors at two antennas, noise) and the receiver software (fixes, LS).
 // With the 31-satellite YUMA almanac of the shared data where present, else the built-in 24.
-void BM_GpsChainEpoch(benchmark::State& state) {
+// The GPS-chain benchmarks' scenario: LEO, three reflectors (the spacecraft's panel and boom
+// and one more plane).
+gpsatt::Scenario bench_gps_scenario() {
   const std::string yuma = std::string(GPSATT_SHARED_DATA) + "/yuma_2020-01-01.alm";
   const bool real = std::ifstream(yuma).good();
   const std::string text =
@@ -70,10 +72,18 @@ void BM_GpsChainEpoch(benchmark::State& state) {
       "multipath:\n  - {type: preset, name: leo_spacecraft}\n"
       "  - {type: plane, frame: body, center_m: [-1.5, 0, -0.2], normal: [0, 0, 1], "
       "axis_u: [1, 0, 0], half_u_m: 0.5, half_v_m: 0.5, coefficient: 0.2}\n";
-  const gpsatt::Scenario s = gpsatt::load_scenario_text(text, "<bench>").scenario;
+  return gpsatt::load_scenario_text(text, "<bench>").scenario;
+}
+
+gpsatt::GpsReceiverModel bench_receiver(const gpsatt::GpsConfig& g) {
+  return {g.almanac, g.start_week, g.start_tow_s, g.platform, g.antennas,
+          g.mount,   g.multipath,  g.receiver,    {1, 0}};
+}
+
+void BM_GpsChainEpoch(benchmark::State& state) {
+  const gpsatt::Scenario s = bench_gps_scenario();
   const gpsatt::GpsConfig& g = s.gps;
-  gpsatt::GpsReceiverModel receiver(g.almanac, g.start_week, g.start_tow_s, g.platform, g.antennas,
-                                    g.mount, g.multipath, g.receiver, {1, 0});
+  gpsatt::GpsReceiverModel receiver = bench_receiver(g);
   gpsatt::GpsAttitudeSolver software(g.software);
   gpsatt::MeasurementRecord record;
   gpsatt::GpsTruth truth;
@@ -97,13 +107,9 @@ void BM_GpsChainEpoch(benchmark::State& state) {
 // with a smooth field) in one pass (1), and iterated where the bound allows (2): what the
 // lookup and the extra LS solutions cost per epoch.
 void BM_LutSoftwareEpoch(benchmark::State& state) {
-  const std::string text =
-      "name: bench\nseed: 1\nduration_s: 10\ngps:\n  start: {date: \"2020-01-01T00:00:00\"}\n"
-      "multipath:\n  - {type: preset, name: leo_spacecraft}\n";
-  const gpsatt::Scenario s = gpsatt::load_scenario_text(text, "<bench>").scenario;
+  const gpsatt::Scenario s = bench_gps_scenario();
   const gpsatt::GpsConfig& g = s.gps;
-  gpsatt::GpsReceiverModel receiver(g.almanac, g.start_week, g.start_tow_s, g.platform, g.antennas,
-                                    g.mount, g.multipath, g.receiver, {1, 0});
+  gpsatt::GpsReceiverModel receiver = bench_receiver(g);
   std::vector<gpsatt::MeasurementRecord> records(2000);
   gpsatt::GpsTruth truth;
   for (std::size_t k = 0; k < records.size(); ++k) {
