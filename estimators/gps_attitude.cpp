@@ -283,8 +283,8 @@ void GpsAttitudeSolver::direction(const Eigen::Vector3d& s_reference, double the
   const Eigen::Vector3d h = heading_ * s_reference;
   const Eigen::Vector3d d = tilt_ * (r_y * h);
   const Eigen::Vector3d dd = tilt_ * (dr_y * h);
-  azimuth = std::atan2(d.x(), d.y());
-  elevation = std::asin(std::clamp(d.z(), -1.0, 1.0));
+  azimuth = azimuth_of(d);
+  elevation = elevation_of(d);
   const double horizontal2 = d.x() * d.x() + d.y() * d.y();
   d_azimuth = horizontal2 > 1e-24 ? (d.y() * dd.x() - d.x() * dd.y()) / horizontal2 : 0.0;
   d_elevation = horizontal2 > 1e-24 ? dd.z() / std::sqrt(horizontal2) : 0.0;

@@ -37,6 +37,13 @@ struct AttitudeSensorSample {
   bool has_rate = false;
 };
 
+// Azimuth (from the frame's y axis, north on the ground, towards x) and elevation (above its
+// x–y plane) of a unit direction.
+inline double azimuth_of(const Eigen::Vector3d& u) { return std::atan2(u.x(), u.y()); }
+inline double elevation_of(const Eigen::Vector3d& u) {
+  return std::asin(std::clamp(u.z(), -1.0, 1.0));
+}
+
 // One tracked satellite, as the two-antenna receiver reports it.
 struct GpsObservation {
   int prn = 0;
@@ -52,10 +59,10 @@ struct GpsObservation {
   // C/N0 at each antenna, dB-Hz, with the receiver's noise and resolution.
   std::array<double, 2> cn0_dbhz = {0.0, 0.0};
 
-  // Azimuth (from north, or the reference frame's y axis, towards x) and elevation of the line
-  // of sight, derived where they are wanted rather than every epoch.
-  double azimuth_rad() const { return std::atan2(line_of_sight.x(), line_of_sight.y()); }
-  double elevation_rad() const { return std::asin(std::clamp(line_of_sight.z(), -1.0, 1.0)); }
+  // The line of sight's azimuth and elevation, derived where they are wanted rather than
+  // every epoch.
+  double azimuth_rad() const { return azimuth_of(line_of_sight); }
+  double elevation_rad() const { return elevation_of(line_of_sight); }
 };
 
 inline constexpr int kMaxTrackedSatellites = 16;
