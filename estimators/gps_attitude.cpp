@@ -45,7 +45,9 @@ GpsAttitudeSolver::GpsAttitudeSolver(const GpsAttitudeConfig& config)
       baseline_length_(config.baseline_body.norm()),
       heading_(frame_rotation_z(config.mount.heading_rad)),
       w_(frame_rotation_x(config.mount.inner_tilt_rad).transpose() * config.baseline_body),
-      tilt_(frame_rotation_x(config.mount.inner_tilt_rad)) {}
+      tilt_(frame_rotation_x(config.mount.inner_tilt_rad)) {
+  if (config.snr.enabled) snr_.emplace(config.snr);
+}
 
 void GpsAttitudeSolver::survey(const MeasurementRecord& record) {
   const double c = std::cos(config_.survey_theta_rad), s = std::sin(config_.survey_theta_rad);
@@ -382,6 +384,70 @@ void GpsAttitudeSolver::compensate(const GpsMeasurements& gps, double bias, doub
   solution_.lut_eigenvalue = eigenvalue;
 }
 
+void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, double first_bias,
+                                       bool apply, double& theta) {
+  const int n = gps.count;
+  const int corrected = snr_->correct(gps, solution_.fixed, solution_.snr);
+  const auto uncompensated = solution_.corrected_phase_cycles;
+  // What the regressions learn (below): each satellite's phase before the SNR correction (after
+  // the table's) against the attitude before it. (Against the attitude after it, each
+  // correction would move the attitude its own way and reinforce itself.)
+  const double theta_before = theta;
+  const double bias_change = solution_.line_bias_cycles - first_bias;
+  if (apply && corrected > 0) {
+    // What the solution below changes, kept in case it fails.
+    const double adop = solution_.adop, rms = solution_.residual_rms_cycles,
+                 line_bias = solution_.line_bias_cycles;
+    const int used = solution_.satellites_used;
+    for (int j = 0; j < n; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      solution_.corrected_phase_cycles[jj] = uncompensated[jj] -
+                                             solution_.lut_correction_cycles[jj] -
+                                             solution_.snr[jj].correction_cycles;
+    }
+    double next = theta;
+    if (solve_single_axis(gps, bias, next)) {
+      theta = next;
+      solution_.snr_corrected = corrected;
+      // The bias unknown is relative to the first solution's phases (as in compensate()).
+      solution_.line_bias_cycles += first_bias - bias;
+    } else {
+      // The compensated geometry failed to solve: keep the solution before it.
+      solution_.adop = adop;
+      solution_.residual_rms_cycles = rms;
+      solution_.line_bias_cycles = line_bias;
+      solution_.satellites_used = used;
+      for (int j = 0; j < n; ++j)
+        solution_.snr[static_cast<std::size_t>(j)].correction_cycles = 0.0;
+    }
+    // The reported corrected phases stay those before compensation.
+    solution_.corrected_phase_cycles = uncompensated;
+  } else {
+    for (int j = 0; j < n; ++j) solution_.snr[static_cast<std::size_t>(j)].correction_cycles = 0.0;
+  }
+  const double c = std::cos(theta_before), s = std::sin(theta_before);
+  std::array<double, kMaxTrackedSatellites> residual;
+  residual.fill(std::numeric_limits<double>::quiet_NaN());
+  for (int j = 0; j < n; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    if (!solution_.fixed[jj]) continue;
+    // Over the redundancy number 1 − h_j N⁻¹ h_jᵀ (N = HᵀH, h_j = (∂pred/∂θ, 1 with the bias
+    // unknown)): the LS solution absorbs that share of a satellite's own error, so that the
+    // residual alone would understate its multipath (by about 1/n for n satellites).
+    const double h = models_[jj].rate(c, s);
+    const double det = normal_00_ * normal_11_ - normal_01_ * normal_01_;
+    const double leverage = config_.estimate_line_bias
+                                ? (normal_11_ * h * h - 2.0 * normal_01_ * h + normal_00_) / det
+                                : h * h / normal_00_;
+    const double redundancy = 1.0 - leverage;
+    if (!(redundancy > 0.2)) continue;
+    residual[jj] = (uncompensated[jj] - solution_.lut_correction_cycles[jj] - bias_change -
+                    models_[jj].at(c, s)) /
+                   redundancy;
+  }
+  snr_->learn(gps, residual, solution_.snr);
+}
+
 const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& record) {
   const GpsMeasurements& gps = record.gps;
   const double t_s = to_seconds(record.t_ns);
@@ -401,6 +467,8 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
   solution_.lut_eigenvalue = 0.0;
   solution_.lut_iterations = 0;
   solution_.lut_iterated = false;
+  solution_.snr_corrected = 0;
+  if (snr_) snr_->observe(t_s, gps, solution_.snr);
   for (int j = 0; j < n; ++j) {
     models_[static_cast<std::size_t>(j)] =
         phase_model(gps.observations[static_cast<std::size_t>(j)].line_of_sight, w_, heading_);
@@ -566,9 +634,11 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
           solution_.corrected_phase_cycles[jj] - models_[jj].at(c, s);
     }
   }
+  const double first_bias = solution_.line_bias_cycles;
   if (config_.lut.table && !config_.three_dimensional && !surveying) {
     compensate(gps, bias, theta);
   }
+  if (snr_ && !config_.three_dimensional) compensate_snr(gps, bias, first_bias, true, theta);
   solution_.theta_rad = theta;
   solution_.valid = true;
   solution_.status = surveying ? SolutionStatus::surveying : SolutionStatus::ok;

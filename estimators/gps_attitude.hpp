@@ -24,9 +24,11 @@
 #include <complex>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "estimators/multipath_table.hpp"
+#include "estimators/snr_compensation.hpp"
 #include "models/measurement_record.hpp"
 
 namespace gpsatt {
@@ -84,6 +86,9 @@ struct GpsAttitudeConfig {
   double max_adop = 20.0;
   AmbiguityConfig ambiguity;
   LutConfig lut;
+  // SNR compensation (single-axis solution only): after the table where both are enabled,
+  // estimated from the residuals the table leaves, then the LS solution once more.
+  SnrConfig snr;
 };
 
 enum class SolutionStatus {
@@ -126,6 +131,11 @@ struct GpsAttitudeSolution {
   double lut_eigenvalue = 0.0;
   int lut_iterations = 0;
   bool lut_iterated = false;
+
+  // With SNR compensation (else not computed): per observation, the differential amplitude,
+  // its derivative, the region, the fit and the correction subtracted; the number corrected.
+  std::array<SnrObservation, kMaxTrackedSatellites> snr{};
+  int snr_corrected = 0;
 };
 
 class GpsAttitudeSolver {
@@ -151,11 +161,14 @@ class GpsAttitudeSolver {
   bool solve_three_dimensional(const GpsMeasurements& gps, double bias, double& theta);
   void survey(const MeasurementRecord& record);
   void compensate(const GpsMeasurements& gps, double bias, double& theta);
+  void compensate_snr(const GpsMeasurements& gps, double bias, double first_bias, bool apply,
+                      double& theta);
   // Azimuth and elevation in the antenna frame at θ, and their rates ∂/∂θ.
   void direction(const Eigen::Vector3d& s_reference, double theta, double& azimuth,
                  double& elevation, double& d_azimuth, double& d_elevation) const;
 
   GpsAttitudeConfig config_;
+  std::optional<SnrCompensator> snr_;
   double baseline_length_;
   Eigen::Matrix3d heading_;                                 // R_z(heading)
   Eigen::Vector3d w_;                                       // R_x(inner tilt)ᵀ b_body

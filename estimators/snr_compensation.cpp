@@ -71,3 +71,220 @@ double CausalSlope::slope() const {
 }
 
 }  // namespace gpsatt
+
+namespace gpsatt {
+
+void KalmanDifferentiator::update(double t_s, double y, double variance) {
+  if (samples_ == 0) {
+    // Broad priors on the rate and its change: the data decide within a few samples.
+    x_ << y, 0.0, 0.0;
+    p_.setZero();
+    p_.diagonal() << variance, 1e2, 1.0;
+    t_s_ = t_s;
+    samples_ = 1;
+    return;
+  }
+  const double dt = t_s - t_s_;
+  t_s_ = t_s;
+  Eigen::Matrix3d f;
+  f << 1.0, dt, 0.5 * dt * dt, 0.0, 1.0, dt, 0.0, 0.0, 1.0;
+  const double dt2 = dt * dt, dt3 = dt2 * dt;
+  Eigen::Matrix3d q;
+  q << dt3 * dt2 / 20.0, dt2 * dt2 / 8.0, dt3 / 6.0, dt2 * dt2 / 8.0, dt3 / 3.0, dt2 / 2.0,
+      dt3 / 6.0, dt2 / 2.0, dt;
+  x_ = f * x_;
+  p_ = f * p_ * f.transpose() + q_ * q;
+  // Measurement of the first state: the gain is P's first column over its innovation variance.
+  const double s = p_(0, 0) + variance;
+  const Eigen::Vector3d k = p_.col(0) / s;
+  x_ += k * (y - x_(0));
+  p_ -= k * p_.row(0);
+  p_ = 0.5 * (p_ + p_.transpose()).eval();
+  ++samples_;
+}
+
+RollingRegression::RollingRegression(std::size_t capacity) : pairs_(capacity) {
+  if (capacity < 3) throw std::invalid_argument("the regression window must hold 3 pairs or more");
+}
+
+void RollingRegression::reset() {
+  count_ = next_ = pushes_ = 0;
+  sx_ = sy_ = sxx_ = sxy_ = syy_ = 0.0;
+}
+
+void RollingRegression::push(double x, double y) {
+  if (count_ == pairs_.size()) {
+    const auto& [ox, oy] = pairs_[next_];
+    sx_ -= ox;
+    sy_ -= oy;
+    sxx_ -= ox * ox;
+    sxy_ -= ox * oy;
+    syy_ -= oy * oy;
+  } else {
+    ++count_;
+  }
+  pairs_[next_] = {x, y};
+  next_ = (next_ + 1) % pairs_.size();
+  sx_ += x;
+  sy_ += y;
+  sxx_ += x * x;
+  sxy_ += x * y;
+  syy_ += y * y;
+  if (++pushes_ % pairs_.size() == 0) recompute();
+}
+
+void RollingRegression::recompute() {
+  sx_ = sy_ = sxx_ = sxy_ = syy_ = 0.0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const auto& [x, y] = pairs_[i];
+    sx_ += x;
+    sy_ += y;
+    sxx_ += x * x;
+    sxy_ += x * y;
+    syy_ += y * y;
+  }
+}
+
+RegressionFit RollingRegression::fit() const {
+  RegressionFit f;
+  f.samples = static_cast<int>(count_);
+  if (count_ < 3) return f;
+  const double n = static_cast<double>(count_);
+  const double mx = sx_ / n, my = sy_ / n;
+  const double sxx = std::max(sxx_ - n * mx * mx, 0.0);
+  const double syy = std::max(syy_ - n * my * my, 0.0);
+  const double sxy = sxy_ - n * mx * my;
+  f.x_std = std::sqrt(sxx / n);
+  if (sxx <= 0.0) {
+    f.offset = my;
+    return f;
+  }
+  f.slope = sxy / sxx;
+  f.offset = my - f.slope * mx;
+  f.correlation = syy > 0.0 ? sxy / std::sqrt(sxx * syy) : 0.0;
+  return f;
+}
+
+const char* to_string(SnrRegion region) {
+  switch (region) {
+    case SnrRegion::none:
+      return "none";
+    case SnrRegion::r1:
+      return "R1";
+    case SnrRegion::r2:
+      return "R2";
+    case SnrRegion::r3:
+      return "R3";
+  }
+  return "?";
+}
+
+SnrRegion SnrClassifier::classify(const RegressionFit& fit) const {
+  if (fit.samples < min_samples) return SnrRegion::none;
+  if (std::abs(fit.correlation) < min_correlation) return SnrRegion::r3;
+  return std::abs(fit.offset) > offset_threshold_cycles ? SnrRegion::r2 : SnrRegion::r1;
+}
+
+SnrCompensator::SnrCompensator(const SnrConfig& config) : config_(config) {
+  satellites_.reserve(33);
+  for (int prn = 0; prn < 33; ++prn) satellites_.emplace_back(config);
+}
+
+void SnrCompensator::observe(double t_s, const GpsMeasurements& gps,
+                             std::array<SnrObservation, kMaxTrackedSatellites>& out) {
+  // ln 10 / 20: the relative amplitude change per dB.
+  constexpr double kPerDb = 0.11512925464970229;
+  const double sigma_db2 = config_.cn0_noise_db * config_.cn0_noise_db +
+                           config_.cn0_resolution_db * config_.cn0_resolution_db / 12.0;
+  for (int j = 0; j < gps.count; ++j) {
+    const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
+    Satellite& sat = satellites_[static_cast<std::size_t>(o.prn)];
+    // A new pass, or a gap of more than ten intervals: start again.
+    if (!sat.tracking || sat.pass != o.pass || t_s - sat.last_t_s > 10.0 * config_.interval_s) {
+      sat.tracking = true;
+      sat.pass = o.pass;
+      sat.samples = 0;
+      sat.kalman.reset();
+      sat.window.reset();
+      sat.regression.reset();
+      sat.smoothed = false;
+    }
+    const double a1 = amplitude_from_cn0(o.cn0_dbhz[0]), a2 = amplitude_from_cn0(o.cn0_dbhz[1]);
+    const double da = a1 - a2;
+    const double elevation = o.elevation_rad();
+    if (sat.samples > 0 && elevation != sat.last_elevation)
+      sat.rising = elevation > sat.last_elevation;
+    sat.last_elevation = elevation;
+    sat.last_t_s = t_s;
+    ++sat.samples;
+    SnrObservation& r = out[static_cast<std::size_t>(j)];
+    r = SnrObservation{};
+    r.differential_amplitude = da;
+    r.elevation_rising = sat.rising;
+    if (config_.derivative == SnrDerivative::kalman) {
+      sat.kalman.update(t_s, da, (a1 * a1 + a2 * a2) * kPerDb * kPerDb * sigma_db2);
+      r.rate_valid = sat.samples >= config_.settle_samples;
+      r.rate = sat.kalman.rate();
+    } else {
+      r.rate_valid = sat.window.push(da) && sat.samples >= config_.settle_samples;
+      r.rate = r.rate_valid ? sat.window.slope() : 0.0;
+    }
+    if (!r.rate_valid) r.rate = 0.0;
+  }
+}
+
+int SnrCompensator::correct(const GpsMeasurements& gps,
+                            const std::array<bool, kMaxTrackedSatellites>& used,
+                            std::array<SnrObservation, kMaxTrackedSatellites>& out) const {
+  constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+  int corrected = 0;
+  for (int j = 0; j < gps.count; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    SnrObservation& r = out[jj];
+    if (!r.rate_valid || !used[jj]) continue;
+    if (config_.scaling == SnrScaling::fixed) {
+      r.k_abs = config_.k_abs;
+      r.correction_cycles = (r.elevation_rising ? 1.0 : -1.0) * r.rate / config_.k_abs / kTwoPi;
+      ++corrected;
+      continue;
+    }
+    const Satellite& sat = satellites_[static_cast<std::size_t>(gps.observations[jj].prn)];
+    r.fit = sat.regression.fit();
+    r.region = config_.classifier.classify(r.fit);
+    r.k_abs = r.fit.slope != 0.0 ? 1.0 / (kTwoPi * std::abs(r.fit.slope)) : 0.0;
+    if (r.region == SnrRegion::r1 || r.region == SnrRegion::r2) {
+      r.correction_cycles = r.fit.slope * r.rate;
+      if (r.region == SnrRegion::r2 && config_.compensate_offset)
+        r.correction_cycles += r.fit.offset;
+      ++corrected;
+    }
+  }
+  return corrected;
+}
+
+void SnrCompensator::learn(const GpsMeasurements& gps,
+                           const std::array<double, kMaxTrackedSatellites>& residual_cycles,
+                           const std::array<SnrObservation, kMaxTrackedSatellites>& out) {
+  if (config_.scaling == SnrScaling::fixed) return;
+  for (int j = 0; j < gps.count; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    const SnrObservation& r = out[jj];
+    const double residual = residual_cycles[jj];
+    if (!r.rate_valid || std::isnan(residual)) continue;
+    Satellite& sat = satellites_[static_cast<std::size_t>(gps.observations[jj].prn)];
+    const double t_s = sat.last_t_s;
+    if (!sat.smoothed || config_.smoothing_s <= 0.0) {
+      sat.smooth_x = r.rate;
+      sat.smooth_y = residual;
+      sat.smoothed = true;
+    } else {
+      const double w = -std::expm1(-(t_s - sat.smooth_t_s) / config_.smoothing_s);
+      sat.smooth_x += w * (r.rate - sat.smooth_x);
+      sat.smooth_y += w * (residual - sat.smooth_y);
+    }
+    sat.smooth_t_s = t_s;
+    sat.regression.push(sat.smooth_x, sat.smooth_y);
+  }
+}
+
+}  // namespace gpsatt

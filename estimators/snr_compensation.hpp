@@ -1,6 +1,9 @@
-// The SNR technique's building blocks (issue 6, in progress): the differential amplitude of
-// the two antennas from their C/N0, its time derivative by least-squares line fits, and the
-// paper's fixed scaling from that derivative to a differential-phase error estimate.
+// The SNR technique: the differential amplitude of the two antennas from their C/N0, its time
+// derivative (the paper's non-causal line fit, a causal line fit and a Kalman differentiator),
+// the paper's fixed scaling from that derivative to a differential-phase error estimate, and
+// the automatic algorithm the paper left as future work: per satellite, a rolling regression
+// of the LS phase residual on the derivative that labels each span R1 (proportional), R2
+// (proportional plus an offset) or R3 (no relation), and compensates in R1 and R2 only.
 //
 // Why it works, for one dominant reflection of relative amplitude α whose phase at the two
 // antennas is β ± Δ/2: to first order in α the differential phase error is
@@ -13,9 +16,14 @@
 // + while the elevation rises and − while it falls.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <span>
+#include <vector>
+
+#include "models/measurement_record.hpp"
 
 namespace gpsatt {
 
@@ -63,5 +71,154 @@ class CausalSlope {
 inline double snr_phase_error_rad(double amplitude_rate, double k_abs, bool elevation_rising) {
   return (elevation_rising ? 1.0 : -1.0) * amplitude_rate / k_abs;
 }
+
+// The causal derivative with little lag: a Kalman filter on ΔA with the constant-acceleration
+// model, state (ΔA, dΔA/dt, d²ΔA/dt²) driven by white jerk of spectral density q. It tracks a
+// quadratic without lag, and a fringe of angular frequency ω well below its bandwidth
+// ω_b ≈ (q / r)^(1/6) (r the sample variance times the interval) with a relative error of the
+// order of (ω / ω_b)³, against the one-sided line fit's lag of half its window. Any interval
+// between samples (a gap of a few epochs is propagated across); fixed-size, no allocation.
+class KalmanDifferentiator {
+ public:
+  explicit KalmanDifferentiator(double jerk_psd = 1e-6) : q_(jerk_psd) {}
+  void reset() { samples_ = 0; }
+  // A sample of variance `variance` at time t_s (after the previous one).
+  void update(double t_s, double y, double variance);
+  int samples() const { return samples_; }
+  double value() const { return x_(0); }
+  double rate() const { return x_(1); }
+  double rate_variance() const { return p_(1, 1); }
+
+ private:
+  double q_;
+  int samples_ = 0;
+  double t_s_ = 0.0;
+  Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d p_ = Eigen::Matrix3d::Zero();
+};
+
+// The LS line y = slope · x + offset over the last `capacity` pairs, by running sums over a
+// ring buffer (recomputed from the buffer once per turn of the ring, so rounding never
+// accumulates). Storage is reserved at construction.
+struct RegressionFit {
+  int samples = 0;
+  double slope = 0.0;
+  double offset = 0.0;
+  double correlation = 0.0;  // Pearson r of the pairs
+  double x_std = 0.0;        // spread of the derivative over the window
+};
+
+class RollingRegression {
+ public:
+  explicit RollingRegression(std::size_t capacity);
+  void reset();
+  void push(double x, double y);
+  RegressionFit fit() const;
+  std::size_t size() const { return count_; }
+
+ private:
+  void recompute();
+  std::vector<std::array<double, 2>> pairs_;
+  std::size_t count_ = 0, next_ = 0, pushes_ = 0;
+  double sx_ = 0.0, sy_ = 0.0, sxx_ = 0.0, sxy_ = 0.0, syy_ = 0.0;
+};
+
+// The span's region, from the fit over the window ending now.
+enum class SnrRegion : std::uint8_t {
+  none,  // not enough pairs yet (or no derivative): no compensation
+  r1,    // proportional: |r| ≥ min_correlation and |offset| ≤ the threshold
+  r2,    // proportional plus offset: |r| ≥ min_correlation, |offset| above the threshold
+  r3     // no relation
+};
+const char* to_string(SnrRegion region);
+
+struct SnrClassifier {
+  double min_correlation = 0.4;
+  double offset_threshold_cycles = 2.0 / 360.0;
+  int min_samples = 60;
+  SnrRegion classify(const RegressionFit& fit) const;
+};
+
+enum class SnrDerivative { kalman, window };
+enum class SnrScaling { automatic, fixed };
+
+struct SnrConfig {
+  bool enabled = false;
+  SnrScaling scaling = SnrScaling::automatic;
+  SnrDerivative derivative = SnrDerivative::kalman;
+  // The derivative: the Kalman differentiator's jerk density ((√Hz)² s⁻⁵, i.e. (√Hz/s³)²/Hz),
+  // or the causal line fit's window (samples at interval_s; lag (window − 1)/2 samples).
+  double jerk_psd = 2e-8;
+  int window_samples = 61;
+  double interval_s = 1.0;
+  // Samples of a pass before its derivative is used (the filter settling).
+  int settle_samples = 20;
+  // The C/N0 noise and resolution the software assumes (the receiver's data sheet): the
+  // differentiator's measurement noise, σ² = (A₁² + A₂²)(ln 10 / 20)² (σ_dB² + res²/12).
+  double cn0_noise_db = 0.3;
+  double cn0_resolution_db = 0.25;
+  // Fixed scaling (the paper's): Δψ̂ = ±(dΔA/dt) / k_abs, + while the elevation rises.
+  double k_abs = 1.0;  // √Hz s⁻¹ per rad
+  // Automatic: the rolling regression of the residual on the derivative, per satellite.
+  int regression_samples = 900;
+  // The derivative and the residual are low-passed alike before the regression, by a
+  // first-order filter of this time constant (0: none): y = a x + c holds between the filtered
+  // series as between the raw ones, with less of the residual's white noise (the receiver's,
+  // several degrees), so that the correlation measures the relation rather than the noise.
+  // The correction still uses this epoch's derivative.
+  double smoothing_s = 30.0;
+  SnrClassifier classifier;
+  bool compensate_offset = true;  // in R2, subtract the fitted offset too
+};
+
+// What the software knows of one observation's SNR pipeline this epoch.
+struct SnrObservation {
+  double differential_amplitude = 0.0;  // √Hz
+  bool rate_valid = false;
+  double rate = 0.0;  // dΔA/dt, √Hz/s
+  SnrRegion region = SnrRegion::none;
+  RegressionFit fit;               // the window's fit (automatic scaling)
+  double k_abs = 0.0;              // |k| = 1 / (2π |slope|), √Hz s⁻¹ per rad (0: none)
+  double correction_cycles = 0.0;  // subtracted from the phase (0: none)
+  bool elevation_rising = false;
+};
+
+// The per-satellite pipeline in the receiver software, by PRN. Each epoch: observe() on every
+// observation (the derivative needs every sample); correct() on those the LS solution uses,
+// from each satellite's regression over the pairs before this epoch; then learn() with this
+// epoch's residuals (NaN: none), which the next epochs' corrections use.
+class SnrCompensator {
+ public:
+  explicit SnrCompensator(const SnrConfig& config);
+  void observe(double t_s, const GpsMeasurements& gps,
+               std::array<SnrObservation, kMaxTrackedSatellites>& out);
+  // Region, fit and correction per used observation; returns the number corrected.
+  int correct(const GpsMeasurements& gps, const std::array<bool, kMaxTrackedSatellites>& used,
+              std::array<SnrObservation, kMaxTrackedSatellites>& out) const;
+  void learn(const GpsMeasurements& gps,
+             const std::array<double, kMaxTrackedSatellites>& residual_cycles,
+             const std::array<SnrObservation, kMaxTrackedSatellites>& out);
+
+ private:
+  struct Satellite {
+    explicit Satellite(const SnrConfig& c)
+        : kalman(c.jerk_psd),
+          window(static_cast<std::size_t>(c.window_samples), c.interval_s),
+          regression(static_cast<std::size_t>(c.regression_samples)) {}
+    std::uint32_t pass = 0;
+    bool tracking = false;
+    int samples = 0;
+    double last_t_s = 0.0;
+    double last_elevation = 0.0;
+    bool rising = false;
+    bool smoothed = false;  // the filtered pair below holds a value
+    double smooth_x = 0.0, smooth_y = 0.0, smooth_t_s = 0.0;
+    KalmanDifferentiator kalman;
+    CausalSlope window;
+    RollingRegression regression;
+  };
+  SnrConfig config_;
+  std::vector<Satellite> satellites_;  // by PRN
+};
 
 }  // namespace gpsatt

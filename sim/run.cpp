@@ -1,5 +1,6 @@
 #include "sim/run.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -28,6 +29,7 @@ class RunRecorder final : public EpochObserver {
         skip_until_ns_(static_cast<TimeNs>(scenario.metrics_skip_initial_s * 1e9)),
         gps_(scenario.gps.enabled),
         lut_(scenario.gps.enabled && scenario.gps.software.lut.table != nullptr),
+        snr_(scenario.gps.enabled && scenario.gps.software.snr.enabled),
         directions_(lut_ || (scenario.gps.enabled && scenario.gps.software.attitude_known)),
         statistical_raw_(scenario.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
     estimator_errors_deg.resize(scenario.estimators.size());
@@ -44,6 +46,7 @@ class RunRecorder final : public EpochObserver {
             "gps_used,line_bias_mm");
         if (lut_)
           timeseries_->write(",lut_bound,lut_eigenvalue,lut_passes,lut_iterated,lut_corrected");
+        if (snr_) timeseries_->write(",snr_corrected");
       }
       if (statistical_raw_) timeseries_->write(",raw_theta_deg,truth_raw_multipath_deg");
       for (const AttitudeFilterConfig& c : scenario.estimators) {
@@ -57,7 +60,14 @@ class RunRecorder final : public EpochObserver {
           "t_s,prn,azimuth_deg,elevation_deg,differential_phase_cycles,cn0_antenna1_dbhz,"
           "cn0_antenna2_dbhz,fixed,software_integer,truth_geometric_cycles,truth_multipath_deg,"
           "truth_noise_deg,truth_integer,truth_phase_error_deg,antenna_azimuth_deg,"
-          "antenna_elevation_deg,reference_residual_deg,lut_correction_deg\n");
+          "antenna_elevation_deg,reference_residual_deg,lut_correction_deg");
+      if (snr_) {
+        observations_->write(
+            ",differential_amplitude,amplitude_rate,snr_region,snr_correlation,snr_k,"
+            "snr_offset_deg,snr_correction_deg,truth_direct_amplitude,truth_dominant_coefficient,"
+            "truth_fringe_rate_rad_s");
+      }
+      observations_->write("\n");
     }
   }
 
@@ -111,6 +121,34 @@ class RunRecorder final : public EpochObserver {
   std::int64_t lut_iterated_epochs = 0;
   std::int64_t lut_bound_below_one = 0;
   std::int64_t lut_corrected_observations = 0;
+  // The multipath part of the differential-phase error (truth), before and after the
+  // compensation (the table's and the SNR technique's corrections, where enabled), per PRN;
+  // with the SNR technique, also by region, and its fitted k against the geometry's.
+  RunningStatistics multipath_deg;
+  std::array<RunningStatistics, 33> multipath_by_prn_deg;
+  RunningStatistics multipath_snr_deg;
+  std::array<RunningStatistics, 33> multipath_snr_by_prn_deg;
+  std::array<RunningStatistics, 4> multipath_by_region_deg;
+  std::array<RunningStatistics, 4> multipath_snr_by_region_deg;
+  // The ratio's distribution, for its median and quartiles: a histogram of log10(ratio) over
+  // [−3, 3] in steps of 0.01 (the ends collect what lies beyond), and the wrong signs apart.
+  static constexpr int kRatioBins = 601;
+  std::array<std::int64_t, kRatioBins> snr_k_ratio_bins{};
+  std::int64_t snr_k_ratio_samples = 0;
+  std::int64_t snr_k_wrong_sign = 0;
+  std::int64_t snr_k_within_10_percent = 0;
+  double ratio_quantile(double p) const {
+    const auto target =
+        static_cast<std::int64_t>(std::ceil(p * static_cast<double>(snr_k_ratio_samples)));
+    std::int64_t seen = snr_k_wrong_sign;
+    if (seen >= target) return 0.0;
+    for (int b = 0; b < kRatioBins; ++b) {
+      seen += snr_k_ratio_bins[static_cast<std::size_t>(b)];
+      if (seen >= target) return std::pow(10.0, -3.0 + 0.01 * b);
+    }
+    return 1000.0;
+  }
+  std::int64_t snr_corrected_observations = 0;
   RunningStatistics truth_phase_noise_deg;
   RunningStatistics truth_phase_multipath_deg;
   RunningStatistics adop;
@@ -154,6 +192,7 @@ class RunRecorder final : public EpochObserver {
       if (sol.valid) {
         phase_error_deg.add(error);
         phase_error_by_prn_deg[static_cast<std::size_t>(tr.prn)].add(error);
+        accumulate_multipath(sol, tr, static_cast<std::size_t>(j));
         if (lut_) {
           // After compensation: the error less the correction the software subtracted.
           const double after =
@@ -184,6 +223,38 @@ class RunRecorder final : public EpochObserver {
                       kToDeg);
     adop.add(sol.adop);
     used.add(sol.satellites_used);
+  }
+
+  void accumulate_multipath(const GpsAttitudeSolution& sol, const GpsTruthObservation& tr,
+                            std::size_t j) {
+    const double before = tr.multipath_cycles * 360.0;
+    const auto prn = static_cast<std::size_t>(tr.prn);
+    multipath_deg.add(before);
+    multipath_by_prn_deg[prn].add(before);
+    if (!snr_) return;
+    const SnrObservation& o = sol.snr[j];
+    const double after = before - (sol.lut_correction_cycles[j] + o.correction_cycles) * 360.0;
+    multipath_snr_deg.add(after);
+    multipath_snr_by_prn_deg[prn].add(after);
+    const auto region = static_cast<std::size_t>(o.region);
+    multipath_by_region_deg[region].add(before);
+    multipath_snr_by_region_deg[region].add(after);
+    snr_corrected_observations += o.correction_cycles != 0.0 ? 1 : 0;
+    // The fitted k = 1 / (2π slope) against the geometry's −A ω_mp (dΔA/dt = −A ω_mp Δψ).
+    if (o.region == SnrRegion::r1 && o.fit.slope != 0.0 && std::isfinite(tr.fringe_rate_rad_s) &&
+        tr.fringe_rate_rad_s != 0.0) {
+      const double ratio = 1.0 / (2.0 * std::numbers::pi * o.fit.slope) /
+                           (-tr.direct_amplitude * tr.fringe_rate_rad_s);
+      ++snr_k_ratio_samples;
+      if (ratio <= 0.0) {
+        ++snr_k_wrong_sign;
+      } else {
+        const int bin =
+            static_cast<int>(std::lround(std::clamp(std::log10(ratio), -3.0, 3.0) * 100.0)) + 300;
+        ++snr_k_ratio_bins[static_cast<std::size_t>(bin)];
+      }
+      snr_k_within_10_percent += std::abs(ratio - 1.0) <= 0.1 ? 1 : 0;
+    }
   }
 
   void add(double v) {
@@ -230,6 +301,7 @@ class RunRecorder final : public EpochObserver {
         add_text(sol.lut_iterated ? "1" : "0");
         add(static_cast<double>(sol.lut_corrected));
       }
+      if (snr_) add(static_cast<double>(sol.snr_corrected));
     }
     if (statistical_raw_) {
       add(e.raw_theta_rad * kToDeg);
@@ -294,6 +366,29 @@ class RunRecorder final : public EpochObserver {
       } else {
         add_text(",,,");
       }
+      if (snr_) {
+        const SnrObservation& r = e.gps_solution.snr[static_cast<std::size_t>(j)];
+        add(r.differential_amplitude);
+        if (r.rate_valid)
+          add(r.rate);
+        else
+          add_text("");
+        add_text(to_string(r.region));
+        if (r.region != SnrRegion::none) {
+          add(r.fit.correlation);
+          add(r.k_abs);
+          add(r.fit.offset * 360.0);
+        } else {
+          add_text(",,");
+        }
+        add(r.correction_cycles * 360.0);
+        add(tr.direct_amplitude);
+        add(tr.dominant_coefficient);
+        if (std::isfinite(tr.fringe_rate_rad_s))
+          add(tr.fringe_rate_rad_s);
+        else
+          add_text("");
+      }
       line_ += '\n';
     }
     observations_->write(line_);
@@ -305,6 +400,7 @@ class RunRecorder final : public EpochObserver {
   TimeNs skip_until_ns_;
   bool gps_;
   bool lut_;
+  bool snr_;
   bool directions_;
   bool statistical_raw_;
   std::int64_t epoch_index_ = 0;
@@ -323,6 +419,45 @@ const char* method_name(IntegratorConfig::Method m) {
       return "exact";
   }
   return "?";
+}
+
+// The SNR technique's block of summary.json: the share of the used observations in each region,
+// the multipath before and after overall and by region, and the fitted k against the geometry.
+nlohmann::ordered_json snr_summary(const SnrConfig& config, const RunRecorder& r) {
+  nlohmann::ordered_json j;
+  j["scaling"] = config.scaling == SnrScaling::fixed ? "fixed" : "automatic";
+  j["derivative"] = config.derivative == SnrDerivative::kalman ? "kalman" : "window";
+  const double total = static_cast<double>(r.multipath_deg.count());
+  const auto reduction = [](const RunningStatistics& before, const RunningStatistics& after) {
+    return before.rms() > 0.0 ? 100.0 * (1.0 - after.rms() / before.rms()) : 0.0;
+  };
+  j["observations"] = r.multipath_deg.count();
+  j["corrected_observations"] = r.snr_corrected_observations;
+  j["reduction_percent"] = reduction(r.multipath_deg, r.multipath_snr_deg);
+  for (const SnrRegion region : {SnrRegion::none, SnrRegion::r1, SnrRegion::r2, SnrRegion::r3}) {
+    const auto k = static_cast<std::size_t>(region);
+    nlohmann::ordered_json m;
+    m["share"] =
+        total > 0.0 ? static_cast<double>(r.multipath_by_region_deg[k].count()) / total : 0.0;
+    m["multipath_before"] = r.multipath_by_region_deg[k].to_json("deg");
+    m["multipath_after"] = r.multipath_snr_by_region_deg[k].to_json("deg");
+    m["reduction_percent"] =
+        reduction(r.multipath_by_region_deg[k], r.multipath_snr_by_region_deg[k]);
+    j["regions"][to_string(region)] = m;
+  }
+  if (config.scaling == SnrScaling::automatic) {
+    nlohmann::ordered_json k;
+    // Per R1 observation, the fitted k over the geometry's −A ω_mp at that epoch: its median and
+    // quartiles (to 2.3 %, the histogram's step), the share within 10 % and of the wrong sign.
+    const auto samples = static_cast<double>(std::max<std::int64_t>(r.snr_k_ratio_samples, 1));
+    k["samples"] = r.snr_k_ratio_samples;
+    k["median_ratio"] = r.ratio_quantile(0.5);
+    k["quartile_ratios"] = {r.ratio_quantile(0.25), r.ratio_quantile(0.75)};
+    k["share_within_10_percent"] = static_cast<double>(r.snr_k_within_10_percent) / samples;
+    k["share_wrong_sign"] = static_cast<double>(r.snr_k_wrong_sign) / samples;
+    j["k_fit_over_geometry_r1"] = k;
+  }
+  return j;
 }
 
 }  // namespace
@@ -387,6 +522,13 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
     };
     summary["metrics"]["phase"] =
         with_per_prn(recorder.phase_error_deg, recorder.phase_error_by_prn_deg);
+    summary["metrics"]["multipath_phase"] =
+        with_per_prn(recorder.multipath_deg, recorder.multipath_by_prn_deg);
+    if (s.gps.software.snr.enabled) {
+      summary["metrics"]["multipath_phase_snr"] =
+          with_per_prn(recorder.multipath_snr_deg, recorder.multipath_snr_by_prn_deg);
+      summary["snr"] = snr_summary(s.gps.software.snr, recorder);
+    }
     if (s.gps.software.lut.table) {
       summary["metrics"]["phase_lut"] =
           with_per_prn(recorder.phase_lut_error_deg, recorder.phase_lut_error_by_prn_deg);
@@ -491,6 +633,10 @@ std::string format_run_table(const RunReport& report) {
     row("  of which multipath", j["truth"]["phase_multipath"], "deg");
     if (j["metrics"].contains("phase_lut")) {
       row("diff. phase error, table", j["metrics"]["phase_lut"], "deg");
+    }
+    if (j["metrics"].contains("multipath_phase_snr")) {
+      row("multipath", j["metrics"]["multipath_phase"], "deg");
+      row("multipath after SNR", j["metrics"]["multipath_phase_snr"], "deg");
     }
   } else if (j["metrics"].contains("raw")) {
     row("raw attitude error", j["metrics"]["raw"], "deg");

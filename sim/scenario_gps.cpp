@@ -1,5 +1,6 @@
 #include "sim/scenario_gps.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -295,6 +296,43 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
         l.fail("file", "look-up-table compensation needs the single-axis solution");
       }
       l.finish();
+    }
+    {
+      MapReader m = s.map("snr");
+      SnrConfig& t = c.snr;
+      t.enabled = m.flag("enabled", false);
+      t.scaling = m.choice("scaling", "automatic", {"automatic", "fixed"}) == "fixed"
+                      ? SnrScaling::fixed
+                      : SnrScaling::automatic;
+      t.derivative = m.choice("derivative", "kalman", {"kalman", "window"}) == "window"
+                         ? SnrDerivative::window
+                         : SnrDerivative::kalman;
+      t.jerk_psd = m.number("jerk_psd", 2e-8, Bounds::positive());
+      t.window_samples = static_cast<int>(m.integer("window_samples", 61, Bounds::closed(3, 1024)));
+      t.settle_samples =
+          static_cast<int>(m.integer("settle_samples", 20, Bounds::closed(1, 100000)));
+      t.cn0_noise_db =
+          m.number("cn0_noise_db", g.receiver.cn0_noise_std_db, Bounds::non_negative());
+      t.cn0_resolution_db =
+          m.number("cn0_resolution_db", g.receiver.cn0_resolution_db, Bounds::non_negative());
+      if (t.cn0_noise_db == 0.0 && t.cn0_resolution_db == 0.0) {
+        m.fail("cn0_noise_db", "the differentiator needs a non-zero C/N0 noise or resolution");
+      }
+      t.k_abs = m.number("k_abs", 1.0, Bounds::positive());
+      t.regression_samples =
+          static_cast<int>(m.integer("regression_samples", 900, Bounds::closed(10, 10000)));
+      t.smoothing_s = m.number("smoothing_s", 30.0, Bounds::non_negative());
+      t.classifier.min_correlation = m.number("min_correlation", 0.4, Bounds::closed(0.0, 1.0));
+      t.classifier.offset_threshold_cycles =
+          m.number("offset_threshold_deg", 2.0, Bounds::non_negative()) / 360.0;
+      t.classifier.min_samples =
+          static_cast<int>(m.integer("min_samples", std::min(60, t.regression_samples),
+                                     Bounds::closed(3, t.regression_samples)));
+      t.compensate_offset = m.flag("compensate_offset", true);
+      if (t.enabled && c.three_dimensional) {
+        m.fail("enabled", "SNR compensation needs the single-axis solution");
+      }
+      m.finish();
     }
     {
       MapReader a = s.map("ambiguity");

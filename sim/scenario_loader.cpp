@@ -325,6 +325,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   s.disturbances = read_disturbances(top);
   s.integrator = read_integrator(top.map("integrator"));
   read_gps_sections(top, s.gps);
+  s.gps.software.snr.interval_s = s.sample_time_s;
   read_estimators(top, s);
   if (feedback_source != "truth") {
     std::string names;

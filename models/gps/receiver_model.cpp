@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -92,8 +93,8 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
                                           const std::array<Eigen::Vector3d, 2>& antenna_site,
                                           const Eigen::Vector3d& s_reference,
                                           const Eigen::Vector3d& s_body,
-                                          double& differential_cycles,
-                                          std::array<double, 2>& power) const {
+                                          double& differential_cycles, std::array<double, 2>& power,
+                                          Dominant& dominant) const {
   constexpr double two_pi = 2.0 * std::numbers::pi;
   // Gain towards a ray over the gain towards the satellite: 10^((G(ray) − G(direct)) / 20).
   const double gain_slope = antennas_.gain_roll_off_db * (2.302585092994046 / 20.0);
@@ -110,6 +111,17 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
     return std::complex<double>(alpha * e.cos, alpha * e.sin);
   };
   std::array<std::complex<double>, 2> sum{};
+  dominant = Dominant{};
+  int index = 0;
+  // A reflection's phase in cycles at one antenna, and its mean over the antennas that see it.
+  const auto consider = [&](double alpha, double phase, const ReflectedRay& r0,
+                            const ReflectedRay& r1) {
+    if (alpha <= dominant.coefficient || !(r0.exists || r1.exists)) return;
+    const double base = phase / two_pi;
+    const double p0 = base - r0.extra_path_m / kL1WavelengthM;
+    const double p1 = base - r1.extra_path_m / kL1WavelengthM;
+    dominant = {index, alpha, r0.exists && r1.exists ? 0.5 * (p0 + p1) : (r0.exists ? p0 : p1)};
+  };
   for (const PlaneReflector& plane : multipath_.planes) {
     const bool site = plane.frame == ReflectorFrame::site;
     const Eigen::Vector3d& s = site ? s_reference : s_body;
@@ -133,16 +145,22 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
                     ? first
                     : phasor(alpha, ray[1].extra_path_m, plane.phase_rad);
     }
+    consider(alpha, plane.phase_rad, ray[0], ray[1]);
+    ++index;
   }
   for (const PointScatterer& point : multipath_.points) {
     const bool site = point.frame == ReflectorFrame::site;
+    std::array<ReflectedRay, 2> ray;
+    double alpha = 0.0;
     for (std::size_t a = 0; a < 2; ++a) {
-      const ReflectedRay ray = point_scattering(
-          point, site ? antenna_site[a] : antennas_.position_body[a], site ? s_reference : s_body);
-      if (!ray.exists) continue;
-      sum[a] +=
-          phasor(point.coefficient * relative_gain(ray, site), ray.extra_path_m, point.phase_rad);
+      ray[a] = point_scattering(point, site ? antenna_site[a] : antennas_.position_body[a],
+                                site ? s_reference : s_body);
+      if (!ray[a].exists) continue;
+      alpha = point.coefficient * relative_gain(ray[a], site);
+      sum[a] += phasor(alpha, ray[a].extra_path_m, point.phase_rad);
     }
+    consider(alpha, point.phase_rad, ray[0], ray[1]);
+    ++index;
   }
   const DifferentialComposite c = differential_composite(sum[0], sum[1]);
   power = c.power_factor;
@@ -232,6 +250,7 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
       if (used_channels >= receiver_.channels || count >= kMaxTrackedSatellites) continue;
       // A new pass: a new arbitrary integer, and the coloured generators start stationary.
       channel.tracked = true;
+      channel.dominant = -1;
       ++channel.pass;
       ++used_channels;
       channel.integer = static_cast<std::int64_t>(std::floor(geometric)) +
@@ -253,9 +272,20 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
 
     double multipath_cycles = 0.0;
     std::array<double, 2> power = {1.0, 1.0};  // the composite's power over the direct's
+    Dominant dominant;
     if (!multipath_.planes.empty() || !multipath_.points.empty()) {
-      physical_multipath(c_br, antenna_site, s_ref, s_body, multipath_cycles, power);
+      physical_multipath(c_br, antenna_site, s_ref, s_body, multipath_cycles, power, dominant);
     }
+    // The dominant reflection's fringe rate, from its phase one epoch earlier.
+    double fringe_rate = std::numeric_limits<double>::quiet_NaN();
+    if (dominant.index >= 0 && dominant.index == channel.dominant && t_s > channel.dominant_t_s) {
+      const double turned = dominant.phase_cycles - channel.dominant_phase_cycles;
+      fringe_rate =
+          2.0 * std::numbers::pi * (turned - std::nearbyint(turned)) / (t_s - channel.dominant_t_s);
+    }
+    channel.dominant = dominant.index;
+    channel.dominant_phase_cycles = dominant.phase_cycles;
+    channel.dominant_t_s = t_s;
     for (const Ar1Process& x : channel.phase_ar1) multipath_cycles += x.value();
     multipath_cycles += baseline_rate.dot(s_ref) * attitude_error / kL1WavelengthM;
     const double noise = noise_cycles * noise_stream_.normal();
@@ -283,6 +313,10 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     tr.bias_cycles = bias_cycles;
     tr.integer = channel.integer;
     tr.line_of_sight_body = s_body;
+    tr.direct_amplitude =
+        std::exp((antennas_.cn0_zenith_dbhz + gain_db) * (2.302585092994046 / 20.0));
+    tr.dominant_coefficient = dominant.coefficient;
+    tr.fringe_rate_rad_s = fringe_rate;
     ++count;
   }
   out.count = count;

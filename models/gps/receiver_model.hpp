@@ -47,6 +47,13 @@ struct GpsTruthObservation {
   double bias_cycles = 0.0;
   std::int64_t integer = 0;
   Eigen::Vector3d line_of_sight_body = Eigen::Vector3d::Zero();
+  // For the SNR technique's check against the geometry: the direct signal's amplitude
+  // √(C/N0) without multipath or noise (√Hz), and the dominant (largest) reflection's
+  // coefficient and the rate of its phase β averaged over the two antennas, ω_mp (rad/s;
+  // NaN without a reflection, or where the dominant one just changed).
+  double direct_amplitude = 0.0;
+  double dominant_coefficient = 0.0;
+  double fringe_rate_rad_s = 0.0;
 };
 
 struct GpsTruth {
@@ -73,13 +80,24 @@ class GpsReceiverModel {
     std::uint32_t pass = 0;
     std::int64_t integer = 0;
     std::vector<Ar1Process> phase_ar1;  // one per phase-level generator, cycles
+    // The dominant reflection at the last epoch: its index, mean phase (cycles) and time.
+    int dominant = -1;
+    double dominant_phase_cycles = 0.0;
+    double dominant_t_s = 0.0;
+  };
+  // The dominant reflection of one satellite at one epoch (index −1: none).
+  struct Dominant {
+    int index = -1;
+    double coefficient = 0.0;
+    double phase_cycles = 0.0;  // mean over the antennas that see it
   };
 
   // Differential multipath phase (cycles) and power factors |1 + Σ|² at the two antennas.
   void physical_multipath(const Eigen::Matrix3d& body_from_reference,
                           const std::array<Eigen::Vector3d, 2>& antenna_site,
                           const Eigen::Vector3d& s_reference, const Eigen::Vector3d& s_body,
-                          double& differential_cycles, std::array<double, 2>& power) const;
+                          double& differential_cycles, std::array<double, 2>& power,
+                          Dominant& dominant) const;
 
   std::vector<GpsSatelliteOrbit> orbits_;
   PlatformParams platform_;

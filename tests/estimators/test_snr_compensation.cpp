@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "estimators/snr_compensation.hpp"
@@ -97,4 +98,101 @@ TEST_CASE("the causal slope gives the same estimate, late by half its window") {
   CHECK(worst < 2.0 * ray.alpha * ray.alpha);
   CHECK(against_centred < 1e-9 * a * std::abs(ray.beta_rate));
   CHECK_THROWS(gpsatt::CausalSlope(2, 1.0));
+}
+
+TEST_CASE("the Kalman differentiator follows a quadratic without lag") {
+  // The constant-acceleration model holds a quadratic exactly: once its broad priors have
+  // gone, the rate is the quadratic's derivative however small the jerk density (the
+  // closed form 2 c t + b), to the rounding of a few thousand updates.
+  gpsatt::KalmanDifferentiator k(1e-12);
+  const double a = 3.0, b = -0.4, c = 2e-4;
+  double worst = 0.0;
+  for (int n = 0; n <= 4000; ++n) {
+    const double t = n;
+    k.update(t, a + b * t + c * t * t, 25.0);
+    if (n >= 1000) worst = std::max(worst, std::abs(k.rate() - (b + 2.0 * c * t)));
+  }
+  CHECK(worst < 1e-6);
+  CHECK(k.samples() == 4001);
+  CHECK(k.rate_variance() > 0.0);
+}
+
+TEST_CASE("the Kalman differentiator's rate of a noisy fringe, against the line fit's lag") {
+  // A fringe of period 900 s and amplitude 40 (√Hz) in white noise of σ 6 (r = 36), the
+  // single-reflector scenario's sizes. With q = 2e-8 the bandwidth (q/r)^(1/6) is 0.017 rad/s,
+  // 2.4 times the fringe's 0.007, so the relative lag error is about 2.4⁻³ ≈ 7 % and the noise
+  // about 20 % of the rate's amplitude: the rms error must stay below 30 % of the rate's rms.
+  // The one-sided 201-sample line fit, read as the rate now, lags 100 s (40 deg of the fringe)
+  // and errs by 2 sin(20 deg) ≈ 68 %. Measured (seed 11): 0.22 and 0.67.
+  const double omega = kTwoPi / 900.0, amplitude = 40.0;
+  gpsatt::KalmanDifferentiator kalman(2e-8);
+  gpsatt::CausalSlope window(201, 1.0);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 6.0);
+  double e_kalman = 0.0, e_window = 0.0, signal = 0.0;
+  for (int n = 0; n < 20000; ++n) {
+    const double t = n;
+    const double y = amplitude * std::sin(omega * t) + noise(rng);
+    kalman.update(t, y, 36.0);
+    const bool full = window.push(y);
+    if (n < 2000 || !full) continue;
+    const double rate = amplitude * omega * std::cos(omega * t);
+    e_kalman += std::pow(kalman.rate() - rate, 2);
+    e_window += std::pow(window.slope() - rate, 2);
+    signal += rate * rate;
+  }
+  const double kalman_relative = std::sqrt(e_kalman / signal);
+  const double window_relative = std::sqrt(e_window / signal);
+  INFO("Kalman " << kalman_relative << ", window " << window_relative);
+  CHECK(kalman_relative < 0.3);
+  CHECK(window_relative > 0.6);
+  CHECK(window_relative < 0.8);
+}
+
+TEST_CASE("the rolling regression keeps exactly the last pairs of its window") {
+  gpsatt::RollingRegression r(50);
+  for (int i = 0; i < 50; ++i) r.push(i * 0.1, 2.0 * i * 0.1 + 3.0);
+  auto f = r.fit();
+  CHECK(f.samples == 50);
+  CHECK(std::abs(f.slope - 2.0) < 1e-12);
+  CHECK(std::abs(f.offset - 3.0) < 1e-12);
+  CHECK(std::abs(f.correlation - 1.0) < 1e-12);
+  // 120 pairs of another line (the ring turns twice, so the sums are recomputed): only it is
+  // left, to rounding.
+  for (int i = 0; i < 120; ++i) r.push(std::sin(i), -0.5 * std::sin(i) + 0.25);
+  f = r.fit();
+  CHECK(std::abs(f.slope + 0.5) < 1e-12);
+  CHECK(std::abs(f.offset - 0.25) < 1e-12);
+  CHECK(std::abs(f.correlation + 1.0) < 1e-12);
+}
+
+TEST_CASE("the region classifier labels constructed R1, R2 and R3 spans") {
+  // A derivative x (a fringe's), a residual y with the receiver's white noise of 4.7 deg (0.013
+  // cycles): R1 y = a x, R2 y = a x + 0.02 cycles (7.2 deg, above the 2 deg threshold), R3 y
+  // unrelated to x. Over 900 pairs the correlation of R1/R2 is about 0.78 (signal 0.02 cycles
+  // rms against the noise) and that of R3 within ±3/√900 = ±0.1 of 0: the default threshold
+  // 0.4 separates them with a wide margin, and the offset's standard error is 0.0004 cycles.
+  gpsatt::SnrClassifier classifier;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.013);
+  const auto span = [&](double slope, double offset, bool related) {
+    gpsatt::RollingRegression r(900);
+    for (int i = 0; i < 900; ++i) {
+      const double x = 0.3 * std::cos(kTwoPi * i / 700.0);
+      const double y = related ? slope * x + offset : 0.02 * std::sin(kTwoPi * i / 333.0 + 1.0);
+      r.push(x, y + noise(rng));
+    }
+    return r.fit();
+  };
+  const double slope = 0.1;  // cycles per √Hz/s
+  const auto r1 = span(slope, 0.0, true), r2 = span(slope, 0.02, true), r3 = span(0, 0, false);
+  CHECK(classifier.classify(r1) == gpsatt::SnrRegion::r1);
+  CHECK(classifier.classify(r2) == gpsatt::SnrRegion::r2);
+  CHECK(classifier.classify(r3) == gpsatt::SnrRegion::r3);
+  CHECK(std::abs(r1.slope - slope) < 0.01);
+  CHECK(std::abs(r2.offset - 0.02) < 0.002);
+  // Too few pairs: no label, no compensation.
+  gpsatt::RollingRegression few(900);
+  for (int i = 0; i < 30; ++i) few.push(i, i);
+  CHECK(classifier.classify(few.fit()) == gpsatt::SnrRegion::none);
 }
