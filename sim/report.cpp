@@ -3,6 +3,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "estimators/identification.hpp"
+#include "estimators/snr_compensation.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/csv_table.hpp"
 #include "sim/lut_file.hpp"
@@ -68,6 +71,117 @@ void run_gnuplot(const std::string& script_text, const std::filesystem::path& da
     throw std::runtime_error(
         "gnuplot failed (is gnuplot-nox installed? scripts/setup installs it): " + log);
   }
+}
+
+// The SNR technique's figures from a run's observations.csv (with SNR compensation): the
+// paper's Fig. 17 for the satellite pass with the most R1 time (the multipath error, the
+// paper's non-causal ±100 s derivative of the differential amplitude scaled by ±k with the
+// paper's sign rule and the software's median fitted k in R1 on that pass, the error left
+// after the software's causal correction, and the regions it labelled), and the multipath
+// per satellite before and after. Returns false when the run has no SNR columns.
+bool snr_figures(const std::filesystem::path& dir, const std::filesystem::path& data,
+                 const std::filesystem::path& figures, std::ostringstream& gp) {
+  const std::filesystem::path observations = dir / "observations.csv";
+  if (!std::filesystem::exists(observations)) return false;
+  CsvReader csv(observations);
+  const auto& h = csv.header();
+  if (std::find(h.begin(), h.end(), "snr_region") == h.end()) return false;
+  const std::size_t c_t = csv.column("t_s"), c_prn = csv.column("prn"),
+                    c_el = csv.column("elevation_deg"), c_da = csv.column("differential_amplitude"),
+                    c_mp = csv.column("truth_multipath_deg"), c_region = csv.column("snr_region"),
+                    c_k = csv.column("snr_k"), c_corr = csv.column("snr_correction_deg");
+  struct Row {
+    double t, el, da, mp, k, corr;
+    int region;
+  };
+  // Passes by PRN: a new pass where the PRN was not seen for more than 10 s.
+  std::vector<std::vector<Row>> passes;
+  std::array<int, 33> current{};
+  current.fill(-1);
+  std::array<double, 33> last_t{};
+  while (csv.next()) {
+    const auto& f = csv.fields();
+    const int prn = std::stoi(f[c_prn]);
+    if (prn < 1 || prn > 32) continue;
+    const double t = std::stod(f[c_t]);
+    int& index = current[static_cast<std::size_t>(prn)];
+    if (index < 0 || t - last_t[static_cast<std::size_t>(prn)] > 10.0) {
+      index = static_cast<int>(passes.size());
+      passes.emplace_back();
+    }
+    last_t[static_cast<std::size_t>(prn)] = t;
+    const std::string& r = f[c_region];
+    passes[static_cast<std::size_t>(index)].push_back(
+        {t, std::stod(f[c_el]), std::stod(f[c_da]), std::stod(f[c_mp]),
+         f[c_k].empty() ? 0.0 : std::stod(f[c_k]), std::stod(f[c_corr]),
+         r == "R1"   ? 1
+         : r == "R2" ? 2
+         : r == "R3" ? 3
+                     : 0});
+  }
+  std::size_t best = 0, best_r1 = 0;
+  for (std::size_t p = 0; p < passes.size(); ++p) {
+    const auto r1 = static_cast<std::size_t>(std::count_if(
+        passes[p].begin(), passes[p].end(), [](const Row& r) { return r.region == 1; }));
+    if (r1 > best_r1) {
+      best = p;
+      best_r1 = r1;
+    }
+  }
+  if (best_r1 == 0) return false;
+  const std::vector<Row>& pass = passes[best];
+  std::vector<double> t, da, ks;
+  for (const Row& r : pass) {
+    t.push_back(r.t);
+    da.push_back(r.da);
+    if (r.region == 1 && r.k > 0.0) ks.push_back(r.k);
+  }
+  if (ks.empty()) return false;
+  std::nth_element(ks.begin(), ks.begin() + static_cast<std::ptrdiff_t>(ks.size() / 2), ks.end());
+  const double k = ks[ks.size() / 2];
+  {
+    std::ofstream out(data / "fig17.dat");
+    for (std::size_t i = 0; i < pass.size(); ++i) {
+      const double slope = centred_slope(t, da, i, 100.0);
+      const bool rising =
+          i + 1 < pass.size() ? pass[i + 1].el > pass[i].el : i > 0 && pass[i].el > pass[i - 1].el;
+      out << format_double(pass[i].t) << ' ' << format_double(pass[i].mp) << ' '
+          << (std::isnan(slope) ? std::string("NaN")
+                                : format_double(snr_phase_error_rad(slope, k, rising) / kDeg))
+          << ' ' << format_double(pass[i].mp - pass[i].corr) << ' ' << pass[i].region << '\n';
+    }
+  }
+  {
+    std::ifstream in(dir / "summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    std::ofstream out(data / "per_prn.dat");
+    const auto& before = summary["metrics"]["multipath_phase"]["per_prn"];
+    const auto& after = summary["metrics"]["multipath_phase_snr"]["per_prn"];
+    for (const auto& [prn, m] : before.items()) {
+      out << prn << ' ' << format_double(m["rms_deg"].get<double>()) << ' '
+          << format_double(after[prn]["rms_deg"].get<double>()) << '\n';
+    }
+  }
+  gp << "unset logscale\nset output " << quote(figures / "fig17_snr_derivative.png") << "\n"
+     << "set key inside top left\nset title sprintf('Fig. 17: d(diff. amplitude)/dt (+-100 s fit) "
+        "over +-k, k = %.3g, and the multipath error', "
+     << k << ")\nset xlabel 'time (s)'\nset ylabel 'differential phase (deg)'\n"
+     << "set y2label 'region (1 R1, 2 R2, 3 R3, 0 none)'\nset y2range [-0.5:12]\nset y2tics 0,1,3\n"
+     << "plot " << quote(data / "fig17.dat")
+     << " using 1:2 with lines lw 2 title 'multipath error', " << quote(data / "fig17.dat")
+     << " using 1:3 with lines dt 2 title 'derivative / +-k', " << quote(data / "fig17.dat")
+     << " using 1:4 with lines lw 1 title 'after causal compensation', "
+     << quote(data / "fig17.dat")
+     << " using 1:5 axes x1y2 with steps lw 2 title 'region (software)'\n"
+     << "unset y2label\nunset y2tics\nset y2range [*:*]\n";
+  gp << "set output " << quote(figures / "snr_per_satellite.png") << "\n"
+     << "set title 'Multipath differential-phase error per satellite, before and after SNR "
+        "compensation (rms)'\nset xlabel 'PRN'\nset ylabel 'rms (deg)'\nset style data histogram\n"
+     << "set style histogram clustered\nset style fill solid 0.6\nset boxwidth 0.9\n"
+     << "plot " << quote(data / "per_prn.dat") << " using 2:xtic(1) title 'before', "
+     << quote(data / "per_prn.dat") << " using 3 title 'after'\nset style data lines\n"
+     << "set style fill empty\nset key outside right\n";
+  return true;
 }
 
 // The figures of a look-up-table study (`gpsatt lut study`): one satellite's error before
@@ -312,12 +426,14 @@ std::string report_run(const std::filesystem::path& dir) {
     }
     gp << "\n";
   }
+  snr_figures(dir, data, figures, gp);
   run_gnuplot(gp.str(), data);
   folder.keep();
   std::string listing = "wrote " + figures.string() + "/:";
   for (const char* f :
        {"fig10_raw_attitude_error.png", "fig11_psd_segments.png", "fig12_psd_fit.png",
-        "fig15_estimation_errors.png", "error_vs_process_noise.png"}) {
+        "fig15_estimation_errors.png", "error_vs_process_noise.png", "fig17_snr_derivative.png",
+        "snr_per_satellite.png"}) {
     if (std::filesystem::exists(figures / f)) listing += std::string(" ") + f;
   }
   return listing + "\n";

@@ -142,6 +142,40 @@ void BM_LutSoftwareEpoch(benchmark::State& state) {
   state.SetLabel(mode == 0 ? "no table" : mode == 1 ? "table, one pass" : "table, iterated");
 }
 
+// The receiver software with and without the SNR compensation (automatic: differentiator,
+// regression, region, one more LS solution) on 6000 recorded epochs of the same chain, the
+// software made anew (outside the timing) each time the records start again.
+void BM_SnrSoftwareEpoch(benchmark::State& state) {
+  const gpsatt::Scenario s = bench_gps_scenario();
+  const gpsatt::GpsConfig& g = s.gps;
+  gpsatt::GpsReceiverModel receiver = bench_receiver(g);
+  std::vector<gpsatt::MeasurementRecord> records(6000);
+  gpsatt::GpsTruth truth;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    const double t = static_cast<double>(k);
+    records[k].t_ns = static_cast<gpsatt::TimeNs>(t * 1e9);
+    receiver.measure(t, 0.001 * std::sin(0.01 * t), records[k].gps, truth);
+  }
+  gpsatt::GpsAttitudeConfig config = g.software;
+  config.snr.enabled = state.range(0) == 1;
+  auto software = std::make_unique<gpsatt::GpsAttitudeSolver>(config);
+  std::size_t k = 0;
+  double corrected = 0.0;
+  for (auto _ : state) {
+    const auto& sol = software->update(records[k]);
+    benchmark::DoNotOptimize(sol.theta_rad);
+    corrected += sol.snr_corrected;
+    if (++k == records.size()) {
+      state.PauseTiming();
+      software = std::make_unique<gpsatt::GpsAttitudeSolver>(config);
+      k = 0;
+      state.ResumeTiming();
+    }
+  }
+  state.counters["corrected"] = corrected / static_cast<double>(state.iterations());
+  state.SetLabel(config.snr.enabled ? "SNR compensation" : "none");
+}
+
 // The LEO closed loop for 24 h with everything on (no files).
 void run_leo_day(benchmark::State& state, const std::string& method) {
   const gpsatt::Scenario scenario =
@@ -183,6 +217,7 @@ BENCHMARK(BM_Day_CvodeBdfDeviation)->Unit(benchmark::kMillisecond)->MinTime(3.0)
 BENCHMARK(BM_FilterEpoch)->DenseRange(0, 4)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_GpsChainEpoch)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 BENCHMARK(BM_LutSoftwareEpoch)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK(BM_SnrSoftwareEpoch)->DenseRange(0, 1)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_LeoDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_LeoDay_CvodeAdams)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
