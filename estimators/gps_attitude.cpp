@@ -385,7 +385,7 @@ void GpsAttitudeSolver::compensate(const GpsMeasurements& gps, double bias, doub
 }
 
 void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, double first_bias,
-                                       bool apply, double& theta) {
+                                       double& theta) {
   const int n = gps.count;
   const int corrected = snr_->correct(gps, solution_.fixed, solution_.snr);
   const auto uncompensated = solution_.corrected_phase_cycles;
@@ -394,7 +394,7 @@ void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, 
   // correction would move the attitude its own way and reinforce itself.)
   const double theta_before = theta;
   const double bias_change = solution_.line_bias_cycles - first_bias;
-  if (apply && corrected > 0) {
+  if (corrected > 0) {
     // What the solution below changes, kept in case it fails.
     const double adop = solution_.adop, rms = solution_.residual_rms_cycles,
                  line_bias = solution_.line_bias_cycles;
@@ -638,7 +638,7 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
   if (config_.lut.table && !config_.three_dimensional && !surveying) {
     compensate(gps, bias, theta);
   }
-  if (snr_ && !config_.three_dimensional) compensate_snr(gps, bias, first_bias, true, theta);
+  if (snr_ && !config_.three_dimensional) compensate_snr(gps, bias, first_bias, theta);
   solution_.theta_rad = theta;
   solution_.valid = true;
   solution_.status = surveying ? SolutionStatus::surveying : SolutionStatus::ok;

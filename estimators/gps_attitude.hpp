@@ -161,8 +161,8 @@ class GpsAttitudeSolver {
   bool solve_three_dimensional(const GpsMeasurements& gps, double bias, double& theta);
   void survey(const MeasurementRecord& record);
   void compensate(const GpsMeasurements& gps, double bias, double& theta);
-  void compensate_snr(const GpsMeasurements& gps, double bias, double first_bias, bool apply,
-                      double& theta);
+  // Also during the line-bias survey: the SNR corrections do not depend on the bias.
+  void compensate_snr(const GpsMeasurements& gps, double bias, double first_bias, double& theta);
   // Azimuth and elevation in the antenna frame at θ, and their rates ∂/∂θ.
   void direction(const Eigen::Vector3d& s_reference, double theta, double& azimuth,
                  double& elevation, double& d_azimuth, double& d_elevation) const;
