@@ -1,5 +1,6 @@
 #include "estimators/snr_compensation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -74,33 +75,79 @@ double CausalSlope::slope() const {
 
 namespace gpsatt {
 
+KalmanDifferentiator::KalmanDifferentiator(double psd, int order) : q_(psd), states_(order + 1) {
+  if (order < 2 || order > 3) throw std::invalid_argument("the differentiator's order is 2 or 3");
+}
+
 void KalmanDifferentiator::update(double t_s, double y, double variance) {
+  const int n = states_;
   if (samples_ == 0) {
-    // Broad priors on the rate and its change: the data decide within a few samples.
-    x_ << y, 0.0, 0.0;
+    // Broad priors on the rate and its changes: the data decide within a few samples. A state
+    // beyond the order keeps zero value and variance (and so no effect).
+    x_.setZero();
+    x_(0) = y;
     p_.setZero();
-    p_.diagonal() << variance, 1e2, 1.0;
+    p_(0, 0) = variance;
+    p_(1, 1) = 1e2;
+    p_(2, 2) = 1.0;
+    if (n == 4) p_(3, 3) = 1e-2;
+    n_.setZero();
+    n_(0, 0) = variance;
     t_s_ = t_s;
     samples_ = 1;
     return;
   }
   const double dt = t_s - t_s_;
   t_s_ = t_s;
-  Eigen::Matrix3d f;
-  f << 1.0, dt, 0.5 * dt * dt, 0.0, 1.0, dt, 0.0, 0.0, 1.0;
-  const double dt2 = dt * dt, dt3 = dt2 * dt;
-  Eigen::Matrix3d q;
-  q << dt3 * dt2 / 20.0, dt2 * dt2 / 8.0, dt3 / 6.0, dt2 * dt2 / 8.0, dt3 / 3.0, dt2 / 2.0,
-      dt3 / 6.0, dt2 / 2.0, dt;
-  x_ = f * x_;
-  p_ = f * p_ * f.transpose() + q_ * q;
-  // Measurement of the first state: the gain is P's first column over its innovation variance.
-  const double s = p_(0, 0) + variance;
-  const Eigen::Vector3d k = p_.col(0) / s;
-  x_ += k * (y - x_(0));
-  p_ -= k * p_.row(0);
-  p_ = 0.5 * (p_ + p_.transpose()).eval();
+  // Transition: Taylor series to the model's order; process noise of white noise on the last
+  // state integrated n − 1 times: Q_ij = q dt^(a+b+1) / (a! b! (a+b+1)), a = n−1−i, b = n−1−j.
+  // Both are kept for the last interval (almost always the epoch's).
+  if (dt != dt_) {
+    constexpr double factorial[4] = {1.0, 1.0, 2.0, 6.0};
+    f_.setZero();
+    q_matrix_.setZero();
+    for (int i = 0; i < n; ++i) {
+      for (int j = i; j < n; ++j) f_(i, j) = std::pow(dt, j - i) / factorial[j - i];
+      for (int j = 0; j < n; ++j) {
+        const int a = n - 1 - i, b = n - 1 - j;
+        q_matrix_(i, j) =
+            q_ * std::pow(dt, a + b + 1) / (factorial[a] * factorial[b] * (a + b + 1));
+      }
+    }
+    dt_ = dt;
+  }
+  if (n == 3) {
+    step<3>(y, variance);
+  } else {
+    step<4>(y, variance);
+  }
   ++samples_;
+}
+
+template <int N>
+void KalmanDifferentiator::step(double y, double variance) {
+  // On the model's own size (fixed-size blocks of the 4 × 4 storage).
+  auto x = x_.head<N>();
+  auto p = p_.topLeftCorner<N, N>();
+  auto nc = n_.topLeftCorner<N, N>();
+  const auto f = f_.topLeftCorner<N, N>();
+  x = f * x;
+  const Eigen::Matrix<double, N, N> fp = f * p;
+  p = fp * f.transpose() + q_matrix_.topLeftCorner<N, N>();
+  // Measurement of the first state: the gain is P's first column over its innovation variance.
+  const Eigen::Matrix<double, N, 1> k = p.col(0) / (p(0, 0) + variance);
+  x += k * (y - x(0));
+  const Eigen::Matrix<double, N, 1> p0 = p.col(0);
+  p -= k * p0.transpose();
+  p = 0.5 * (p + p.transpose()).eval();
+  // The noise-only part: (I − K H) F N Fᵀ (I − K H)ᵀ + K r Kᵀ, the outer factors as rank-one
+  // updates.
+  const Eigen::Matrix<double, N, N> fn = f * nc;
+  Eigen::Matrix<double, N, N> m = fn * f.transpose();
+  const Eigen::Matrix<double, N, 1> m0 = m.col(0);
+  m -= k * m0.transpose() + m0 * k.transpose();
+  m += (m0(0) + variance) * k * k.transpose();
+  nc = m;
 }
 
 RollingRegression::RollingRegression(std::size_t capacity) : pairs_(capacity) {
@@ -109,12 +156,13 @@ RollingRegression::RollingRegression(std::size_t capacity) : pairs_(capacity) {
 
 void RollingRegression::reset() {
   count_ = next_ = pushes_ = 0;
-  sx_ = sy_ = sxx_ = sxy_ = syy_ = 0.0;
+  sx_ = sy_ = sxx_ = sxy_ = syy_ = sv_ = 0.0;
 }
 
-void RollingRegression::push(double x, double y) {
+void RollingRegression::push(double x, double y, double x_variance) {
   if (count_ == pairs_.size()) {
-    const auto& [ox, oy] = pairs_[next_];
+    const auto& [ox, oy, ov] = pairs_[next_];
+    sv_ -= ov;
     sx_ -= ox;
     sy_ -= oy;
     sxx_ -= ox * ox;
@@ -123,8 +171,9 @@ void RollingRegression::push(double x, double y) {
   } else {
     ++count_;
   }
-  pairs_[next_] = {x, y};
+  pairs_[next_] = {x, y, x_variance};
   next_ = (next_ + 1) % pairs_.size();
+  sv_ += x_variance;
   sx_ += x;
   sy_ += y;
   sxx_ += x * x;
@@ -134,9 +183,10 @@ void RollingRegression::push(double x, double y) {
 }
 
 void RollingRegression::recompute() {
-  sx_ = sy_ = sxx_ = sxy_ = syy_ = 0.0;
+  sx_ = sy_ = sxx_ = sxy_ = syy_ = sv_ = 0.0;
   for (std::size_t i = 0; i < count_; ++i) {
-    const auto& [x, y] = pairs_[i];
+    const auto& [x, y, v] = pairs_[i];
+    sv_ += v;
     sx_ += x;
     sy_ += y;
     sxx_ += x * x;
@@ -160,6 +210,7 @@ RegressionFit RollingRegression::fit() const {
     return f;
   }
   f.slope = sxy / sxx;
+  f.slope_deattenuated = sxx - sv_ > 0.2 * sxx ? sxy / (sxx - sv_) : 0.0;
   f.offset = my - f.slope * mx;
   f.correlation = syy > 0.0 ? sxy / std::sqrt(sxx * syy) : 0.0;
   return f;
@@ -205,8 +256,10 @@ void SnrCompensator::observe(double t_s, const GpsMeasurements& gps,
       sat.pass = o.pass;
       sat.samples = 0;
       sat.kalman.reset();
+      sat.kalman_k.reset();
       sat.window.reset();
       sat.regression.reset();
+      sat.raw_regression.reset();
       sat.smoothed = false;
     }
     const double a1 = amplitude_from_cn0(o.cn0_dbhz[0]), a2 = amplitude_from_cn0(o.cn0_dbhz[1]);
@@ -221,8 +274,12 @@ void SnrCompensator::observe(double t_s, const GpsMeasurements& gps,
     r = SnrObservation{};
     r.differential_amplitude = da;
     r.elevation_rising = sat.rising;
+    const double variance = (a1 * a1 + a2 * a2) * kPerDb * kPerDb * sigma_db2;
+    sat.kalman_k.update(t_s, da, variance);
+    r.k_rate = sat.kalman_k.rate();
+    r.k_rate_noise_variance = sat.kalman_k.rate_noise_variance();
     if (config_.derivative == SnrDerivative::kalman) {
-      sat.kalman.update(t_s, da, (a1 * a1 + a2 * a2) * kPerDb * kPerDb * sigma_db2);
+      sat.kalman.update(t_s, da, variance);
       r.rate_valid = sat.samples >= config_.settle_samples;
       r.rate = sat.kalman.rate();
     } else {
@@ -251,7 +308,8 @@ int SnrCompensator::correct(const GpsMeasurements& gps,
     const Satellite& sat = satellites_[static_cast<std::size_t>(gps.observations[jj].prn)];
     r.fit = sat.regression.fit();
     r.region = config_.classifier.classify(r.fit);
-    r.k_abs = r.fit.slope != 0.0 ? 1.0 / (kTwoPi * std::abs(r.fit.slope)) : 0.0;
+    r.k_slope = sat.raw_regression.fit().slope_deattenuated;
+    r.k_abs = r.k_slope != 0.0 ? 1.0 / (kTwoPi * std::abs(r.k_slope)) : 0.0;
     if (r.region == SnrRegion::r1 || r.region == SnrRegion::r2) {
       r.correction_cycles = r.fit.slope * r.rate;
       if (r.region == SnrRegion::r2 && config_.compensate_offset)
@@ -272,6 +330,7 @@ void SnrCompensator::learn(const GpsMeasurements& gps,
     const double residual = residual_cycles[jj];
     if (!r.rate_valid || std::isnan(residual)) continue;
     Satellite& sat = satellites_[static_cast<std::size_t>(gps.observations[jj].prn)];
+    sat.raw_regression.push(r.k_rate, residual, r.k_rate_noise_variance);
     const double t_s = sat.last_t_s;
     if (!sat.smoothed || config_.smoothing_s <= 0.0) {
       sat.smooth_x = r.rate;

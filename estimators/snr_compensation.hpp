@@ -72,15 +72,17 @@ inline double snr_phase_error_rad(double amplitude_rate, double k_abs, bool elev
   return (elevation_rising ? 1.0 : -1.0) * amplitude_rate / k_abs;
 }
 
-// The causal derivative with little lag: a Kalman filter on ΔA with the constant-acceleration
-// model, state (ΔA, dΔA/dt, d²ΔA/dt²) driven by white jerk of spectral density q. It tracks a
-// quadratic without lag, and a fringe of angular frequency ω well below its bandwidth
-// ω_b ≈ (q / r)^(1/6) (r the sample variance times the interval) with a relative error of the
-// order of (ω / ω_b)³, against the one-sided line fit's lag of half its window. Any interval
-// between samples (a gap of a few epochs is propagated across); fixed-size, no allocation.
+// The causal derivative with little lag: a Kalman filter on ΔA with a polynomial model of
+// order m (2: constant acceleration, state (ΔA, ΔȦ, ΔÄ) driven by white jerk; 3: constant
+// jerk, driven by white snap) of spectral density q. It tracks a polynomial of order m
+// without lag, and a fringe of angular frequency ω well below its bandwidth ω_b ≈ (q /
+// r)^(1/(2m+2)) (r the sample variance times the interval) with a relative error of the order of (ω
+// / ω_b)^(m+1), against the one-sided line fit's lag of half its window: the higher order allows
+// the lower bandwidth, so less noise, for the same lag error. Any interval between samples (a gap
+// of a few epochs is propagated across); fixed-size, no allocation.
 class KalmanDifferentiator {
  public:
-  explicit KalmanDifferentiator(double jerk_psd = 1e-6) : q_(jerk_psd) {}
+  explicit KalmanDifferentiator(double psd = 1e-6, int order = 2);
   void reset() { samples_ = 0; }
   // A sample of variance `variance` at time t_s (after the previous one).
   void update(double t_s, double y, double variance);
@@ -88,13 +90,26 @@ class KalmanDifferentiator {
   double value() const { return x_(0); }
   double rate() const { return x_(1); }
   double rate_variance() const { return p_(1, 1); }
+  // The part of the rate's error that the measurement noise causes, with the gains actually
+  // used: N = (I − K H) F N Fᵀ (I − K H)ᵀ + K r Kᵀ, the filter's covariance without the
+  // process noise. It is what a regression on the rate is attenuated by (errors in x bias
+  // its slope towards 0 by var(x) / (var(x) + N)), without the model's share.
+  double rate_noise_variance() const { return n_(1, 1); }
+  double value_noise_variance() const { return n_(0, 0); }
 
  private:
   double q_;
+  int states_;  // m + 1
   int samples_ = 0;
   double t_s_ = 0.0;
-  Eigen::Vector3d x_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d p_ = Eigen::Matrix3d::Zero();
+  Eigen::Vector4d x_ = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d p_ = Eigen::Matrix4d::Zero();
+  Eigen::Matrix4d n_ = Eigen::Matrix4d::Zero();
+  template <int N>
+  void step(double y, double variance);
+  double dt_ = -1.0;  // the interval f_ and q_matrix_ are for
+  Eigen::Matrix4d f_ = Eigen::Matrix4d::Zero();
+  Eigen::Matrix4d q_matrix_ = Eigen::Matrix4d::Zero();
 };
 
 // The LS line y = slope · x + offset over the last `capacity` pairs, by running sums over a
@@ -103,6 +118,9 @@ class KalmanDifferentiator {
 struct RegressionFit {
   int samples = 0;
   double slope = 0.0;
+  // The slope with the attenuation by the errors in x taken out, Sxy / (Sxx − Σ var(x_i)),
+  // from the variances pushed with the pairs (0 where that leaves less than a fifth of Sxx).
+  double slope_deattenuated = 0.0;
   double offset = 0.0;
   double correlation = 0.0;  // Pearson r of the pairs
   double x_std = 0.0;        // spread of the derivative over the window
@@ -112,15 +130,16 @@ class RollingRegression {
  public:
   explicit RollingRegression(std::size_t capacity);
   void reset();
-  void push(double x, double y);
+  // A pair, with the variance of the error in x where it is known.
+  void push(double x, double y, double x_variance = 0.0);
   RegressionFit fit() const;
   std::size_t size() const { return count_; }
 
  private:
   void recompute();
-  std::vector<std::array<double, 2>> pairs_;
+  std::vector<std::array<double, 3>> pairs_;
   std::size_t count_ = 0, next_ = 0, pushes_ = 0;
-  double sx_ = 0.0, sy_ = 0.0, sxx_ = 0.0, sxy_ = 0.0, syy_ = 0.0;
+  double sx_ = 0.0, sy_ = 0.0, sxx_ = 0.0, sxy_ = 0.0, syy_ = 0.0, sv_ = 0.0;
 };
 
 // The span's region, from the fit over the window ending now.
@@ -146,9 +165,15 @@ struct SnrConfig {
   bool enabled = false;
   SnrScaling scaling = SnrScaling::automatic;
   SnrDerivative derivative = SnrDerivative::kalman;
-  // The derivative: the Kalman differentiator's jerk density ((√Hz)² s⁻⁵, i.e. (√Hz/s³)²/Hz),
-  // or the causal line fit's window (samples at interval_s; lag (window − 1)/2 samples).
+  // The derivative: the Kalman differentiator's order and driving density ((√Hz)² s⁻⁵ for
+  // order 2, white jerk; (√Hz)² s⁻⁷ for order 3, white snap), or the causal line fit's window
+  // (samples at interval_s; lag (window − 1)/2 samples).
+  int kalman_order = 2;
   double jerk_psd = 2e-8;
+  // A second, wider differentiator for the estimate of k alone: less lag, so the slope is not
+  // shrunk by the filter's response at the fringe's frequency, and its larger noise is taken
+  // out of the regression exactly (rate_noise_variance).
+  double k_jerk_psd = 2e-5;
   int window_samples = 61;
   double interval_s = 1.0;
   // Samples of a pass before its derivative is used (the filter settling).
@@ -176,9 +201,16 @@ struct SnrObservation {
   double differential_amplitude = 0.0;  // √Hz
   bool rate_valid = false;
   double rate = 0.0;  // dΔA/dt, √Hz/s
+  // The wider differentiator's rate and its error's variance from the C/N0 noise (for k).
+  double k_rate = 0.0;
+  double k_rate_noise_variance = 0.0;
   SnrRegion region = SnrRegion::none;
-  RegressionFit fit;               // the window's fit (automatic scaling)
-  double k_abs = 0.0;              // |k| = 1 / (2π |slope|), √Hz s⁻¹ per rad (0: none)
+  RegressionFit fit;  // the window's fit (automatic scaling), on the low-passed pairs
+  // k from the raw pairs with the derivative's noise taken out (slope_deattenuated): |k| =
+  // 1 / (2π |slope|), √Hz s⁻¹ per rad (0: none), and the signed slope it comes from. The
+  // compensation uses fit.slope, the least-squares predictor from the noisy derivative.
+  double k_abs = 0.0;
+  double k_slope = 0.0;
   double correction_cycles = 0.0;  // subtracted from the phase (0: none)
   bool elevation_rising = false;
 };
@@ -202,9 +234,11 @@ class SnrCompensator {
  private:
   struct Satellite {
     explicit Satellite(const SnrConfig& c)
-        : kalman(c.jerk_psd),
+        : kalman(c.jerk_psd, c.kalman_order),
+          kalman_k(c.k_jerk_psd, c.kalman_order),
           window(static_cast<std::size_t>(c.window_samples), c.interval_s),
-          regression(static_cast<std::size_t>(c.regression_samples)) {}
+          regression(static_cast<std::size_t>(c.regression_samples)),
+          raw_regression(static_cast<std::size_t>(c.regression_samples)) {}
     std::uint32_t pass = 0;
     bool tracking = false;
     int samples = 0;
@@ -214,8 +248,10 @@ class SnrCompensator {
     bool smoothed = false;  // the filtered pair below holds a value
     double smooth_x = 0.0, smooth_y = 0.0, smooth_t_s = 0.0;
     KalmanDifferentiator kalman;
+    KalmanDifferentiator kalman_k;  // the wider one, for k
     CausalSlope window;
-    RollingRegression regression;
+    RollingRegression regression;      // low-passed pairs: the regions and the corrections
+    RollingRegression raw_regression;  // raw pairs with the derivative's noise: k
   };
   SnrConfig config_;
   std::vector<Satellite> satellites_;  // by PRN

@@ -241,10 +241,10 @@ class RunRecorder final : public EpochObserver {
     multipath_snr_by_region_deg[region].add(after);
     snr_corrected_observations += o.correction_cycles != 0.0 ? 1 : 0;
     // The fitted k = 1 / (2π slope) against the geometry's −A ω_mp (dΔA/dt = −A ω_mp Δψ).
-    if (o.region == SnrRegion::r1 && o.fit.slope != 0.0 && std::isfinite(tr.fringe_rate_rad_s) &&
+    if (o.region == SnrRegion::r1 && o.k_slope != 0.0 && std::isfinite(tr.fringe_rate_rad_s) &&
         tr.fringe_rate_rad_s != 0.0) {
-      const double ratio = 1.0 / (2.0 * std::numbers::pi * o.fit.slope) /
-                           (-tr.direct_amplitude * tr.fringe_rate_rad_s);
+      const double ratio = 1.0 / (2.0 * std::numbers::pi * o.k_slope) /
+                           (-std::pow(10.0, tr.direct_cn0_dbhz / 20.0) * tr.fringe_rate_rad_s);
       ++snr_k_ratio_samples;
       if (ratio <= 0.0) {
         ++snr_k_wrong_sign;
@@ -382,7 +382,7 @@ class RunRecorder final : public EpochObserver {
           add_text(",,");
         }
         add(r.correction_cycles * 360.0);
-        add(tr.direct_amplitude);
+        add(std::pow(10.0, tr.direct_cn0_dbhz / 20.0));
         add(tr.dominant_coefficient);
         if (std::isfinite(tr.fringe_rate_rad_s))
           add(tr.fringe_rate_rad_s);

@@ -304,10 +304,13 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       t.scaling = m.choice("scaling", "automatic", {"automatic", "fixed"}) == "fixed"
                       ? SnrScaling::fixed
                       : SnrScaling::automatic;
-      t.derivative = m.choice("derivative", "kalman", {"kalman", "window"}) == "window"
-                         ? SnrDerivative::window
-                         : SnrDerivative::kalman;
+      {
+        const std::string d = m.choice("derivative", "kalman", {"kalman", "window"});
+        t.derivative = d == "window" ? SnrDerivative::window : SnrDerivative::kalman;
+      }
+      t.kalman_order = static_cast<int>(m.integer("kalman_order", 2, Bounds::closed(2, 3)));
       t.jerk_psd = m.number("jerk_psd", 2e-8, Bounds::positive());
+      t.k_jerk_psd = m.number("k_jerk_psd", 2e-5, Bounds::positive());
       t.window_samples = static_cast<int>(m.integer("window_samples", 61, Bounds::closed(3, 1024)));
       t.settle_samples =
           static_cast<int>(m.integer("settle_samples", 20, Bounds::closed(1, 100000)));

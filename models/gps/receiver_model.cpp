@@ -313,8 +313,7 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     tr.bias_cycles = bias_cycles;
     tr.integer = channel.integer;
     tr.line_of_sight_body = s_body;
-    tr.direct_amplitude =
-        std::exp((antennas_.cn0_zenith_dbhz + gain_db) * (2.302585092994046 / 20.0));
+    tr.direct_cn0_dbhz = antennas_.cn0_zenith_dbhz + gain_db;
     tr.dominant_coefficient = dominant.coefficient;
     tr.fringe_rate_rad_s = fringe_rate;
     ++count;

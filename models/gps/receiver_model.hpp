@@ -47,11 +47,11 @@ struct GpsTruthObservation {
   double bias_cycles = 0.0;
   std::int64_t integer = 0;
   Eigen::Vector3d line_of_sight_body = Eigen::Vector3d::Zero();
-  // For the SNR technique's check against the geometry: the direct signal's amplitude
-  // √(C/N0) without multipath or noise (√Hz), and the dominant (largest) reflection's
-  // coefficient and the rate of its phase β averaged over the two antennas, ω_mp (rad/s;
-  // NaN without a reflection, or where the dominant one just changed).
-  double direct_amplitude = 0.0;
+  // For the SNR technique's check against the geometry: the direct signal's C/N0 without
+  // multipath or noise (dB-Hz; its amplitude is 10^(C/N0 / 20) √Hz), and the dominant
+  // (largest) reflection's coefficient and the rate of its phase β averaged over the two
+  // antennas, ω_mp (rad/s; NaN without a reflection, or where the dominant one just changed).
+  double direct_cn0_dbhz = 0.0;
   double dominant_coefficient = 0.0;
   double fringe_rate_rad_s = 0.0;
 };

@@ -115,6 +115,18 @@ TEST_CASE("the Kalman differentiator follows a quadratic without lag") {
   CHECK(worst < 1e-6);
   CHECK(k.samples() == 4001);
   CHECK(k.rate_variance() > 0.0);
+  // Order 3 (white snap) holds a cubic likewise: the rate is 3 d t² + 2 c t + b.
+  gpsatt::KalmanDifferentiator cubic(1e-16, 3);
+  const double d = -3e-8;
+  worst = 0.0;
+  for (int n = 0; n <= 4000; ++n) {
+    const double t = n;
+    cubic.update(t, a + b * t + c * t * t + d * t * t * t, 25.0);
+    if (n >= 2000)
+      worst = std::max(worst, std::abs(cubic.rate() - (b + 2.0 * c * t + 3.0 * d * t * t)));
+  }
+  CHECK(worst < 1e-5);
+  CHECK_THROWS(gpsatt::KalmanDifferentiator(1e-6, 4));
 }
 
 TEST_CASE("the Kalman differentiator's rate of a noisy fringe, against the line fit's lag") {
@@ -195,4 +207,42 @@ TEST_CASE("the region classifier labels constructed R1, R2 and R3 spans") {
   gpsatt::RollingRegression few(900);
   for (int i = 0; i < 30; ++i) few.push(i, i);
   CHECK(classifier.classify(few.fit()) == gpsatt::SnrRegion::none);
+}
+
+TEST_CASE("k from the wider differentiator with its noise taken out matches A ω_mp") {
+  // The two-ray signal of the single-reflector scenario's sizes: α 0.2, a fringe of 900 s,
+  // 45 dB-Hz, C/N0 noise 0.3 dB and 0.25 dB resolution. Regressing the phase error on the
+  // narrow differentiator's rate (q = 2e-8) overstates k = A |ω_mp| by 17 % (measured: its
+  // lag at the fringe shrinks the slope, and its noise attenuates it); the wider one
+  // (q = 2e-5) lags less, and Sxy / (Sxx − Σ N) takes its noise out, with N its noise-only
+  // covariance: within 10 % (measured 0.93).
+  const double omega = -kTwoPi / 900.0, alpha = 0.2, split = 1.5;
+  const double a = gpsatt::amplitude_from_cn0(45.0);
+  const double kp = std::log(10.0) / 20.0, sigma_db2 = 0.09 + 0.0625 / 12.0;
+  gpsatt::KalmanDifferentiator narrow(2e-8), wide(2e-5);
+  gpsatt::RollingRegression r_narrow(10000), r_wide(10000);
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  for (int i = 0; i < 12000; ++i) {
+    const auto z1 = 1.0 + std::polar(alpha, omega * i + split / 2);
+    const auto z2 = 1.0 + std::polar(alpha, omega * i - split / 2);
+    const double c1 =
+        std::nearbyint((45.0 + 20.0 * std::log10(std::abs(z1)) + noise(rng)) / 0.25) * 0.25;
+    const double c2 =
+        std::nearbyint((45.0 + 20.0 * std::log10(std::abs(z2)) + noise(rng)) / 0.25) * 0.25;
+    const double a1 = gpsatt::amplitude_from_cn0(c1), a2 = gpsatt::amplitude_from_cn0(c2);
+    const double variance = (a1 * a1 + a2 * a2) * kp * kp * sigma_db2;
+    narrow.update(i, a1 - a2, variance);
+    wide.update(i, a1 - a2, variance);
+    if (i < 2000) continue;
+    const double phase = std::arg(z1) - std::arg(z2);
+    r_narrow.push(narrow.rate(), phase, narrow.rate_noise_variance());
+    r_wide.push(wide.rate(), phase, wide.rate_noise_variance());
+  }
+  const double k_true = -a * omega;  // dΔA/dt = −A ω Δψ
+  const double narrow_ratio = 1.0 / r_narrow.fit().slope / k_true;
+  const double wide_ratio = 1.0 / r_wide.fit().slope_deattenuated / k_true;
+  INFO("narrow " << narrow_ratio << ", wide deattenuated " << wide_ratio);
+  CHECK(narrow_ratio > 1.1);
+  CHECK(std::abs(wide_ratio - 1.0) < 0.1);
 }

@@ -1,10 +1,14 @@
 // The SNR technique in the receiver software, end to end: the physical multipath moves the
 // amplitudes with the phases, the software sees only the record.
+#include <array>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <random>
 #include <string>
 
+#include "sim/closed_loop.hpp"
 #include "sim/run.hpp"
 #include "sim/scenario_loader.hpp"
 
@@ -28,8 +32,8 @@ const std::string kSingle = std::string(GPSATT_SOURCE_DIR) + "/scenarios/snr_sin
 }  // namespace
 
 TEST_CASE("one dominant reflector: the causal SNR compensation removes half the multipath") {
-  // Two hours of the 24 h scenario, seed 1. Measured: 55 % over 2 h, 56 % over 6 h, 54 % over
-  // 24 h (seeds 2, 3 over 6 h: 55 %, 55 %); the bound 45 % leaves 10 points for the seed.
+  // Two hours of the 24 h scenario, seed 1. Measured: 55 % over 2 h (seeds 2, 3: 54 %, 52 %),
+  // 56 % over 6 h, 54 % over 24 h; the bound 45 % leaves room for the seed.
   // The raw LS attitude error must fall too (measured 0.144 → 0.12 deg over 2 h).
   const std::vector<std::string> base = {"duration_s=7200", "output.timeseries=false",
                                          "output.observations=false"};
@@ -56,11 +60,12 @@ TEST_CASE("one dominant reflector: the causal SNR compensation removes half the 
   CHECK(snr["regions"]["R1"]["share"].get<double>() > 0.5);
   CHECK(snr["regions"]["R3"]["multipath_after"]["rms_deg"].get<double>() ==
         snr["regions"]["R3"]["multipath_before"]["rms_deg"].get<double>());
-  // The fitted k against A ω_mp from the geometry: measured median 1.29 (the fit's slope is
-  // attenuated by the derivative's noise and the residuals' other errors; see the README).
+  // The fitted k (the wider differentiator's, its noise taken out) against A ω_mp from the
+  // truth geometry at each R1 epoch: measured median 1.047 over 2 h (seeds 2, 3: 1.072; 24 h:
+  // 1.047), within the issue's 10 %; the histogram's step is 2.3 %.
   const double median = snr["k_fit_over_geometry_r1"]["median_ratio"].get<double>();
-  CHECK(median > 1.0);
-  CHECK(median < 1.6);
+  CHECK(median > 0.9);
+  CHECK(median < 1.1);
 }
 
 TEST_CASE(
@@ -75,4 +80,41 @@ TEST_CASE(
                     Contains("single-axis"));
   CHECK_THROWS_WITH(gpsatt::load_scenario_file(kSingle, {"receiver.software.snr.jerk=1"}),
                     Contains("jerk_psd"));
+}
+
+TEST_CASE("the truth's fringe rate is the ground reflection's, from the geometry") {
+  // One horizontal plane 1.3 m below the antennas' mean height: δ = 2 h s_z at both antennas
+  // on average, so β̄ = φ − 2π δ̄ / λ turns at −4π h (ds_z/dt) / λ. The truth differences the
+  // dominant ray's phase over one epoch; the check differences s_z over the same epoch, so the
+  // two agree to rounding (relative to the rate plus 1e-6 rad/s, where it passes through 0).
+  struct Observer final : gpsatt::EpochObserver {
+    std::array<double, 33> last_z{};
+    std::array<bool, 33> seen{};
+    double worst = 0.0;
+    int checked = 0;
+    void on_epoch(const gpsatt::EpochRecord& e) override {
+      std::array<bool, 33> now{};
+      for (int j = 0; j < e.gps_truth.count; ++j) {
+        const auto& tr = e.gps_truth.observations[static_cast<std::size_t>(j)];
+        const auto prn = static_cast<std::size_t>(tr.prn);
+        const double z =
+            e.measurements.gps.observations[static_cast<std::size_t>(j)].line_of_sight.z();
+        if (seen[prn] && std::isfinite(tr.fringe_rate_rad_s)) {
+          const double expected =
+              -4.0 * std::numbers::pi * 1.3 * (z - last_z[prn]) / gpsatt::kL1WavelengthM;
+          worst = std::max(worst,
+                           std::abs(tr.fringe_rate_rad_s - expected) / (std::abs(expected) + 1e-6));
+          ++checked;
+        }
+        last_z[prn] = z;
+        now[prn] = true;
+      }
+      seen = now;
+    }
+  } observer;
+  const auto loaded = gpsatt::load_scenario_file(kSingle, {"duration_s=600"});
+  gpsatt::run_closed_loop(loaded.scenario, 0, observer);
+  INFO("worst relative difference " << observer.worst);
+  CHECK(observer.checked > 3000);
+  CHECK(observer.worst < 1e-6);  // measured 1.1e-8
 }
