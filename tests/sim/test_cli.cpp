@@ -280,6 +280,24 @@ TEST_CASE("report draws the run's figures as PNG files") {
   CHECK(box.gpsatt("report " + box.path("none").string()).exit_code == 2);
 }
 
+TEST_CASE("report draws the SNR technique's figures for a run with SNR compensation") {
+  Sandbox box;
+  const std::string scenario =
+      std::string(GPSATT_SOURCE_DIR) + "/scenarios/snr_single_reflector.yaml";
+  REQUIRE(box.gpsatt("run " + scenario + " --set duration_s=3600 --quiet --out " +
+                     box.path("s").string())
+              .exit_code == 0);
+  CHECK_THAT(slurp(box.path("s") / "observations.csv"), Contains("snr_region"));
+  const Result r = box.gpsatt("report " + box.path("s").string());
+  REQUIRE(r.exit_code == 0);
+  for (const char* f : {"fig17_snr_derivative.png", "snr_per_satellite.png"}) {
+    const std::string png = slurp(box.path("s") / "figures" / f);
+    INFO(f);
+    CHECK(png.size() > 1000);
+    CHECK(png.rfind("\x89PNG\r\n\x1a\n", 0) == 0);
+  }
+}
+
 TEST_CASE("every scenario of the project validates") {
   Sandbox box;
   int count = 0;
@@ -351,6 +369,25 @@ TEST_CASE("lut build writes a table that a run reads back and compensates with")
   CHECK(after < 0.8 * before);
   // The resolved scenario of the apply run names the table and replays the run.
   CHECK_THAT(slurp(box.path("apply") / "scenario.yaml"), Contains("lut_2deg.csv"));
+  // With the SNR compensation on top (estimated from the residuals the table leaves): both
+  // corrections are applied, and the multipath left is below what was there (measured 0.36×).
+  const Result both =
+      box.gpsatt("lut apply " + (box.path("tables") / "lut_2deg.csv").string() + " " + scenario +
+                 " --day 2 --set lut.survey_days=1 --set duration_s=21600 --set "
+                 "receiver.software.snr.enabled=true "
+                 "--set output.observations=false --out " +
+                 box.path("both").string());
+  REQUIRE(both.exit_code == 0);
+  const std::string with_snr = slurp(box.path("both") / "summary.json");
+  CHECK_THAT(with_snr, Contains("\"phase_lut\"") && Contains("\"multipath_phase_snr\""));
+  const auto rms = [&](const std::string& metric) {
+    const auto at = with_snr.find("\"" + metric + "\"");
+    REQUIRE(at != std::string::npos);
+    const auto s = with_snr.find("\"rms_deg\"", at);
+    return std::stod(with_snr.substr(with_snr.find(':', s) + 1));
+  };
+  INFO("multipath " << rms("multipath_phase") << " -> " << rms("multipath_phase_snr"));
+  CHECK(rms("multipath_phase_snr") < 0.8 * rms("multipath_phase"));
 }
 
 TEST_CASE("lut build from a recorded survey run gives the table of the simulated survey") {
