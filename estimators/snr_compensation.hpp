@@ -75,11 +75,12 @@ inline double snr_phase_error_rad(double amplitude_rate, double k_abs, bool elev
 // The causal derivative with little lag: a Kalman filter on ΔA with a polynomial model of
 // order m (2: constant acceleration, state (ΔA, ΔȦ, ΔÄ) driven by white jerk; 3: constant
 // jerk, driven by white snap) of spectral density q. It tracks a polynomial of order m
-// without lag, and a fringe of angular frequency ω well below its bandwidth ω_b ≈ (q /
-// r)^(1/(2m+2)) (r the sample variance times the interval) with a relative error of the order of (ω
-// / ω_b)^(m+1), against the one-sided line fit's lag of half its window: the higher order allows
-// the lower bandwidth, so less noise, for the same lag error. Any interval between samples (a gap
-// of a few epochs is propagated across); fixed-size, no allocation.
+// without lag, and a fringe of angular frequency ω well below its bandwidth
+// ω_b ≈ (q / r)^(1/(2m+2)) (r the sample variance times the interval) with a relative error of
+// the order of (ω / ω_b)^(m+1), against the one-sided line fit's lag of half its window. (The
+// higher order allows a lower bandwidth for the same lag error; on the single-reflector
+// scenario it did not help, see the README.) Any interval between samples (a gap of a few
+// epochs is propagated across); fixed-size, no allocation.
 class KalmanDifferentiator {
  public:
   explicit KalmanDifferentiator(double psd = 1e-6, int order = 2);
@@ -95,7 +96,6 @@ class KalmanDifferentiator {
   // process noise. It is what a regression on the rate is attenuated by (errors in x bias
   // its slope towards 0 by var(x) / (var(x) + N)), without the model's share.
   double rate_noise_variance() const { return n_(1, 1); }
-  double value_noise_variance() const { return n_(0, 0); }
 
  private:
   double q_;
