@@ -390,8 +390,9 @@ void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, 
   const int corrected = snr_->correct(gps, solution_.fixed, solution_.snr);
   const auto uncompensated = solution_.corrected_phase_cycles;
   // What the regressions learn (below): each satellite's phase before the SNR correction (after
-  // the table's) against the attitude before it. (Against the attitude after it, each
-  // correction would move the attitude its own way and reinforce itself.)
+  // the table's) against the attitude before it, so that no correction feeds back into the
+  // regression it came from. (Against the attitude after it the single-reflector scenario
+  // measured about one point less reduction over 6 h.)
   const double theta_before = theta;
   const double bias_change = solution_.line_bias_cycles - first_bias;
   if (corrected > 0) {
