@@ -193,7 +193,11 @@ struct SnrConfig {
   // The correction still uses this epoch's derivative.
   double smoothing_s = 30.0;
   SnrClassifier classifier;
-  bool compensate_offset = true;  // in R2, subtract the fitted offset too
+  // In R2, subtract the fitted offset too. Off by default: the offset of a residual carries
+  // the LS attitude's own slow error (−h_j δθ, over the redundancy number), and subtracting it
+  // lowered each satellite's multipath a little further but made the attitude worse
+  // (measured on the three SNR scenarios; README).
+  bool compensate_offset = false;
 };
 
 // What the software knows of one observation's SNR pipeline this epoch.

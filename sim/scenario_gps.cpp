@@ -331,7 +331,7 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       t.classifier.min_samples =
           static_cast<int>(m.integer("min_samples", std::min(60, t.regression_samples),
                                      Bounds::closed(3, t.regression_samples)));
-      t.compensate_offset = m.flag("compensate_offset", true);
+      t.compensate_offset = m.flag("compensate_offset", false);
       if (t.enabled && c.three_dimensional) {
         m.fail("enabled", "SNR compensation needs the single-axis solution");
       }

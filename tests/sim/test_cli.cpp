@@ -370,7 +370,7 @@ TEST_CASE("lut build writes a table that a run reads back and compensates with")
   // The resolved scenario of the apply run names the table and replays the run.
   CHECK_THAT(slurp(box.path("apply") / "scenario.yaml"), Contains("lut_2deg.csv"));
   // With the SNR compensation on top (estimated from the residuals the table leaves): both
-  // corrections are applied, and the multipath left is below what was there (measured 0.36×).
+  // corrections are applied, and the multipath left is below what was there (measured 0.37×).
   const Result both =
       box.gpsatt("lut apply " + (box.path("tables") / "lut_2deg.csv").string() + " " + scenario +
                  " --day 2 --set lut.survey_days=1 --set duration_s=21600 --set "

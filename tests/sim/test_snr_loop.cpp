@@ -32,9 +32,9 @@ const std::string kSingle = std::string(GPSATT_SOURCE_DIR) + "/scenarios/snr_sin
 }  // namespace
 
 TEST_CASE("one dominant reflector: the causal SNR compensation removes half the multipath") {
-  // Two hours of the 24 h scenario, seed 1. Measured: 55 % over 2 h (seeds 2, 3: 54 %, 52 %),
-  // 56 % over 6 h, 54 % over 24 h; the bound 45 % leaves room for the seed.
-  // The raw LS attitude error must fall too (measured 0.144 → 0.12 deg over 2 h).
+  // Two hours of the 24 h scenario, seed 1. Measured: 54 % over 2 h (seeds 2, 3: 49 %, 52 %),
+  // 51 % over 24 h; the bound 45 % leaves room for the seed. The raw LS attitude error must
+  // fall too (measured 0.144 → 0.112 deg over 2 h).
   const std::vector<std::string> base = {"duration_s=7200", "output.timeseries=false",
                                          "output.observations=false"};
   const auto on = summary_of(kSingle, base);
