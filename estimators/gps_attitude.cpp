@@ -423,10 +423,10 @@ void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, 
     }
     // The reported corrected phases stay those before compensation.
     solution_.corrected_phase_cycles = uncompensated;
-  } else {
-    for (int j = 0; j < n; ++j) solution_.snr[static_cast<std::size_t>(j)].correction_cycles = 0.0;
   }
+  if (!snr_->learns()) return;
   const double c = std::cos(theta_before), s = std::sin(theta_before);
+  const double det = normal_00_ * normal_11_ - normal_01_ * normal_01_;
   std::array<double, kMaxTrackedSatellites> residual;
   residual.fill(std::numeric_limits<double>::quiet_NaN());
   for (int j = 0; j < n; ++j) {
@@ -436,7 +436,6 @@ void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, 
     // unknown)): the LS solution absorbs that share of a satellite's own error, so that the
     // residual alone would understate its multipath (by about 1/n for n satellites).
     const double h = models_[jj].rate(c, s);
-    const double det = normal_00_ * normal_11_ - normal_01_ * normal_01_;
     const double leverage = config_.estimate_line_bias
                                 ? (normal_11_ * h * h - 2.0 * normal_01_ * h + normal_00_) / det
                                 : h * h / normal_00_;

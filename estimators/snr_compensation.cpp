@@ -156,42 +156,32 @@ RollingRegression::RollingRegression(std::size_t capacity) : pairs_(capacity) {
 
 void RollingRegression::reset() {
   count_ = next_ = pushes_ = 0;
-  sx_ = sy_ = sxx_ = sxy_ = syy_ = sv_ = 0.0;
+  sums_ = {};
+}
+
+void RollingRegression::Sums::add(const std::array<double, 3>& pair, double sign) {
+  const auto& [x, y, v] = pair;
+  sv += sign * v;
+  sx += sign * x;
+  sy += sign * y;
+  sxx += sign * x * x;
+  sxy += sign * x * y;
+  syy += sign * y * y;
 }
 
 void RollingRegression::push(double x, double y, double x_variance) {
   if (count_ == pairs_.size()) {
-    const auto& [ox, oy, ov] = pairs_[next_];
-    sv_ -= ov;
-    sx_ -= ox;
-    sy_ -= oy;
-    sxx_ -= ox * ox;
-    sxy_ -= ox * oy;
-    syy_ -= oy * oy;
+    sums_.add(pairs_[next_], -1.0);
   } else {
     ++count_;
   }
   pairs_[next_] = {x, y, x_variance};
+  sums_.add(pairs_[next_], 1.0);
   next_ = (next_ + 1) % pairs_.size();
-  sv_ += x_variance;
-  sx_ += x;
-  sy_ += y;
-  sxx_ += x * x;
-  sxy_ += x * y;
-  syy_ += y * y;
-  if (++pushes_ % pairs_.size() == 0) recompute();
-}
-
-void RollingRegression::recompute() {
-  sx_ = sy_ = sxx_ = sxy_ = syy_ = sv_ = 0.0;
-  for (std::size_t i = 0; i < count_; ++i) {
-    const auto& [x, y, v] = pairs_[i];
-    sv_ += v;
-    sx_ += x;
-    sy_ += y;
-    sxx_ += x * x;
-    sxy_ += x * y;
-    syy_ += y * y;
+  // Once per turn of the ring, the sums afresh from the pairs, so rounding never accumulates.
+  if (++pushes_ % pairs_.size() == 0) {
+    sums_ = {};
+    for (std::size_t i = 0; i < count_; ++i) sums_.add(pairs_[i], 1.0);
   }
 }
 
@@ -200,17 +190,16 @@ RegressionFit RollingRegression::fit() const {
   f.samples = static_cast<int>(count_);
   if (count_ < 3) return f;
   const double n = static_cast<double>(count_);
-  const double mx = sx_ / n, my = sy_ / n;
-  const double sxx = std::max(sxx_ - n * mx * mx, 0.0);
-  const double syy = std::max(syy_ - n * my * my, 0.0);
-  const double sxy = sxy_ - n * mx * my;
-  f.x_std = std::sqrt(sxx / n);
+  const double mx = sums_.sx / n, my = sums_.sy / n;
+  const double sxx = std::max(sums_.sxx - n * mx * mx, 0.0);
+  const double syy = std::max(sums_.syy - n * my * my, 0.0);
+  const double sxy = sums_.sxy - n * mx * my;
   if (sxx <= 0.0) {
     f.offset = my;
     return f;
   }
   f.slope = sxy / sxx;
-  f.slope_deattenuated = sxx - sv_ > 0.2 * sxx ? sxy / (sxx - sv_) : 0.0;
+  f.slope_deattenuated = sxx - sums_.sv > 0.2 * sxx ? sxy / (sxx - sums_.sv) : 0.0;
   f.offset = my - f.slope * mx;
   f.correlation = syy > 0.0 ? sxy / std::sqrt(sxx * syy) : 0.0;
   return f;
@@ -275,9 +264,11 @@ void SnrCompensator::observe(double t_s, const GpsMeasurements& gps,
     r.differential_amplitude = da;
     r.elevation_rising = sat.rising;
     const double variance = (a1 * a1 + a2 * a2) * kPerDb * kPerDb * sigma_db2;
-    sat.kalman_k.update(t_s, da, variance);
-    r.k_rate = sat.kalman_k.rate();
-    r.k_rate_noise_variance = sat.kalman_k.rate_noise_variance();
+    if (learns()) {  // k's own differentiator, for the regression only
+      sat.kalman_k.update(t_s, da, variance);
+      r.k_rate = sat.kalman_k.rate();
+      r.k_rate_noise_variance = sat.kalman_k.rate_noise_variance();
+    }
     if (config_.derivative == SnrDerivative::kalman) {
       sat.kalman.update(t_s, da, variance);
       r.rate_valid = sat.samples >= config_.settle_samples;
@@ -323,7 +314,7 @@ int SnrCompensator::correct(const GpsMeasurements& gps,
 void SnrCompensator::learn(const GpsMeasurements& gps,
                            const std::array<double, kMaxTrackedSatellites>& residual_cycles,
                            const std::array<SnrObservation, kMaxTrackedSatellites>& out) {
-  if (config_.scaling == SnrScaling::fixed) return;
+  if (!learns()) return;
   for (int j = 0; j < gps.count; ++j) {
     const auto jj = static_cast<std::size_t>(j);
     const SnrObservation& r = out[jj];

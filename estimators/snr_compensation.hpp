@@ -123,7 +123,6 @@ struct RegressionFit {
   double slope_deattenuated = 0.0;
   double offset = 0.0;
   double correlation = 0.0;  // Pearson r of the pairs
-  double x_std = 0.0;        // spread of the derivative over the window
 };
 
 class RollingRegression {
@@ -136,10 +135,14 @@ class RollingRegression {
   std::size_t size() const { return count_; }
 
  private:
-  void recompute();
-  std::vector<std::array<double, 3>> pairs_;
+  // Σx, Σy, Σx², Σxy, Σy² and Σvar(x) of the pairs in the window.
+  struct Sums {
+    double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0, sv = 0.0;
+    void add(const std::array<double, 3>& pair, double sign);
+  };
+  std::vector<std::array<double, 3>> pairs_;  // (x, y, var(x))
   std::size_t count_ = 0, next_ = 0, pushes_ = 0;
-  double sx_ = 0.0, sy_ = 0.0, sxx_ = 0.0, sxy_ = 0.0, syy_ = 0.0, sv_ = 0.0;
+  Sums sums_;
 };
 
 // The span's region, from the fit over the window ending now.
@@ -234,6 +237,8 @@ class SnrCompensator {
   void learn(const GpsMeasurements& gps,
              const std::array<double, kMaxTrackedSatellites>& residual_cycles,
              const std::array<SnrObservation, kMaxTrackedSatellites>& out);
+  // Whether learn() has anything to learn (the automatic scaling's regressions).
+  bool learns() const { return config_.scaling == SnrScaling::automatic; }
 
  private:
   struct Satellite {

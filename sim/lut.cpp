@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <fstream>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -143,10 +142,8 @@ class StudyObserver final : public EpochObserver {
       const auto& tr = e.gps_truth.observations[jj];
       const double error_before = (sol.corrected_phase_cycles[jj] - tr.geometric_cycles) * 360.0;
       const double error_after = error_before - sol.lut_correction_cycles[jj] * 360.0;
-      before.add(error_before);
-      after.add(error_after);
-      before_by_prn[tr.prn].add(error_before);
-      after_by_prn[tr.prn].add(error_after);
+      before.add(tr.prn, error_before);
+      after.add(tr.prn, error_after);
       Block& b = blocks_[static_cast<std::size_t>(tr.prn)];
       if (b.count > 0 && e.t_ns - b.last_ns != dt_) b = Block{};
       b.sum += error_after;
@@ -166,8 +163,8 @@ class StudyObserver final : public EpochObserver {
     }
   }
 
-  RunningStatistics before, after, after_block_mean, bound, iterations;
-  std::map<int, RunningStatistics> before_by_prn, after_by_prn;
+  PerPrnStatistics before, after;
+  RunningStatistics after_block_mean, bound, iterations;
   std::int64_t iterated = 0, below_one = 0, eigenvalue_above_one = 0, epochs = 0;
 
  private:
@@ -452,21 +449,21 @@ std::string lut_study(const LutCommandOptions& o) {
                                            own.iterate)),
                folder.path() / "apply");
 
-  if (none.before.count() == 0 || known[0].after.count() == 0) {
+  if (none.before.all().count() == 0 || known[0].after.all().count() == 0) {
     throw std::runtime_error("the apply day has no valid solution to compare: nothing to study");
   }
   // One satellite for the grid study: the one observed longest on the apply day.
   int prn = 0;
   std::int64_t most = -1;
-  for (const auto& [p, stats] : none.before_by_prn) {
-    if (stats.count() > most) most = stats.count(), prn = p;
+  for (int p = 1; p <= 32; ++p) {
+    if (none.before.prn(p).count() > most) most = none.before.prn(p).count(), prn = p;
   }
   const StudyObserver& main = known[0];
-  const double before = main.before.sigma();
-  const double after = main.after.sigma();
+  const double before = main.before.all().sigma();
+  const double after = main.after.all().sigma();
   const double filtered = main.after_block_mean.sigma();
-  const double attitude_term =
-      std::sqrt(std::max(estimate.after.sigma() * estimate.after.sigma() - after * after, 0.0));
+  const double attitude_term = std::sqrt(
+      std::max(estimate.after.all().sigma() * estimate.after.all().sigma() - after * after, 0.0));
   const double adjacent = built.tables[0].mean_adjacent_difference_cycles() * 360.0;
 
   nlohmann::ordered_json j;
@@ -477,24 +474,18 @@ std::string lut_study(const LutCommandOptions& o) {
   j["apply_day"] = b.lut.apply_day;
   j["metrics"]["phase"] = main.before.to_json("deg");
   j["metrics"]["phase_lut"] = main.after.to_json("deg");
-  for (const auto& [p, stats] : main.before_by_prn) {
-    j["metrics"]["phase"]["per_prn"][std::to_string(p)] = stats.to_json("deg");
-    j["metrics"]["phase_lut"]["per_prn"][std::to_string(p)] =
-        main.after_by_prn.at(p).to_json("deg");
-  }
-  j["metrics"]["phase_lut_estimate"] = estimate.after.to_json("deg");
-  j["metrics"]["phase_lut_iterated"] = iterated.after.to_json("deg");
+  j["metrics"]["phase_lut_estimate"] = estimate.after.all().to_json("deg");
+  j["metrics"]["phase_lut_iterated"] = iterated.after.all().to_json("deg");
   nlohmann::ordered_json grid;
   grid["prn"] = prn;
   for (std::size_t k = 0; k < cells.size(); ++k) {
     nlohmann::ordered_json row = table_json(built.tables[k]);
-    row["sigma_deg"] = known[k].after.sigma();
-    row["prn_sigma_deg"] =
-        known[k].after_by_prn.count(prn) ? known[k].after_by_prn.at(prn).sigma() : 0.0;
+    row["sigma_deg"] = known[k].after.all().sigma();
+    row["prn_sigma_deg"] = known[k].after.prn(prn).sigma();
     grid["tables"].push_back(row);
   }
-  grid["none"] = {{"sigma_deg", none.before.sigma()},
-                  {"prn_sigma_deg", none.before_by_prn.at(prn).sigma()}};
+  grid["none"] = {{"sigma_deg", none.before.all().sigma()},
+                  {"prn_sigma_deg", none.before.prn(prn).sigma()}};
   j["grid"] = grid;
   j["budget_deg"] = {
       {"before", before},
@@ -510,8 +501,8 @@ std::string lut_study(const LutCommandOptions& o) {
                     {"iterations_mean", iterated.iterations.mean()},
                     {"bound_mean", iterated.bound.mean()},
                     {"bound_max", iterated.bound.max_abs()},
-                    {"sigma_one_pass_deg", estimate.after.sigma()},
-                    {"sigma_iterated_deg", iterated.after.sigma()},
+                    {"sigma_one_pass_deg", estimate.after.all().sigma()},
+                    {"sigma_iterated_deg", iterated.after.all().sigma()},
                     {"sigma_known_attitude_deg", after}};
   j["iteration_poor_geometry"] = {{"elevation_mask_deg", b.lut.stress_mask_deg},
                                   {"epochs", stress.epochs},
@@ -519,8 +510,8 @@ std::string lut_study(const LutCommandOptions& o) {
                                   {"epochs_eigenvalue_above_1", stress.eigenvalue_above_one},
                                   {"epochs_iterated", stress.iterated},
                                   {"bound_max", stress.bound.max_abs()},
-                                  {"sigma_before_deg", stress.before.sigma()},
-                                  {"sigma_after_deg", stress.after.sigma()}};
+                                  {"sigma_before_deg", stress.before.all().sigma()},
+                                  {"sigma_after_deg", stress.after.all().sigma()}};
   write_file_atomically(folder.path(), "summary.json", j.dump(2) + "\n");
 
   const auto f = [](double x) {
@@ -538,11 +529,10 @@ std::string lut_study(const LutCommandOptions& o) {
      << "|---|---|---|---|\n";
   for (std::size_t k = 0; k < cells.size(); ++k) {
     md << "| " << format_double(cells[k]) << " × " << format_double(cells[k]) << " deg | "
-       << f(known[k].after.sigma()) << " | "
-       << f(known[k].after_by_prn.count(prn) ? known[k].after_by_prn.at(prn).sigma() : 0.0) << " | "
+       << f(known[k].after.all().sigma()) << " | " << f(known[k].after.prn(prn).sigma()) << " | "
        << f(built.tables[k].mean_adjacent_difference_cycles() * 360.0) << " |\n";
   }
-  md << "| none | " << f(none.before.sigma()) << " | " << f(none.before_by_prn.at(prn).sigma())
+  md << "| none | " << f(none.before.all().sigma()) << " | " << f(none.before.prn(prn).sigma())
      << " | |\n\n"
      << "Error budget (" << format_double(cells[0]) << " deg cells):\n\n"
      << "| item | deg |\n|---|---|\n"
@@ -555,21 +545,23 @@ std::string lut_study(const LutCommandOptions& o) {
      << ") |\n"
      << "| 5 total (3 ⊕ 4) | " << f(std::sqrt(filtered * filtered + attitude_term * attitude_term))
      << " |\n\n"
-     << "Iterated from the LS attitude: " << f(iterated.after.sigma()) << " deg (one pass "
-     << f(estimate.after.sigma()) << ", attitude known " << f(after) << "); bound below 1 in "
+     << "Iterated from the LS attitude: " << f(iterated.after.all().sigma()) << " deg (one pass "
+     << f(estimate.after.all().sigma()) << ", attitude known " << f(after) << "); bound below 1 in "
      << iterated.below_one << " of " << iterated.epochs << " epochs, iterated in "
      << iterated.iterated << ", " << f(iterated.iterations.mean()) << " passes on average.\n"
      << "With the mask at " << format_double(b.lut.stress_mask_deg) << " deg (fewer satellites): "
      << "the bound is 1 or more in " << stress.epochs - stress.below_one << " of " << stress.epochs
      << " epochs (largest " << f(stress.bound.max_abs())
      << "), where one pass is made; |gᵀk| ≥ 1, where iterating would diverge, in "
-     << stress.eigenvalue_above_one << "; error " << f(stress.before.sigma()) << " → "
-     << f(stress.after.sigma()) << " deg.\n\n"
+     << stress.eigenvalue_above_one << "; error " << f(stress.before.all().sigma()) << " → "
+     << f(stress.after.all().sigma()) << " deg.\n\n"
      << "Per satellite (" << format_double(cells[0]) << " deg cells, attitude known):\n\n"
      << "| PRN | before | after | samples |\n|---|---|---|---|\n";
-  for (const auto& [p, stats] : main.before_by_prn) {
-    md << "| " << p << " | " << f(stats.sigma()) << " | " << f(main.after_by_prn.at(p).sigma())
-       << " | " << stats.count() << " |\n";
+  for (int p = 1; p <= 32; ++p) {
+    const RunningStatistics& stats = main.before.prn(p);
+    if (stats.count() == 0) continue;
+    md << "| " << p << " | " << f(stats.sigma()) << " | " << f(main.after.prn(p).sigma()) << " | "
+       << stats.count() << " |\n";
   }
   write_file_atomically(folder.path(), "study.md", md.str());
   folder.keep();

@@ -110,10 +110,8 @@ class RunRecorder final : public EpochObserver {
   RunningStatistics control_torque_nm;
   // GPS chain.
   RunningStatistics raw_error_deg;
-  RunningStatistics phase_error_deg;
-  std::array<RunningStatistics, 33> phase_error_by_prn_deg;
-  RunningStatistics phase_lut_error_deg;
-  std::array<RunningStatistics, 33> phase_lut_error_by_prn_deg;
+  PerPrnStatistics phase_error_deg;
+  PerPrnStatistics phase_lut_error_deg;
   RunningStatistics lut_bound;
   RunningStatistics lut_eigenvalue;
   RunningStatistics lut_iterations;
@@ -124,10 +122,8 @@ class RunRecorder final : public EpochObserver {
   // The multipath part of the differential-phase error (truth), before and after the
   // compensation (the table's and the SNR technique's corrections, where enabled), per PRN;
   // with the SNR technique, also by region, and its fitted k against the geometry's.
-  RunningStatistics multipath_deg;
-  std::array<RunningStatistics, 33> multipath_by_prn_deg;
-  RunningStatistics multipath_snr_deg;
-  std::array<RunningStatistics, 33> multipath_snr_by_prn_deg;
+  PerPrnStatistics multipath_deg;
+  PerPrnStatistics multipath_snr_deg;
   std::array<RunningStatistics, 4> multipath_by_region_deg;
   std::array<RunningStatistics, 4> multipath_snr_by_region_deg;
   // The ratio's distribution, for its median and quartiles: a histogram of log10(ratio) over
@@ -190,15 +186,13 @@ class RunRecorder final : public EpochObserver {
       const double error =
           (sol.corrected_phase_cycles[static_cast<std::size_t>(j)] - tr.geometric_cycles) * 360.0;
       if (sol.valid) {
-        phase_error_deg.add(error);
-        phase_error_by_prn_deg[static_cast<std::size_t>(tr.prn)].add(error);
+        phase_error_deg.add(tr.prn, error);
         accumulate_multipath(sol, tr, static_cast<std::size_t>(j));
         if (lut_) {
           // After compensation: the error less the correction the software subtracted.
           const double after =
               error - sol.lut_correction_cycles[static_cast<std::size_t>(j)] * 360.0;
-          phase_lut_error_deg.add(after);
-          phase_lut_error_by_prn_deg[static_cast<std::size_t>(tr.prn)].add(after);
+          phase_lut_error_deg.add(tr.prn, after);
         }
       }
     }
@@ -228,14 +222,11 @@ class RunRecorder final : public EpochObserver {
   void accumulate_multipath(const GpsAttitudeSolution& sol, const GpsTruthObservation& tr,
                             std::size_t j) {
     const double before = tr.multipath_cycles * 360.0;
-    const auto prn = static_cast<std::size_t>(tr.prn);
-    multipath_deg.add(before);
-    multipath_by_prn_deg[prn].add(before);
+    multipath_deg.add(tr.prn, before);
     if (!snr_) return;
     const SnrObservation& o = sol.snr[j];
     const double after = before - (sol.lut_correction_cycles[j] + o.correction_cycles) * 360.0;
-    multipath_snr_deg.add(after);
-    multipath_snr_by_prn_deg[prn].add(after);
+    multipath_snr_deg.add(tr.prn, after);
     const auto region = static_cast<std::size_t>(o.region);
     multipath_by_region_deg[region].add(before);
     multipath_snr_by_region_deg[region].add(after);
@@ -427,13 +418,13 @@ nlohmann::ordered_json snr_summary(const SnrConfig& config, const RunRecorder& r
   nlohmann::ordered_json j;
   j["scaling"] = config.scaling == SnrScaling::fixed ? "fixed" : "automatic";
   j["derivative"] = config.derivative == SnrDerivative::kalman ? "kalman" : "window";
-  const double total = static_cast<double>(r.multipath_deg.count());
+  const double total = static_cast<double>(r.multipath_deg.all().count());
   const auto reduction = [](const RunningStatistics& before, const RunningStatistics& after) {
     return before.rms() > 0.0 ? 100.0 * (1.0 - after.rms() / before.rms()) : 0.0;
   };
-  j["observations"] = r.multipath_deg.count();
+  j["observations"] = r.multipath_deg.all().count();
   j["corrected_observations"] = r.snr_corrected_observations;
-  j["reduction_percent"] = reduction(r.multipath_deg, r.multipath_snr_deg);
+  j["reduction_percent"] = reduction(r.multipath_deg.all(), r.multipath_snr_deg.all());
   for (const SnrRegion region : {SnrRegion::none, SnrRegion::r1, SnrRegion::r2, SnrRegion::r3}) {
     const auto k = static_cast<std::size_t>(region);
     nlohmann::ordered_json m;
@@ -510,28 +501,14 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
   }
   if (s.gps.enabled) {
     summary["metrics"]["raw"] = recorder.raw_error_deg.to_json("deg");
-    // A phase metric: overall, and per PRN where the PRN was seen.
-    const auto with_per_prn = [](const RunningStatistics& all,
-                                 const std::array<RunningStatistics, 33>& by_prn) {
-      nlohmann::ordered_json m = all.to_json("deg");
-      for (int prn = 1; prn <= 32; ++prn) {
-        const auto& stats = by_prn[static_cast<std::size_t>(prn)];
-        if (stats.count() > 0) m["per_prn"][std::to_string(prn)] = stats.to_json("deg");
-      }
-      return m;
-    };
-    summary["metrics"]["phase"] =
-        with_per_prn(recorder.phase_error_deg, recorder.phase_error_by_prn_deg);
-    summary["metrics"]["multipath_phase"] =
-        with_per_prn(recorder.multipath_deg, recorder.multipath_by_prn_deg);
+    summary["metrics"]["phase"] = recorder.phase_error_deg.to_json("deg");
+    summary["metrics"]["multipath_phase"] = recorder.multipath_deg.to_json("deg");
     if (s.gps.software.snr.enabled) {
-      summary["metrics"]["multipath_phase_snr"] =
-          with_per_prn(recorder.multipath_snr_deg, recorder.multipath_snr_by_prn_deg);
+      summary["metrics"]["multipath_phase_snr"] = recorder.multipath_snr_deg.to_json("deg");
       summary["snr"] = snr_summary(s.gps.software.snr, recorder);
     }
     if (s.gps.software.lut.table) {
-      summary["metrics"]["phase_lut"] =
-          with_per_prn(recorder.phase_lut_error_deg, recorder.phase_lut_error_by_prn_deg);
+      summary["metrics"]["phase_lut"] = recorder.phase_lut_error_deg.to_json("deg");
       nlohmann::ordered_json lut;
       lut["cell_deg"] = s.gps.software.lut.table->cell_deg();
       lut["filled_cells"] = s.gps.software.lut.table->filled_cells();

@@ -299,8 +299,9 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     }
     {
       MapReader m = s.map("snr");
+      // Each key's default is SnrConfig's own (the offset threshold's in degrees here).
       SnrConfig& t = c.snr;
-      t.enabled = m.flag("enabled", false);
+      t.enabled = m.flag("enabled", t.enabled);
       t.scaling = m.choice("scaling", "automatic", {"automatic", "fixed"}) == "fixed"
                       ? SnrScaling::fixed
                       : SnrScaling::automatic;
@@ -308,12 +309,14 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
         const std::string d = m.choice("derivative", "kalman", {"kalman", "window"});
         t.derivative = d == "window" ? SnrDerivative::window : SnrDerivative::kalman;
       }
-      t.kalman_order = static_cast<int>(m.integer("kalman_order", 2, Bounds::closed(2, 3)));
-      t.jerk_psd = m.number("jerk_psd", 2e-8, Bounds::positive());
-      t.k_jerk_psd = m.number("k_jerk_psd", 2e-5, Bounds::positive());
-      t.window_samples = static_cast<int>(m.integer("window_samples", 61, Bounds::closed(3, 1024)));
-      t.settle_samples =
-          static_cast<int>(m.integer("settle_samples", 20, Bounds::closed(1, 100000)));
+      t.kalman_order =
+          static_cast<int>(m.integer("kalman_order", t.kalman_order, Bounds::closed(2, 3)));
+      t.jerk_psd = m.number("jerk_psd", t.jerk_psd, Bounds::positive());
+      t.k_jerk_psd = m.number("k_jerk_psd", t.k_jerk_psd, Bounds::positive());
+      t.window_samples =
+          static_cast<int>(m.integer("window_samples", t.window_samples, Bounds::closed(3, 1024)));
+      t.settle_samples = static_cast<int>(
+          m.integer("settle_samples", t.settle_samples, Bounds::closed(1, 100000)));
       t.cn0_noise_db =
           m.number("cn0_noise_db", g.receiver.cn0_noise_std_db, Bounds::non_negative());
       t.cn0_resolution_db =
@@ -321,17 +324,18 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       if (t.cn0_noise_db == 0.0 && t.cn0_resolution_db == 0.0) {
         m.fail("cn0_noise_db", "the differentiator needs a non-zero C/N0 noise or resolution");
       }
-      t.k_abs = m.number("k_abs", 1.0, Bounds::positive());
-      t.regression_samples =
-          static_cast<int>(m.integer("regression_samples", 900, Bounds::closed(10, 10000)));
-      t.smoothing_s = m.number("smoothing_s", 30.0, Bounds::non_negative());
-      t.classifier.min_correlation = m.number("min_correlation", 0.4, Bounds::closed(0.0, 1.0));
+      t.k_abs = m.number("k_abs", t.k_abs, Bounds::positive());
+      t.regression_samples = static_cast<int>(
+          m.integer("regression_samples", t.regression_samples, Bounds::closed(10, 10000)));
+      t.smoothing_s = m.number("smoothing_s", t.smoothing_s, Bounds::non_negative());
+      t.classifier.min_correlation =
+          m.number("min_correlation", t.classifier.min_correlation, Bounds::closed(0.0, 1.0));
       t.classifier.offset_threshold_cycles =
           m.number("offset_threshold_deg", 2.0, Bounds::non_negative()) / 360.0;
-      t.classifier.min_samples =
-          static_cast<int>(m.integer("min_samples", std::min(60, t.regression_samples),
-                                     Bounds::closed(3, t.regression_samples)));
-      t.compensate_offset = m.flag("compensate_offset", false);
+      t.classifier.min_samples = static_cast<int>(
+          m.integer("min_samples", std::min(t.classifier.min_samples, t.regression_samples),
+                    Bounds::closed(3, t.regression_samples)));
+      t.compensate_offset = m.flag("compensate_offset", t.compensate_offset);
       if (t.enabled && c.three_dimensional) {
         m.fail("enabled", "SNR compensation needs the single-axis solution");
       }

@@ -33,4 +33,12 @@ nlohmann::ordered_json RunningStatistics::to_json(const char* unit) const {
   return j;
 }
 
+nlohmann::ordered_json PerPrnStatistics::to_json(const char* unit) const {
+  nlohmann::ordered_json j = all_.to_json(unit);
+  for (int p = 1; p <= 32; ++p) {
+    if (prn(p).count() > 0) j["per_prn"][std::to_string(p)] = prn(p).to_json(unit);
+  }
+  return j;
+}
+
 }  // namespace gpsatt

@@ -1,6 +1,7 @@
 // Online statistics of a signal (Welford), so long runs keep no history in memory.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 
@@ -23,6 +24,23 @@ class RunningStatistics {
   double m2_ = 0.0;
   double sum_squares_ = 0.0;
   double max_abs_ = 0.0;
+};
+
+// A signal's statistics over all satellites and per PRN (1 … 32).
+class PerPrnStatistics {
+ public:
+  void add(int prn, double x) {
+    all_.add(x);
+    by_prn_[static_cast<std::size_t>(prn)].add(x);
+  }
+  const RunningStatistics& all() const { return all_; }
+  const RunningStatistics& prn(int prn) const { return by_prn_[static_cast<std::size_t>(prn)]; }
+  // The metric object of all(), with "per_prn": one for each PRN seen, in PRN order.
+  nlohmann::ordered_json to_json(const char* unit) const;
+
+ private:
+  RunningStatistics all_;
+  std::array<RunningStatistics, 33> by_prn_;
 };
 
 }  // namespace gpsatt

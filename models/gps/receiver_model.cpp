@@ -106,21 +106,23 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
   // The reflected ray travels δ further, so its carrier lags the direct one: in the sense of
   // the measured phase (a satellite nearer antenna 1 makes b·s/λ grow), β = −2πδ/λ + φ.
   // β in cycles, φ/2π − δ/λ, where its sine and cosine are cheap (sincos_cycles.hpp).
-  const auto phasor = [&](double alpha, double extra_path_m, double phase) {
-    const SinCos e = sincos_cycles(phase / two_pi - extra_path_m / kL1WavelengthM);
+  const auto cycles = [](double phase, const ReflectedRay& ray) {
+    return phase / two_pi - ray.extra_path_m / kL1WavelengthM;
+  };
+  const auto phasor = [](double alpha, double beta_cycles) {
+    const SinCos e = sincos_cycles(beta_cycles);
     return std::complex<double>(alpha * e.cos, alpha * e.sin);
   };
   std::array<std::complex<double>, 2> sum{};
   dominant = Dominant{};
   int index = 0;
-  // A reflection's phase in cycles at one antenna, and its mean over the antennas that see it.
-  const auto consider = [&](double alpha, double phase, const ReflectedRay& r0,
-                            const ReflectedRay& r1) {
-    if (alpha <= dominant.coefficient || !(r0.exists || r1.exists)) return;
-    const double base = phase / two_pi;
-    const double p0 = base - r0.extra_path_m / kL1WavelengthM;
-    const double p1 = base - r1.extra_path_m / kL1WavelengthM;
-    dominant = {index, alpha, r0.exists && r1.exists ? 0.5 * (p0 + p1) : (r0.exists ? p0 : p1)};
+  // The strongest reflection so far, with its phase averaged over the antennas that see it.
+  const auto consider = [&](double alpha, const std::array<ReflectedRay, 2>& ray,
+                            const std::array<double, 2>& beta_cycles) {
+    if (alpha <= dominant.coefficient || !(ray[0].exists || ray[1].exists)) return;
+    dominant = {index, alpha,
+                ray[0].exists && ray[1].exists ? 0.5 * (beta_cycles[0] + beta_cycles[1])
+                                               : beta_cycles[ray[0].exists ? 0 : 1]};
   };
   for (const PlaneReflector& plane : multipath_.planes) {
     const bool site = plane.frame == ReflectorFrame::site;
@@ -135,31 +137,39 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
     if (ray[0].exists || ray[1].exists) {
       alpha = plane.coefficient * relative_gain(ray[0].exists ? ray[0] : ray[1], site);
     }
+    std::array<double, 2> beta{};
     std::complex<double> first(0.0, 0.0);
     if (ray[0].exists) {
-      first = phasor(alpha, ray[0].extra_path_m, plane.phase_rad);
+      beta[0] = cycles(plane.phase_rad, ray[0]);
+      first = phasor(alpha, beta[0]);
       sum[0] += first;
     }
     if (ray[1].exists) {
-      sum[1] += ray[0].exists && ray[1].extra_path_m == ray[0].extra_path_m
-                    ? first
-                    : phasor(alpha, ray[1].extra_path_m, plane.phase_rad);
+      if (ray[0].exists && ray[1].extra_path_m == ray[0].extra_path_m) {
+        beta[1] = beta[0];
+        sum[1] += first;
+      } else {
+        beta[1] = cycles(plane.phase_rad, ray[1]);
+        sum[1] += phasor(alpha, beta[1]);
+      }
     }
-    consider(alpha, plane.phase_rad, ray[0], ray[1]);
+    consider(alpha, ray, beta);
     ++index;
   }
   for (const PointScatterer& point : multipath_.points) {
     const bool site = point.frame == ReflectorFrame::site;
     std::array<ReflectedRay, 2> ray;
+    std::array<double, 2> beta{};
     double alpha = 0.0;
     for (std::size_t a = 0; a < 2; ++a) {
       ray[a] = point_scattering(point, site ? antenna_site[a] : antennas_.position_body[a],
                                 site ? s_reference : s_body);
       if (!ray[a].exists) continue;
       alpha = point.coefficient * relative_gain(ray[a], site);
-      sum[a] += phasor(alpha, ray[a].extra_path_m, point.phase_rad);
+      beta[a] = cycles(point.phase_rad, ray[a]);
+      sum[a] += phasor(alpha, beta[a]);
     }
-    consider(alpha, point.phase_rad, ray[0], ray[1]);
+    consider(alpha, ray, beta);
     ++index;
   }
   const DifferentialComposite c = differential_composite(sum[0], sum[1]);

@@ -102,6 +102,20 @@ void BM_GpsChainEpoch(benchmark::State& state) {
       static_cast<double>(g.multipath.planes.size() + g.multipath.points.size());
 }
 
+// Recorded GPS epochs at 1 Hz for the software-alone benchmarks: the GPS epoch's chain, the
+// attitude swinging by 1 mrad.
+std::vector<gpsatt::MeasurementRecord> bench_records(const gpsatt::GpsConfig& g, std::size_t n) {
+  gpsatt::GpsReceiverModel receiver = bench_receiver(g);
+  std::vector<gpsatt::MeasurementRecord> records(n);
+  gpsatt::GpsTruth truth;
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    const double t = static_cast<double>(k);
+    records[k].t_ns = static_cast<gpsatt::TimeNs>(t * 1e9);
+    receiver.measure(t, 0.001 * std::sin(0.01 * t), records[k].gps, truth);
+  }
+  return records;
+}
+
 // The receiver software alone on recorded GPS epochs (the LEO chain of BM_GpsChainEpoch, 2000
 // epochs generated beforehand), without a look-up table (0), with one (a 1 deg table filled
 // with a smooth field) in one pass (1), and iterated where the bound allows (2): what the
@@ -109,14 +123,7 @@ void BM_GpsChainEpoch(benchmark::State& state) {
 void BM_LutSoftwareEpoch(benchmark::State& state) {
   const gpsatt::Scenario s = bench_gps_scenario();
   const gpsatt::GpsConfig& g = s.gps;
-  gpsatt::GpsReceiverModel receiver = bench_receiver(g);
-  std::vector<gpsatt::MeasurementRecord> records(2000);
-  gpsatt::GpsTruth truth;
-  for (std::size_t k = 0; k < records.size(); ++k) {
-    const double t = static_cast<double>(k);
-    records[k].t_ns = static_cast<gpsatt::TimeNs>(t * 1e9);
-    receiver.measure(t, 0.001 * std::sin(0.01 * t), records[k].gps, truth);
-  }
+  const std::vector<gpsatt::MeasurementRecord> records = bench_records(g, 2000);
   gpsatt::GpsAttitudeConfig config = g.software;
   const int mode = static_cast<int>(state.range(0));
   if (mode > 0) {
@@ -148,14 +155,7 @@ void BM_LutSoftwareEpoch(benchmark::State& state) {
 void BM_SnrSoftwareEpoch(benchmark::State& state) {
   const gpsatt::Scenario s = bench_gps_scenario();
   const gpsatt::GpsConfig& g = s.gps;
-  gpsatt::GpsReceiverModel receiver = bench_receiver(g);
-  std::vector<gpsatt::MeasurementRecord> records(6000);
-  gpsatt::GpsTruth truth;
-  for (std::size_t k = 0; k < records.size(); ++k) {
-    const double t = static_cast<double>(k);
-    records[k].t_ns = static_cast<gpsatt::TimeNs>(t * 1e9);
-    receiver.measure(t, 0.001 * std::sin(0.01 * t), records[k].gps, truth);
-  }
+  const std::vector<gpsatt::MeasurementRecord> records = bench_records(g, 6000);
   gpsatt::GpsAttitudeConfig config = g.software;
   config.snr.enabled = state.range(0) == 1;
   auto software = std::make_unique<gpsatt::GpsAttitudeSolver>(config);

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <string>
@@ -15,6 +16,12 @@ namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 
 namespace {
+
+// One statistic of a metric in a summary.json's text: metrics.<metric>.<field>.
+double metric_of(const std::string& summary_json, const std::string& metric,
+                 const std::string& field) {
+  return nlohmann::json::parse(summary_json).at("metrics").at(metric).at(field).get<double>();
+}
 
 struct Result {
   int exit_code;
@@ -358,13 +365,8 @@ TEST_CASE("lut build writes a table that a run reads back and compensates with")
   REQUIRE(a.exit_code == 0);
   const std::string summary = slurp(box.path("apply") / "summary.json");
   CHECK_THAT(summary, Contains("\"phase_lut\"") && Contains("\"lut\""));
-  const auto sigma = [&](const std::string& metric) {
-    const auto at = summary.find("\"" + metric + "\"");
-    REQUIRE(at != std::string::npos);
-    const auto s = summary.find("\"sigma_deg\"", at);
-    return std::stod(summary.substr(summary.find(':', s) + 1));
-  };
-  const double before = sigma("phase"), after = sigma("phase_lut");
+  const double before = metric_of(summary, "phase", "sigma_deg");
+  const double after = metric_of(summary, "phase_lut", "sigma_deg");
   INFO("before " << before << ", after " << after);
   CHECK(after < 0.8 * before);
   // The resolved scenario of the apply run names the table and replays the run.
@@ -380,14 +382,10 @@ TEST_CASE("lut build writes a table that a run reads back and compensates with")
   REQUIRE(both.exit_code == 0);
   const std::string with_snr = slurp(box.path("both") / "summary.json");
   CHECK_THAT(with_snr, Contains("\"phase_lut\"") && Contains("\"multipath_phase_snr\""));
-  const auto rms = [&](const std::string& metric) {
-    const auto at = with_snr.find("\"" + metric + "\"");
-    REQUIRE(at != std::string::npos);
-    const auto s = with_snr.find("\"rms_deg\"", at);
-    return std::stod(with_snr.substr(with_snr.find(':', s) + 1));
-  };
-  INFO("multipath " << rms("multipath_phase") << " -> " << rms("multipath_phase_snr"));
-  CHECK(rms("multipath_phase_snr") < 0.8 * rms("multipath_phase"));
+  const double mp_before = metric_of(with_snr, "multipath_phase", "rms_deg");
+  const double mp_after = metric_of(with_snr, "multipath_phase_snr", "rms_deg");
+  INFO("multipath " << mp_before << " -> " << mp_after);
+  CHECK(mp_after < 0.8 * mp_before);
 }
 
 TEST_CASE("lut build from a recorded survey run gives the table of the simulated survey") {

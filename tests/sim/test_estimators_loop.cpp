@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 
+#include "run_summary.hpp"
 #include "sim/run.hpp"
 #include "sim/scenario_loader.hpp"
 #include "sim/tune.hpp"
@@ -18,13 +19,8 @@ namespace {
 
 nlohmann::ordered_json summary_of(const std::string& scenario,
                                   const std::vector<std::string>& overrides) {
-  const auto loaded = gpsatt::load_scenario_file(
-      std::string(GPSATT_SOURCE_DIR) + "/scenarios/" + scenario, overrides);
-  const fs::path dir =
-      fs::temp_directory_path() / ("gpsatt-kf-" + std::to_string(std::random_device{}()));
-  const auto report = gpsatt::run_scenario(loaded, dir);
-  fs::remove_all(dir);
-  return report.summary;
+  return gpsatt::test::summary_of_file(std::string(GPSATT_SOURCE_DIR) + "/scenarios/" + scenario,
+                                       overrides);
 }
 
 std::string error_of(const std::string& yaml) {

@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "run_summary.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/run.hpp"
 #include "sim/scenario_loader.hpp"
@@ -40,16 +41,7 @@ WorstError run_observed(const std::string& yaml, const std::vector<std::string>&
   return observer;
 }
 
-// Runs through run_scenario (files in a temporary folder) and returns summary.json.
-nlohmann::ordered_json summary_of(const std::string& path,
-                                  const std::vector<std::string>& overrides) {
-  const auto loaded = gpsatt::load_scenario_file(path, overrides);
-  const fs::path dir =
-      fs::temp_directory_path() / ("gpsatt-chain-" + std::to_string(std::random_device{}()));
-  const auto report = gpsatt::run_scenario(loaded, dir);
-  fs::remove_all(dir);
-  return report.summary;
-}
+using gpsatt::test::summary_of_file;
 
 const std::string kScenarios = std::string(GPSATT_SOURCE_DIR) + "/scenarios/";
 
@@ -160,7 +152,7 @@ TEST_CASE("ambiguity success per epoch at 3 mm with multipath, five or more sate
     return s["gps"]["ambiguity_success_rate_5_or_more"].get<double>();
   };
   SECTION("in operation: fixes kept over each pass") {
-    const auto s = summary_of(leo, base);
+    const auto s = summary_of_file(leo, base);
     CHECK(s["gps"]["epochs_with_5_or_more"].get<int>() > 7000);
     CHECK(rate(s) >= 0.999);
     CHECK(s["gps"]["wrong_fixes"].get<int>() == 0);
@@ -169,7 +161,7 @@ TEST_CASE("ambiguity success per epoch at 3 mm with multipath, five or more sate
     auto o = base;
     o.push_back("receiver.software.ambiguity.search_every_epoch=true");
     o.push_back("receiver.software.ambiguity.search_half_width_deg=15");
-    const auto s = summary_of(leo, o);
+    const auto s = summary_of_file(leo, o);
     INFO("success " << rate(s) << ", wrong fixes " << s["gps"]["wrong_fixes"]);
     CHECK(s["gps"]["cold_searches"].get<int>() == 7201);
     CHECK(rate(s) >= 0.999);
@@ -178,7 +170,7 @@ TEST_CASE("ambiguity success per epoch at 3 mm with multipath, five or more sate
   SECTION("a cold search at every epoch over the whole circle: refusals, not wrong fixes") {
     auto o = base;
     o.push_back("receiver.software.ambiguity.search_every_epoch=true");
-    const auto s = summary_of(leo, o);
+    const auto s = summary_of_file(leo, o);
     INFO("success " << rate(s) << ", wrong fixes " << s["gps"]["wrong_fixes"]);
     CHECK(rate(s) >= 0.97);  // measured 0.989: the ratio test refuses the near-ambiguous epochs
     CHECK(s["gps"]["wrong_fixes"].get<int>() == 0);
@@ -187,7 +179,7 @@ TEST_CASE("ambiguity success per epoch at 3 mm with multipath, five or more sate
 
 TEST_CASE("a prior window that misses the truth refuses rather than fixing wrong") {
   // The table at 20 deg, the search centred on 0 ± 15 deg: the true minimum is outside.
-  const auto s = summary_of(
+  const auto s = summary_of_file(
       kScenarios + "ground_facility.yaml",
       {"duration_s=3600", "output.timeseries=false", "output.observations=false",
        "controller.reference.value_deg=20", "receiver.software.line_bias.survey_attitude_deg=20",
@@ -207,8 +199,8 @@ TEST_CASE("cycle slips are caught: fixes stay right and the attitude is not degr
     clean.insert(clean.end(), {"duration_s=3600", "output.timeseries=false"});
     auto slipping = clean;
     slipping.push_back("receiver.cycle_slip_probability=0.001");
-    const auto a = summary_of(kScenarios + "leo_closed_loop.yaml", clean);
-    const auto s = summary_of(kScenarios + "leo_closed_loop.yaml", slipping);
+    const auto a = summary_of_file(kScenarios + "leo_closed_loop.yaml", clean);
+    const auto s = summary_of_file(kScenarios + "leo_closed_loop.yaml", slipping);
     const double sigma_clean = a["metrics"]["raw"]["sigma_deg"].get<double>();
     const double sigma_slips = s["metrics"]["raw"]["sigma_deg"].get<double>();
     INFO((form.empty() ? "single_axis" : form.back())
@@ -239,8 +231,8 @@ TEST_CASE("on the ground, nothing below the local horizon is tracked") {
 TEST_CASE("ground facility: differential-phase error 8–14 deg, of which noise 4–6 deg") {
   // Six hours of the 24 h scenario (the paper: 10.8 deg in total).
   const auto s =
-      summary_of(kScenarios + "ground_facility.yaml",
-                 {"duration_s=21600", "output.timeseries=false", "output.observations=false"});
+      summary_of_file(kScenarios + "ground_facility.yaml",
+                      {"duration_s=21600", "output.timeseries=false", "output.observations=false"});
   const double total = s["metrics"]["phase"]["sigma_deg"].get<double>();
   const double noise = s["truth"]["phase_noise"]["sigma_deg"].get<double>();
   INFO("total " << total << " deg, noise " << noise << " deg");
@@ -255,8 +247,8 @@ TEST_CASE("ground facility: differential-phase error 8–14 deg, of which noise 
 TEST_CASE("LEO: the raw LS attitude error is the paper's 0.20 deg") {
   // Six hours of the 24 h scenario; the 24 h figure (0.205 deg) is in the README. Over six
   // hours the estimate of σ spreads by about 0.005 deg between seeds, inside ±0.03.
-  const auto s = summary_of(kScenarios + "leo_closed_loop.yaml",
-                            {"duration_s=21600", "output.timeseries=false"});
+  const auto s = summary_of_file(kScenarios + "leo_closed_loop.yaml",
+                                 {"duration_s=21600", "output.timeseries=false"});
   const double raw = s["metrics"]["raw"]["sigma_deg"].get<double>();
   INFO("raw " << raw << " deg");
   CHECK(std::abs(raw - 0.20) < 0.03);

@@ -8,24 +8,16 @@
 #include <random>
 #include <string>
 
+#include "run_summary.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/run.hpp"
 #include "sim/scenario_loader.hpp"
 
 using Catch::Matchers::Contains;
-namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::ordered_json summary_of(const std::string& path,
-                                  const std::vector<std::string>& overrides) {
-  const auto loaded = gpsatt::load_scenario_file(path, overrides);
-  const fs::path dir =
-      fs::temp_directory_path() / ("gpsatt-snr-" + std::to_string(std::random_device{}()));
-  const auto report = gpsatt::run_scenario(loaded, dir);
-  fs::remove_all(dir);
-  return report.summary;
-}
+using gpsatt::test::summary_of_file;
 
 const std::string kSingle = std::string(GPSATT_SOURCE_DIR) + "/scenarios/snr_single_reflector.yaml";
 
@@ -37,10 +29,10 @@ TEST_CASE("one dominant reflector: the causal SNR compensation removes half the 
   // fall too (measured 0.144 → 0.112 deg over 2 h).
   const std::vector<std::string> base = {"duration_s=7200", "output.timeseries=false",
                                          "output.observations=false"};
-  const auto on = summary_of(kSingle, base);
+  const auto on = summary_of_file(kSingle, base);
   auto off_set = base;
   off_set.push_back("receiver.software.snr.enabled=false");
-  const auto off = summary_of(kSingle, off_set);
+  const auto off = summary_of_file(kSingle, off_set);
   const auto& snr = on["snr"];
   const double before = on["metrics"]["multipath_phase"]["rms_deg"].get<double>();
   const double after = on["metrics"]["multipath_phase_snr"]["rms_deg"].get<double>();
@@ -70,7 +62,7 @@ TEST_CASE("one dominant reflector: the causal SNR compensation removes half the 
 
 TEST_CASE(
     "the paper's fixed scaling is selectable, and the 3-D solution refuses SNR compensation") {
-  const auto fixed = summary_of(
+  const auto fixed = summary_of_file(
       kSingle, {"duration_s=1800", "output.timeseries=false", "output.observations=false",
                 "receiver.software.snr.scaling=fixed", "receiver.software.snr.k_abs=1.5"});
   CHECK(fixed["snr"]["scaling"] == "fixed");
