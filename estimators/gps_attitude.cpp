@@ -444,6 +444,7 @@ void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, 
     residual[jj] = (uncompensated[jj] - solution_.lut_correction_cycles[jj] - bias_change -
                     models_[jj].at(c, s)) /
                    redundancy;
+    solution_.snr[jj].residual_cycles = residual[jj];
   }
   snr_->learn(gps, residual, solution_.snr);
 }

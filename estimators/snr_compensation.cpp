@@ -249,6 +249,7 @@ void SnrCompensator::observe(double t_s, const GpsMeasurements& gps,
       sat.window.reset();
       sat.regression.reset();
       sat.raw_regression.reset();
+      sat.predictor_regression.reset();
       sat.smoothed = false;
     }
     const double a1 = amplitude_from_cn0(o.cn0_dbhz[0]), a2 = amplitude_from_cn0(o.cn0_dbhz[1]);
@@ -302,7 +303,11 @@ int SnrCompensator::correct(const GpsMeasurements& gps,
     r.k_slope = sat.raw_regression.fit().slope_deattenuated;
     r.k_abs = r.k_slope != 0.0 ? 1.0 / (kTwoPi * std::abs(r.k_slope)) : 0.0;
     if (r.region == SnrRegion::r1 || r.region == SnrRegion::r2) {
-      r.correction_cycles = r.fit.slope * r.rate;
+      // The raw pairs' slope, not the low-passed pairs': the latter, applied to the raw
+      // derivative, over-corrects by the derivative's noise (1 to 2 points less reduction on
+      // the three SNR scenarios).
+      r.correction_slope = sat.predictor_regression.fit().slope;
+      r.correction_cycles = r.correction_slope * r.rate;
       if (r.region == SnrRegion::r2 && config_.compensate_offset)
         r.correction_cycles += r.fit.offset;
       ++corrected;
@@ -322,6 +327,7 @@ void SnrCompensator::learn(const GpsMeasurements& gps,
     if (!r.rate_valid || std::isnan(residual)) continue;
     Satellite& sat = satellites_[static_cast<std::size_t>(gps.observations[jj].prn)];
     sat.raw_regression.push(r.k_rate, residual, r.k_rate_noise_variance);
+    sat.predictor_regression.push(r.rate, residual);
     const double t_s = sat.last_t_s;
     if (!sat.smoothed || config_.smoothing_s <= 0.0) {
       sat.smooth_x = r.rate;

@@ -20,6 +20,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -193,7 +194,8 @@ struct SnrConfig {
   // first-order filter of this time constant (0: none): y = a x + c holds between the filtered
   // series as between the raw ones, with less of the residual's white noise (the receiver's,
   // several degrees), so that the correlation measures the relation rather than the noise.
-  // The correction still uses this epoch's derivative.
+  // The correction uses this epoch's raw derivative, times the slope of a third regression of
+  // the raw residuals on the raw derivative: the LS predictor from the noisy derivative.
   double smoothing_s = 30.0;
   SnrClassifier classifier;
   // In R2, subtract the fitted offset too. Off by default: the offset of a residual carries
@@ -212,13 +214,18 @@ struct SnrObservation {
   double k_rate = 0.0;
   double k_rate_noise_variance = 0.0;
   SnrRegion region = SnrRegion::none;
-  RegressionFit fit;  // the window's fit (automatic scaling), on the low-passed pairs
+  // The window's fit on the low-passed pairs (automatic scaling): the region and R2's offset.
+  RegressionFit fit;
+  // The slope of the raw residuals on the raw derivative, the correction's (cycles per √Hz/s):
+  // the least-squares predictor from the noisy derivative, its attenuation included.
+  double correction_slope = 0.0;
   // k from the raw pairs with the derivative's noise taken out (slope_deattenuated): |k| =
-  // 1 / (2π |slope|), √Hz s⁻¹ per rad (0: none), and the signed slope it comes from. The
-  // compensation uses fit.slope, the least-squares predictor from the noisy derivative.
+  // 1 / (2π |slope|), √Hz s⁻¹ per rad (0: none), and the signed slope it comes from.
   double k_abs = 0.0;
   double k_slope = 0.0;
   double correction_cycles = 0.0;  // subtracted from the phase (0: none)
+  // The residual the regression learned from this epoch (NaN: none), cycles.
+  double residual_cycles = std::numeric_limits<double>::quiet_NaN();
   bool elevation_rising = false;
 };
 
@@ -247,7 +254,8 @@ class SnrCompensator {
           kalman_k(c.k_jerk_psd, c.kalman_order),
           window(static_cast<std::size_t>(c.window_samples), c.interval_s),
           regression(static_cast<std::size_t>(c.regression_samples)),
-          raw_regression(static_cast<std::size_t>(c.regression_samples)) {}
+          raw_regression(static_cast<std::size_t>(c.regression_samples)),
+          predictor_regression(static_cast<std::size_t>(c.regression_samples)) {}
     std::uint32_t pass = 0;
     bool tracking = false;
     int samples = 0;
@@ -259,8 +267,9 @@ class SnrCompensator {
     KalmanDifferentiator kalman;
     KalmanDifferentiator kalman_k;  // the wider one, for k
     CausalSlope window;
-    RollingRegression regression;      // low-passed pairs: the regions and the corrections
-    RollingRegression raw_regression;  // raw pairs with the derivative's noise: k
+    RollingRegression regression;            // low-passed pairs: the regions
+    RollingRegression raw_regression;        // raw pairs of the wider derivative: k
+    RollingRegression predictor_regression;  // raw pairs of this derivative: the correction
   };
   SnrConfig config_;
   std::vector<Satellite> satellites_;  // by PRN

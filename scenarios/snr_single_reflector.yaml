@@ -1,11 +1,11 @@
 # The SNR technique where it should shine: one dominant reflector, the ground 1.3 m below the
 # antennas (a large plane, coefficient 0.4 before the antenna's gain towards the ray), the
-# table held at 10 deg so that the two antennas stand at different heights over it (a level
+# table held at 20 deg so that the two antennas stand at different heights over it (a level
 # baseline would see the same reflection at both, and no differential error). For one
 # reflection dΔA/dt = −A ω_mp Δφ_mp, with A the direct amplitude and ω_mp the reflection's
 # fringe rate: the receiver software estimates the derivative causally (a Kalman
 # differentiator on the differential amplitude from both antennas' C/N0) and, per satellite,
-# regresses its LS phase residuals on it over the last 300 s, compensating where they are
+# regresses its LS phase residuals on it over the last 900 s, compensating where they are
 # proportional (R1) or proportional plus an offset (R2).
 #   gpsatt run scenarios/snr_single_reflector.yaml      summary.json: metrics.multipath_phase,
 #                                                       metrics.multipath_phase_snr, snr.*

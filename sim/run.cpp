@@ -65,7 +65,7 @@ class RunRecorder final : public EpochObserver {
         observations_->write(
             ",differential_amplitude,amplitude_rate,snr_region,snr_correlation,snr_k,"
             "snr_offset_deg,snr_correction_deg,truth_direct_amplitude,truth_dominant_coefficient,"
-            "truth_fringe_rate_rad_s");
+            "truth_fringe_rate_rad_s,snr_residual_deg");
       }
       observations_->write("\n");
     }
@@ -377,6 +377,10 @@ class RunRecorder final : public EpochObserver {
         add(tr.dominant_coefficient);
         if (std::isfinite(tr.fringe_rate_rad_s))
           add(tr.fringe_rate_rad_s);
+        else
+          add_text("");
+        if (std::isfinite(r.residual_cycles))
+          add(r.residual_cycles * 360.0);
         else
           add_text("");
       }
