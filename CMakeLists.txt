@@ -72,8 +72,10 @@ add_dependencies(gpsatt_estimators gpsatt_check_estimator_includes)
 
 # --- Engine and application --------------------------------------------------------------------
 add_library(gpsatt_sim STATIC
+  sim/campaign.cpp
   sim/closed_loop.cpp
   sim/csv_table.cpp
+  sim/dispersion.cpp
   sim/identify.cpp
   sim/lut.cpp
   sim/lut_file.cpp

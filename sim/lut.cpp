@@ -290,7 +290,7 @@ BuiltTables build_tables(const LutCommandOptions& o, const LoadedScenario& base,
   if (o.from_runs.empty()) {
     PassSplitter passes(builder, survey.scenario.sample_time_s);
     SurveyCollector collector(passes);
-    run_closed_loop(survey.scenario, 0, collector);
+    run_closed_loop(survey.scenario, survey.scenario.run_index, collector);
     passes.finish();
   } else {
     for (const auto& run : o.from_runs) {
@@ -419,7 +419,7 @@ std::string lut_study(const LutCommandOptions& o) {
     const LoadedScenario day =
         load(o, apply_day_overrides(b, b.lut.apply_day, table, lookup, iterate));
     StudyObserver observer(block, day.scenario.sample_time_ns);
-    run_closed_loop(day.scenario, 0, observer);
+    run_closed_loop(day.scenario, day.scenario.run_index, observer);
     return observer;
   };
   const auto path_of = [&](double c) { return (folder.path() / table_name(c)).string(); };
@@ -436,7 +436,7 @@ std::string lut_study(const LutCommandOptions& o) {
     extra.push_back("gps.antennas.elevation_mask_deg=" + format_double(b.lut.stress_mask_deg));
     const LoadedScenario day = load(o, extra);
     StudyObserver observer(block, day.scenario.sample_time_ns);
-    run_closed_loop(day.scenario, 0, observer);
+    run_closed_loop(day.scenario, day.scenario.run_index, observer);
     return observer;
   }();
   // The standard output folders of the apply day: without a table, and with the finest

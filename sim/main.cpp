@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/campaign.hpp"
 #include "sim/identify.hpp"
 #include "sim/integrators.hpp"
 #include "sim/lut.hpp"
@@ -129,6 +130,54 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   lut_common(lut_study);
 
+  gpsatt::CampaignOptions mc_options;
+  std::string mc_resume, mc_shard;
+  std::int64_t mc_replay = -1;
+  CLI::App* mc = app.add_subcommand(
+      "mc", "Monte Carlo campaign: N runs with the scenario's dispersions drawn per run");
+  mc->add_option("scenario", scenario_path,
+                 "Scenario YAML file (with --replay: the campaign folder)");
+  mc->add_option("--runs", mc_options.runs, "Number of runs")->check(CLI::Range(1, 100000000));
+  mc->add_option("--threads", mc_options.threads, "Worker threads (default: one per core)")
+      ->check(CLI::Range(1, 1024));
+  mc->add_option("--out", out_dir, "Campaign folder (default: results/<name>-mc)");
+  mc->add_option("--set", overrides, "Override a key: path.to.key=value (repeatable)")
+      ->allow_extra_args(false);
+  mc->add_option("--seed", seed, "Master seed, overriding the scenario's");
+  mc->add_option("--keep", mc_options.keep,
+                 "Runs that keep their files in runs/IDX: none, all, or indices 0,5,7");
+  mc->add_option("--shard", mc_shard, "Run only shard I of N (runs i with i mod N = I): I/N");
+  mc->add_option("--max-runs", mc_options.max_runs,
+                 "Stop after this many new runs, as if interrupted (a batch slot's limit)")
+      ->check(CLI::NonNegativeNumber);
+  mc->add_option("--resume", mc_resume, "Complete the interrupted campaign in this folder");
+  mc->add_option("--replay", mc_replay, "Run run IDX of the campaign folder again, with its files")
+      ->check(CLI::NonNegativeNumber);
+  mc->add_flag("--quiet,-q", mc_options.quiet, "No progress line");
+
+  gpsatt::SweepOptions sweep_options;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "Parameter study: a grid of keys, each point a campaign of --runs runs");
+  sweep->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+  sweep->add_option("--runs", sweep_options.campaign.runs, "Runs per point")
+      ->required()
+      ->check(CLI::Range(1, 100000000));
+  sweep->add_option("--grid", sweep_options.grid,
+                    "An axis: KEY[+KEY...]=V1,V2,... or KEY=FROM:TO:COUNT (repeatable; "
+                    "replaces the scenario's sweep section)");
+  sweep->add_option("--threads", sweep_options.campaign.threads, "Worker threads")
+      ->check(CLI::Range(1, 1024));
+  sweep->add_option("--out", out_dir, "Sweep folder (default: results/<name>-sweep)");
+  sweep->add_option("--set", overrides, "Override a key: path.to.key=value (repeatable)")
+      ->allow_extra_args(false);
+  sweep->add_option("--seed", seed, "Master seed, overriding the scenario's");
+  sweep->add_flag("--quiet,-q", sweep_options.campaign.quiet, "No progress line");
+
+  std::vector<std::string> merge_shards;
+  CLI::App* merge = app.add_subcommand("merge", "Merge the shards of a campaign into one");
+  merge->add_option("shards", merge_shards, "The shards' campaign folders")->required();
+  merge->add_option("--out", out_dir, "Merged campaign folder")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -154,6 +203,49 @@ int main(int argc, char** argv) {
       if (lut_apply->parsed()) std::cout << gpsatt::lut_apply(lut_options, lut_table, lut_day);
       if (lut_study->parsed()) std::cout << gpsatt::lut_study(lut_options);
       return 0;
+    }
+    if (sweep->parsed()) {
+      sweep_options.campaign.scenario_path = scenario_path;
+      sweep_options.campaign.overrides = overrides_with_seed(overrides, seed);
+      sweep_options.campaign.out = out_dir;
+      std::cout << gpsatt::run_sweep(sweep_options);
+      return 0;
+    }
+    if (merge->parsed()) {
+      std::vector<std::filesystem::path> folders(merge_shards.begin(), merge_shards.end());
+      std::cout << gpsatt::merge_campaigns(folders, out_dir);
+      return 0;
+    }
+    if (mc->parsed()) {
+      gpsatt::CampaignOutcome outcome;
+      if (mc_replay >= 0) {
+        if (scenario_path.empty())
+          throw gpsatt::InputError("--replay: error: give the campaign folder");
+        std::cout << gpsatt::replay_campaign_run(scenario_path, mc_replay);
+        return 0;
+      }
+      if (!mc_resume.empty()) {
+        outcome = gpsatt::resume_campaign(mc_resume, mc_options);
+      } else {
+        if (scenario_path.empty()) throw gpsatt::InputError("gpsatt mc: error: give a scenario");
+        if (mc_options.runs < 1) throw gpsatt::InputError("gpsatt mc: error: --runs N is required");
+        if (!mc_shard.empty()) {
+          const auto slash = mc_shard.find('/');
+          try {
+            if (slash == std::string::npos) throw std::invalid_argument("no /");
+            mc_options.shard_index = std::stoi(mc_shard.substr(0, slash));
+            mc_options.shard_count = std::stoi(mc_shard.substr(slash + 1));
+          } catch (const std::exception&) {
+            throw gpsatt::InputError("--shard '" + mc_shard + "': error: expected I/N, e.g. 0/4");
+          }
+        }
+        mc_options.scenario_path = scenario_path;
+        mc_options.overrides = overrides_with_seed(overrides, seed);
+        mc_options.out = out_dir;
+        outcome = gpsatt::run_campaign(mc_options);
+      }
+      (outcome.complete ? std::cout : std::cerr) << outcome.report;
+      return outcome.interrupted ? 130 : 0;
     }
     const gpsatt::LoadedScenario loaded =
         gpsatt::load_scenario_file(scenario_path, overrides_with_seed(overrides, seed));

@@ -44,8 +44,10 @@ std::vector<double> error_of(const Table& t, const std::string& name) {
   return out;
 }
 
+}  // namespace
+
 // (Appending rather than "'" + s + "'", which trips g++ 12's false -Wrestrict.)
-std::string quote(const std::filesystem::path& p) {
+std::string gnuplot_quote(const std::filesystem::path& p) {
   std::string q(1, '\'');
   q.append(p.string());
   q.push_back('\'');
@@ -56,7 +58,8 @@ std::string quote(const std::filesystem::path& p) {
 void run_gnuplot(const std::string& script_text, const std::filesystem::path& data) {
   const std::filesystem::path script = data / "figures.gp";
   std::ofstream(script) << script_text;
-  const std::string command = "gnuplot " + quote(script) + " 2>" + quote(data / "gnuplot.log");
+  const std::string command =
+      "gnuplot " + gnuplot_quote(script) + " 2>" + gnuplot_quote(data / "gnuplot.log");
   const int status = std::system(command.c_str());
   std::string log;
   {
@@ -72,6 +75,8 @@ void run_gnuplot(const std::string& script_text, const std::filesystem::path& da
         "gnuplot failed (is gnuplot-nox installed? scripts/setup installs it): " + log);
   }
 }
+
+namespace {
 
 // The SNR technique's figures from a run's observations.csv (with SNR compensation): the
 // paper's Fig. 17 for the satellite pass with the most R1 time (the multipath error, the
@@ -162,24 +167,24 @@ bool snr_figures(const std::filesystem::path& dir, const std::filesystem::path& 
           << format_double(after[prn]["rms_deg"].get<double>()) << '\n';
     }
   }
-  gp << "unset logscale\nset output " << quote(figures / "fig17_snr_derivative.png") << "\n"
+  gp << "unset logscale\nset output " << gnuplot_quote(figures / "fig17_snr_derivative.png") << "\n"
      << "set key inside top left\nset title sprintf('Fig. 17: d(diff. amplitude)/dt (+-100 s fit) "
         "over +-k, k = %.3g, and the multipath error', "
      << k << ")\nset xlabel 'time (s)'\nset ylabel 'differential phase (deg)'\n"
      << "set y2label 'region (1 R1, 2 R2, 3 R3, 0 none)'\nset y2range [-0.5:12]\nset y2tics 0,1,3\n"
-     << "plot " << quote(data / "fig17.dat")
-     << " using 1:2 with lines lw 2 title 'multipath error', " << quote(data / "fig17.dat")
-     << " using 1:3 with lines dt 2 title 'derivative / +-k', " << quote(data / "fig17.dat")
+     << "plot " << gnuplot_quote(data / "fig17.dat")
+     << " using 1:2 with lines lw 2 title 'multipath error', " << gnuplot_quote(data / "fig17.dat")
+     << " using 1:3 with lines dt 2 title 'derivative / +-k', " << gnuplot_quote(data / "fig17.dat")
      << " using 1:4 with lines lw 1 title 'after causal compensation', "
-     << quote(data / "fig17.dat")
+     << gnuplot_quote(data / "fig17.dat")
      << " using 1:5 axes x1y2 with steps lw 2 title 'region (software)'\n"
      << "unset y2label\nunset y2tics\nset y2range [*:*]\n";
-  gp << "set output " << quote(figures / "snr_per_satellite.png") << "\n"
+  gp << "set output " << gnuplot_quote(figures / "snr_per_satellite.png") << "\n"
      << "set title 'Multipath differential-phase error per satellite, before and after SNR "
         "compensation (rms)'\nset xlabel 'PRN'\nset ylabel 'rms (deg)'\nset style data histogram\n"
      << "set style histogram clustered\nset style fill solid 0.6\nset boxwidth 0.9\n"
-     << "plot " << quote(data / "per_prn.dat") << " using 2:xtic(1) title 'before', "
-     << quote(data / "per_prn.dat") << " using 3 title 'after'\nset style data lines\n"
+     << "plot " << gnuplot_quote(data / "per_prn.dat") << " using 2:xtic(1) title 'before', "
+     << gnuplot_quote(data / "per_prn.dat") << " using 3 title 'after'\nset style data lines\n"
      << "set style fill empty\nset key outside right\n";
   return true;
 }
@@ -233,30 +238,31 @@ std::string report_lut_study(const std::filesystem::path& dir, const nlohmann::j
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1000,600 font 'sans,11' noenhanced\nset grid\n";
   if (fig7) {
-    gp << "set output " << quote(figures / "fig7_lut_before_after.png") << "\n"
+    gp << "set output " << gnuplot_quote(figures / "fig7_lut_before_after.png") << "\n"
        << "set title 'PRN " << prn << ": differential-phase error before and after the table'\n"
        << "set xlabel 'time (s)'\nset ylabel 'error (deg of phase)'\nset key outside right\n"
-       << "plot " << quote(data / "fig7.dat") << " using 1:2 with dots title 'before', "
-       << quote(data / "fig7.dat") << " using 1:3 with dots title 'after'\n";
+       << "plot " << gnuplot_quote(data / "fig7.dat") << " using 1:2 with dots title 'before', "
+       << gnuplot_quote(data / "fig7.dat") << " using 1:3 with dots title 'after'\n";
   }
-  gp << "set output " << quote(figures / "lut_sky_map.png") << "\n"
+  gp << "set output " << gnuplot_quote(figures / "lut_sky_map.png") << "\n"
      << "set title 'Look-up table, " << format_double(cell)
      << " deg cells: expected error (deg of phase) by direction in the antenna frame'\n"
      << "set xlabel 'azimuth (deg)'\nset ylabel 'elevation (deg)'\nset xrange [0:360]\n"
      << "set yrange [0:90]\nset palette defined (-1 'blue', 0 'white', 1 'red')\n"
      << "set cbrange [-30:30]\nunset key\n"
-     << "plot " << quote(data / "sky.dat") << " using 1:2:3 with points pt 5 ps 0.4 palette\n";
+     << "plot " << gnuplot_quote(data / "sky.dat")
+     << " using 1:2:3 with points pt 5 ps 0.4 palette\n";
   const double none = summary["grid"]["none"]["sigma_deg"].get<double>();
   const double none_prn = summary["grid"]["none"]["prn_sigma_deg"].get<double>();
-  gp << "set output " << quote(figures / "lut_error_vs_cell.png") << "\n"
+  gp << "set output " << gnuplot_quote(figures / "lut_error_vs_cell.png") << "\n"
      << "set title 'Error after compensation against cell size (dashed: no table)'\n"
      << "set xlabel 'cell size (deg)'\nset ylabel 'error, 1 sigma (deg of phase)'\n"
      << "set autoscale\nset yrange [0:*]\nset key outside right\nunset colorbox\n"
-     << "plot " << quote(data / "cells.dat")
-     << " using 1:2 with linespoints lw 2 title 'all satellites', " << quote(data / "cells.dat")
-     << " using 1:3 with linespoints lw 2 title 'PRN " << prn << "', " << format_double(none)
-     << " with lines dt 2 title 'all, none', " << format_double(none_prn)
-     << " with lines dt 2 title 'PRN, none'\n";
+     << "plot " << gnuplot_quote(data / "cells.dat")
+     << " using 1:2 with linespoints lw 2 title 'all satellites', "
+     << gnuplot_quote(data / "cells.dat") << " using 1:3 with linespoints lw 2 title 'PRN " << prn
+     << "', " << format_double(none) << " with lines dt 2 title 'all, none', "
+     << format_double(none_prn) << " with lines dt 2 title 'PRN, none'\n";
   run_gnuplot(gp.str(), data);
   folder.keep();
   std::string listing = "wrote " + figures.string() + "/:";
@@ -371,7 +377,7 @@ std::string report_run(const std::filesystem::path& dir) {
         errors.e.resize(s.estimators.size());
         s.duration_ns = std::min<TimeNs>(
             s.duration_ns, 21600LL * kNanosecondsPerSecond / s.sample_time_ns * s.sample_time_ns);
-        run_closed_loop(s, 0, errors);
+        run_closed_loop(s, s.run_index, errors);
         out << format_double(fraction);
         for (const auto& e : errors.e) out << ' ' << format_double(e.sigma());
         out << '\n';
@@ -383,44 +389,45 @@ std::string report_run(const std::filesystem::path& dir) {
   // noenhanced: estimator names keep their underscores.
   gp << "set terminal pngcairo size 1000,600 font 'sans,11' noenhanced\nset grid\nset key outside "
         "right\n";
-  gp << "set output " << quote(figures / "fig10_raw_attitude_error.png") << "\n"
+  gp << "set output " << gnuplot_quote(figures / "fig10_raw_attitude_error.png") << "\n"
      << "set title 'Attitude error of the raw solution (" << estimates.front() << "), first 2 h'\n"
      << "set xlabel 'time (s)'\nset ylabel 'error (deg)'\n"
-     << "plot " << quote(data / "errors.dat")
+     << "plot " << gnuplot_quote(data / "errors.dat")
      << " every ::0::7200 using 1:2 with lines lw 1 title 'raw'\n";
-  gp << "set output " << quote(figures / "fig15_estimation_errors.png") << "\n"
+  gp << "set output " << gnuplot_quote(figures / "fig15_estimation_errors.png") << "\n"
      << "set title 'Attitude estimation errors, first 2 h'\nplot ";
   for (std::size_t i = 0; i < estimates.size(); ++i) {
     const std::string label = estimates[i].substr(0, estimates[i].size() - 10);
-    gp << (i ? ", " : "") << quote(data / "errors.dat") << " every ::0::7200 using 1:" << i + 2
-       << " with lines title '" << label << "'";
+    gp << (i ? ", " : "") << gnuplot_quote(data / "errors.dat")
+       << " every ::0::7200 using 1:" << i + 2 << " with lines title '" << label << "'";
   }
   gp << "\n";
   gp << "set logscale xy\nset xlabel 'frequency (Hz)'\nset ylabel 'PSD (deg²/Hz)'\n";
-  gp << "set output " << quote(figures / "fig11_psd_segments.png") << "\n"
+  gp << "set output " << gnuplot_quote(figures / "fig11_psd_segments.png") << "\n"
      << "set title 'PSD of the raw error, consecutive " << per_segment * T / 3600.0
      << " h segments (spread " << stat.max_band_spread_db << " dB)'\nplot ";
   for (std::size_t s = 0; s < stat.segments.size(); ++s) {
-    gp << (s ? ", " : "") << quote(data / "segments.dat") << " index " << s
+    gp << (s ? ", " : "") << gnuplot_quote(data / "segments.dat") << " index " << s
        << " using 1:2 with lines title 'segment " << s + 1 << "'";
   }
   if (stat.segments.empty())
-    gp << quote(data / "psd.dat") << " using 1:2 with lines title 'whole run'";
+    gp << gnuplot_quote(data / "psd.dat") << " using 1:2 with lines title 'whole run'";
   gp << "\n";
-  gp << "set output " << quote(figures / "fig12_psd_fit.png") << "\n"
+  gp << "set output " << gnuplot_quote(figures / "fig12_psd_fit.png") << "\n"
      << "set title sprintf('PSD of the raw error and the fitted generator (a = %.4f, b = %.4f deg, "
         "white %.4f deg)', "
      << fit.coloured.a << ", " << fit.coloured.b / kDeg << ", " << fit.white_std / kDeg << ")\n"
-     << "plot " << quote(data / "psd.dat") << " using 1:2 with lines title 'Welch PSD', "
-     << quote(data / "psd.dat") << " using 1:3 with lines lw 2 title 'first order + white'\n";
+     << "plot " << gnuplot_quote(data / "psd.dat") << " using 1:2 with lines title 'Welch PSD', "
+     << gnuplot_quote(data / "psd.dat")
+     << " using 1:3 with lines lw 2 title 'first order + white'\n";
   if (sweep) {
-    gp << "set output " << quote(figures / "error_vs_process_noise.png") << "\n"
+    gp << "set output " << gnuplot_quote(figures / "error_vs_process_noise.png") << "\n"
        << "set title 'Estimation error against process noise (6 h at most)'\n"
        << "set xlabel 'process noise / the scenario''s'\nset ylabel 'error, 1 sigma (deg)'\nplot ";
     std::size_t i = 0;
     for (const auto& e : estimates) {
       if (e == "raw_theta_deg") continue;
-      gp << (i ? ", " : "") << quote(data / "sweep.dat") << " using 1:" << i + 2
+      gp << (i ? ", " : "") << gnuplot_quote(data / "sweep.dat") << " using 1:" << i + 2
          << " with linespoints title '" << e.substr(0, e.size() - 10) << "'";
       ++i;
     }

@@ -461,27 +461,17 @@ std::filesystem::path default_output_folder(const Scenario& scenario) {
   return std::filesystem::path("results") / scenario.name;
 }
 
-RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path& folder) {
-  const Scenario& s = loaded.scenario;
-  OutputFolder output(folder);
+namespace {
 
-  std::optional<OutputFile> timeseries;
-  if (s.output.timeseries) timeseries.emplace(folder, "timeseries.csv");
-  std::optional<OutputFile> observations;
-  if (s.gps.enabled && s.output.observations) observations.emplace(folder, "observations.csv");
-  RunRecorder recorder(s, timeseries, observations);
-
-  const auto start = std::chrono::steady_clock::now();
-  const LoopResult loop = run_closed_loop(s, 0, recorder);
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
+// The summary of the output contract, from the finished loop and its recorder.
+nlohmann::ordered_json make_summary(const Scenario& s, const LoopResult& loop,
+                                    const RunRecorder& recorder) {
   nlohmann::ordered_json summary;
   summary["schema"] = kSummarySchema;
   summary["gpsatt_version"] = GPSATT_VERSION;
   summary["scenario"] = s.name;
   summary["seed"] = s.seed;
-  summary["run_index"] = 0;
+  summary["run_index"] = s.run_index;
   summary["duration_s"] = s.duration_s;
   summary["sample_time_s"] = s.sample_time_s;
   summary["epochs"] = loop.epochs;
@@ -559,6 +549,33 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
   summary["truth"]["theta"] = recorder.truth_theta_deg.to_json("deg");
   summary["truth"]["omega"] = recorder.truth_omega_dps.to_json("dps");
   summary["truth"]["control_torque"] = recorder.control_torque_nm.to_json("nm");
+  return summary;
+}
+
+}  // namespace
+
+nlohmann::ordered_json run_summary(const LoadedScenario& loaded) {
+  std::optional<OutputFile> none;
+  RunRecorder recorder(loaded.scenario, none, none);
+  const LoopResult loop = run_closed_loop(loaded.scenario, loaded.scenario.run_index, recorder);
+  return make_summary(loaded.scenario, loop, recorder);
+}
+
+RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path& folder) {
+  const Scenario& s = loaded.scenario;
+  OutputFolder output(folder);
+
+  std::optional<OutputFile> timeseries;
+  if (s.output.timeseries) timeseries.emplace(folder, "timeseries.csv");
+  std::optional<OutputFile> observations;
+  if (s.gps.enabled && s.output.observations) observations.emplace(folder, "observations.csv");
+  RunRecorder recorder(s, timeseries, observations);
+
+  const auto start = std::chrono::steady_clock::now();
+  const LoopResult loop = run_closed_loop(s, s.run_index, recorder);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const nlohmann::ordered_json summary = make_summary(s, loop, recorder);
 
   // Only now, the run complete and every file written, do the files take their names; the
   // summary last. Files of an earlier run that this one does not write are removed.

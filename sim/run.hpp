@@ -26,6 +26,9 @@ std::filesystem::path default_output_folder(const Scenario& scenario);
 // integration fails, std::runtime_error for files; nothing half-written remains either way.
 RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path& folder);
 
+// The same run in memory, writing no file whatever its output section says: its summary.
+nlohmann::ordered_json run_summary(const LoadedScenario& loaded);
+
 // The table printed after a run.
 std::string format_run_table(const RunReport& report);
 

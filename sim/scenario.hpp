@@ -90,6 +90,7 @@ struct LutStudyConfig {
 struct Scenario {
   std::string name;
   std::uint64_t seed = 0;
+  std::uint64_t run_index = 0;  // in its campaign; with the seed, the streams' key
   double duration_s = 0.0;
   TimeNs duration_ns = 0;
   double sample_time_s = 1.0;

@@ -293,6 +293,11 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   const std::optional<std::uint64_t> seed = top.optional_unsigned("seed");
   s.seed = seed ? *seed : std::random_device{}();
   out.resolved["seed"] = std::to_string(s.seed);
+  // The run's index in its campaign (0 for a single run): with the seed, the key of every
+  // random stream, so that a campaign's run is replayed by its scenario.yaml alone.
+  s.run_index = static_cast<std::uint64_t>(top.integer("run_index", 0, Bounds::non_negative()));
+  // The grid of `gpsatt sweep` (read there); a single run is the scenario as written.
+  top.skip("sweep");
   s.duration_s = top.required_number("duration_s", Bounds::positive());
   s.sample_time_s = top.number("sample_time_s", 1.0, Bounds::positive());
   s.duration_ns = whole_nanoseconds(top, "duration_s", s.duration_s);
@@ -394,21 +399,6 @@ void add_default_disturbances(YAML::Node& document) {
   }
 }
 
-LoadedScenario load_document(YAML::Node document, const std::string& origin,
-                             const std::vector<std::string>& overrides) {
-  SourceMap sources(origin);
-  if (!document.IsDefined() || document.IsNull()) {
-    throw InputError(origin +
-                     ":1:1: error: the scenario is empty (it needs at least name and duration_s)");
-  }
-  if (!document.IsMap()) {
-    throw InputError(origin + ":1:1: error: a scenario must be a map of keys");
-  }
-  add_default_disturbances(document);
-  for (const auto& argument : overrides) apply_override(document, argument, sources);
-  return read_scenario(document, sources);
-}
-
 YAML::Node parse(const std::string& text, const std::string& origin) {
   try {
     std::vector<YAML::Node> documents = YAML::LoadAll(text);
@@ -427,19 +417,43 @@ YAML::Node parse(const std::string& text, const std::string& origin) {
 
 }  // namespace
 
-LoadedScenario load_scenario_text(const std::string& text, const std::string& origin,
-                                  const std::vector<std::string>& overrides) {
-  return load_document(parse(text, origin), origin, overrides);
+ScenarioDocument parse_scenario_document(const std::string& text, const std::string& origin,
+                                         const std::vector<std::string>& overrides) {
+  ScenarioDocument out{parse(text, origin), SourceMap(origin)};
+  YAML::Node& document = out.document;
+  if (!document.IsDefined() || document.IsNull()) {
+    throw InputError(origin +
+                     ":1:1: error: the scenario is empty (it needs at least name and duration_s)");
+  }
+  if (!document.IsMap()) {
+    throw InputError(origin + ":1:1: error: a scenario must be a map of keys");
+  }
+  add_default_disturbances(document);
+  for (const auto& argument : overrides) apply_override(document, argument, out.sources);
+  return out;
 }
 
-LoadedScenario load_scenario_file(const std::string& path,
-                                  const std::vector<std::string>& overrides) {
+LoadedScenario read_scenario_document(const ScenarioDocument& document) {
+  return read_scenario(document.document, document.sources);
+}
+
+std::string read_scenario_file_text(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path + ": error: cannot open the scenario file");
   std::stringstream buffer;
   buffer << file.rdbuf();
   if (file.bad()) throw InputError(path + ": error: cannot read the scenario file");
-  return load_scenario_text(buffer.str(), path, overrides);
+  return buffer.str();
+}
+
+LoadedScenario load_scenario_text(const std::string& text, const std::string& origin,
+                                  const std::vector<std::string>& overrides) {
+  return read_scenario_document(parse_scenario_document(text, origin, overrides));
+}
+
+LoadedScenario load_scenario_file(const std::string& path,
+                                  const std::vector<std::string>& overrides) {
+  return load_scenario_text(read_scenario_file_text(path), path, overrides);
 }
 
 std::string resolved_scenario_text(const YAML::Node& resolved) {

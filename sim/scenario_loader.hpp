@@ -16,6 +16,19 @@ struct LoadedScenario {
   YAML::Node resolved;  // every key with its value, defaults and seed filled in
 };
 
+// A scenario's document before validation: the file parsed, the default sections added and
+// every --set applied, with where each node came from. A campaign reads its runs from it.
+struct ScenarioDocument {
+  YAML::Node document;
+  SourceMap sources;
+};
+ScenarioDocument parse_scenario_document(const std::string& text, const std::string& origin,
+                                         const std::vector<std::string>& overrides = {});
+// Validates a document into a scenario (throws InputError).
+LoadedScenario read_scenario_document(const ScenarioDocument& document);
+// The whole of a scenario file (throws InputError when it cannot be read).
+std::string read_scenario_file_text(const std::string& path);
+
 // Reads `path`, applies each "path.to.key=value" override, validates. Throws InputError.
 LoadedScenario load_scenario_file(const std::string& path,
                                   const std::vector<std::string>& overrides = {});

@@ -92,7 +92,7 @@ Range search_range(const AttitudeFilterConfig& c) {
 Evaluation evaluate(Scenario scenario, const std::vector<double>& q) {
   for (std::size_t i = 0; i < q.size(); ++i) scenario.estimators[i].process_noise() = q[i];
   Evaluation e(q.size(), static_cast<TimeNs>(scenario.metrics_skip_initial_s * 1e9));
-  run_closed_loop(scenario, 0, e);
+  run_closed_loop(scenario, scenario.run_index, e);
   return e;
 }
 

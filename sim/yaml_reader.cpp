@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "sim/dispersion.hpp"
+
 namespace gpsatt {
 namespace {
 
@@ -144,6 +146,12 @@ void MapReader::fail_here(const std::string& message) const {
 YAML::Node MapReader::scalar(std::string_view key) const {
   const YAML::Node& n = node_;
   YAML::Node value = n[std::string(key)];
+  if (is_dispersion_tag(value.Tag())) {
+    fail(key,
+         "a distribution (" + value.Tag() +
+             ") is for `gpsatt mc` and `gpsatt sweep`; a single run needs a value (e.g. --set " +
+             key_path(key) + "=VALUE)");
+  }
   if (!value.IsScalar()) fail(key, "expected a single value, got " + node_kind(value));
   return value;
 }

@@ -93,6 +93,8 @@ class MapReader {
   std::vector<MapReader> list(std::string_view key);
 
   bool has(std::string_view key) const;
+  // A key this reader accepts but another part reads (e.g. `sweep`, for gpsatt sweep).
+  void skip(std::string_view key) { asked_.emplace_back(key); }
   // Reports the first key that was given but never asked for. Call after every question.
   void finish();
 

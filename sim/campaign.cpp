@@ -1,0 +1,1023 @@
+#include "sim/campaign.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "sim/dispersion.hpp"
+#include "sim/integrators.hpp"
+#include "sim/output_files.hpp"
+#include "sim/report.hpp"
+#include "sim/run.hpp"
+#include "sim/scenario_loader.hpp"
+
+namespace gpsatt {
+namespace {
+
+using Json = nlohmann::ordered_json;
+constexpr const char* kCampaignSchema = "gpsatt.campaign.v1";
+
+// Ctrl-C: the one piece of process-wide state, because a signal handler can reach nothing
+// else. It only asks the workers to start no new run; each finished run is already in the
+// journal.
+std::atomic<bool> g_interrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+extern "C" void on_interrupt(int) { g_interrupted.store(true); }
+
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    g_interrupted.store(false);
+    previous_ = std::signal(SIGINT, on_interrupt);
+    previous_term_ = std::signal(SIGTERM, on_interrupt);
+  }
+  ~InterruptGuard() {
+    std::signal(SIGINT, previous_);
+    std::signal(SIGTERM, previous_term_);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  void (*previous_)(int) = SIG_DFL;
+  void (*previous_term_)(int) = SIG_DFL;
+};
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path.string() + ": error: cannot open");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  return buffer.str();
+}
+
+// What defines a campaign: the same for all its shards (but "shard") and for a resume.
+struct Definition {
+  std::string scenario_path;  // absolute: relative file names in the scenario are from there
+  std::string scenario_text;
+  std::vector<std::string> overrides;  // with seed=M last
+  std::uint64_t seed = 0;
+  std::string name;
+  std::int64_t runs = 0;
+  std::string keep = "none";
+  int shard_index = 0, shard_count = 1;
+  std::vector<Dispersion> dispersions;
+
+  Json to_json() const {
+    Json j;
+    j["schema"] = kCampaignSchema;
+    j["scenario"] = name;
+    j["scenario_path"] = scenario_path;
+    j["overrides"] = overrides;
+    j["seed"] = seed;
+    j["runs"] = runs;
+    j["keep"] = keep;
+    j["shard"] = {shard_index, shard_count};
+    Json d = Json::array();
+    for (const Dispersion& x : dispersions)
+      d.push_back({{"key", x.path}, {"distribution", x.describe()}});
+    j["dispersions"] = d;
+    return j;
+  }
+  bool keeps(std::int64_t run) const {
+    if (keep == "all") return true;
+    if (keep == "none") return false;
+    std::stringstream list(keep);
+    for (std::string item; std::getline(list, item, ',');)
+      if (std::stoll(item) == run) return true;
+    return false;
+  }
+  bool mine(std::int64_t run) const { return run % shard_count == shard_index; }
+  std::int64_t my_runs() const {
+    std::int64_t n = 0;
+    for (std::int64_t i = 0; i < runs; ++i) n += mine(i) ? 1 : 0;
+    return n;
+  }
+};
+
+void check_keep(const std::string& keep) {
+  if (keep == "all" || keep == "none") return;
+  std::stringstream list(keep);
+  for (std::string item; std::getline(list, item, ',');) {
+    if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError("--keep '" + keep + "': error: expected all, none or run indices '0,5,7'");
+  }
+}
+
+// Reads and checks the scenario and its dispersions, and validates the scenario at every
+// dispersion's nominal value (and at each of a choice's values), before any run.
+Definition define(const std::string& path, const std::string& text,
+                  std::vector<std::string> overrides) {
+  Definition d;
+  d.scenario_path = std::filesystem::absolute(path).lexically_normal().string();
+  d.scenario_text = text;
+  ScenarioDocument doc = parse_scenario_document(text, path, overrides);
+  d.dispersions = find_dispersions(doc.document, doc.sources);
+  std::vector<std::string> nominal;
+  for (const Dispersion& x : d.dispersions) nominal.push_back(x.nominal());
+  substitute_dispersions(doc.document, nominal);
+  const LoadedScenario loaded = read_scenario_document(doc);
+  for (std::size_t k = 0; k < d.dispersions.size(); ++k) {
+    for (std::size_t v = 1; v < d.dispersions[k].values.size(); ++v) {
+      ScenarioDocument other = parse_scenario_document(text, path, overrides);
+      std::vector<std::string> values = nominal;
+      values[k] = d.dispersions[k].values[v];
+      substitute_dispersions(other.document, values);
+      (void)read_scenario_document(other);
+    }
+  }
+  d.seed = loaded.scenario.seed;
+  d.name = loaded.scenario.name;
+  // The master seed fixed in the definition (drawn once if the scenario had none).
+  overrides.push_back("seed=" + std::to_string(d.seed));
+  d.overrides = overrides;
+  return d;
+}
+
+Definition read_definition(const std::filesystem::path& folder) {
+  const std::filesystem::path file = folder / "campaign.json";
+  if (!std::filesystem::exists(file))
+    throw InputError(folder.string() + ": error: not a campaign folder (no campaign.json)");
+  Json j;
+  try {
+    j = Json::parse(read_text(file));
+  } catch (const Json::exception& e) {
+    throw InputError(file.string() + ": error: " + e.what());
+  }
+  if (j.value("schema", "") != kCampaignSchema)
+    throw InputError(file.string() + ": error: not a " + std::string(kCampaignSchema) + " file");
+  const std::string text = read_text(folder / "campaign.yaml");
+  std::vector<std::string> overrides = j["overrides"].get<std::vector<std::string>>();
+  // The scenario's text is the copy; its relative paths are from where it was.
+  Definition d;
+  {
+    ScenarioDocument doc =
+        parse_scenario_document(text, j["scenario_path"].get<std::string>(), overrides);
+    d.dispersions = find_dispersions(doc.document, doc.sources);
+  }
+  d.scenario_path = j["scenario_path"].get<std::string>();
+  d.scenario_text = text;
+  d.overrides = overrides;
+  d.seed = j["seed"].get<std::uint64_t>();
+  d.name = j["scenario"].get<std::string>();
+  d.runs = j["runs"].get<std::int64_t>();
+  d.keep = j["keep"].get<std::string>();
+  d.shard_index = j["shard"][0].get<int>();
+  d.shard_count = j["shard"][1].get<int>();
+  return d;
+}
+
+// Every numeric leaf of the run's metrics (metrics.<name>.<field>), and a few run-level
+// figures (the GPS availability and fixes, the SNR reduction), flattened to "name.field".
+Json flatten_metrics(const Json& summary) {
+  Json out;
+  for (const auto& [name, m] : summary["metrics"].items()) {
+    for (const auto& [field, v] : m.items())
+      if (v.is_number()) out[name + "." + field] = v;
+  }
+  if (summary.contains("gps")) {
+    for (const char* field : {"availability", "used_mean", "adop_mean", "wrong_fixes"})
+      out[std::string("gps.") + field] = summary["gps"][field];
+  }
+  if (summary.contains("snr")) out["snr.reduction_percent"] = summary["snr"]["reduction_percent"];
+  return out;
+}
+
+// One run, start to end, as its journal line. Never throws: a failed run is a line too.
+std::string execute_run(const Definition& d, std::int64_t index,
+                        const std::filesystem::path& folder) {
+  Json line;
+  line["run"] = index;
+  line["seed"] = d.seed;
+  Json drawn = Json::object();
+  try {
+    std::vector<std::string> values;
+    for (const Dispersion& x : d.dispersions) {
+      values.push_back(x.draw(d.seed, static_cast<std::uint64_t>(index)));
+      drawn[x.path] = values.back();
+    }
+    line["drawn"] = drawn;
+    std::vector<std::string> overrides = d.overrides;
+    overrides.push_back("run_index=" + std::to_string(index));
+    ScenarioDocument doc = parse_scenario_document(d.scenario_text, d.scenario_path, overrides);
+    substitute_dispersions(doc.document, values);
+    const LoadedScenario loaded = read_scenario_document(doc);
+    const Json summary = d.keeps(index)
+                             ? run_scenario(loaded, folder / "runs" / std::to_string(index)).summary
+                             : run_summary(loaded);
+    line["status"] = "ok";
+    line["metrics"] = flatten_metrics(summary);
+    Json types = Json::object();
+    for (const auto& [name, m] : summary["metrics"].items())
+      if (m.contains("type")) types[name] = m["type"];
+    line["types"] = types;
+  } catch (const NumericalError& e) {
+    char at[64];
+    std::snprintf(at, sizeof at, "at t = %.9g s: ", e.time_s());
+    line["drawn"] = drawn;
+    line["status"] = "failed";
+    line["error"] = std::string(at) + e.what();
+  } catch (const std::exception& e) {
+    line["drawn"] = drawn;
+    line["status"] = "failed";
+    line["error"] = e.what();
+  }
+  return line.dump() + "\n";
+}
+
+// The journal's complete lines (a last line cut by a crash is dropped, and the file rewritten
+// without it so that appends start on a fresh line).
+std::map<std::int64_t, Json> read_journal(const std::filesystem::path& folder, bool repair) {
+  std::map<std::int64_t, Json> runs;
+  const std::filesystem::path file = folder / "runs.jsonl";
+  if (!std::filesystem::exists(file)) return runs;
+  const std::string text = read_text(file);
+  std::size_t start = 0, good_end = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) break;
+    try {
+      Json j = Json::parse(text.substr(start, end - start));
+      const auto index = j["run"].get<std::int64_t>();
+      runs[index] = std::move(j);
+      good_end = end + 1;
+    } catch (const Json::exception&) {
+      break;
+    }
+    start = end + 1;
+  }
+  if (repair && good_end != text.size()) {
+    write_file_atomically(folder, "runs.jsonl", text.substr(0, good_end));
+  }
+  return runs;
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+std::string number_text(const Json& v) {
+  if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>());
+  if (v.is_number_unsigned()) return std::to_string(v.get<std::uint64_t>());
+  return format_double(v.get<double>());
+}
+
+Json statistics_json(const SampleStatistics& s) {
+  Json j;
+  j["n"] = s.n;
+  for (const auto& [k, v] : {std::pair{"mean", s.mean},
+                             {"std", s.std},
+                             {"min", s.min},
+                             {"max", s.max},
+                             {"p5", s.p5},
+                             {"p50", s.p50},
+                             {"p95", s.p95}})
+    j[k] = v;
+  j["ci95_mean"] = {s.ci95_low, s.ci95_high};
+  return j;
+}
+
+// runs.csv, summary.json and failures.csv from a complete journal, sorted by run index.
+std::string write_final_files(const Definition& d, const std::map<std::int64_t, Json>& runs,
+                              const std::filesystem::path& folder) {
+  std::vector<std::string> columns;  // the metrics, in order of first appearance by run
+  std::set<std::string> seen;
+  for (const auto& [i, line] : runs) {
+    if (line["status"] != "ok") continue;
+    for (const auto& [k, v] : line["metrics"].items())
+      if (seen.insert(k).second) columns.push_back(k);
+  }
+  std::string csv = "run,seed,status";
+  for (const Dispersion& x : d.dispersions) csv += "," + csv_field(x.path);
+  for (const auto& c : columns) csv += "," + csv_field(c);
+  csv += "\n";
+  std::string failures = "run,seed,error\n";
+  std::map<std::string, std::vector<double>> values;
+  Json failure_list = Json::array();
+  std::map<std::string, std::string> types;
+  for (const auto& [i, line] : runs) {
+    const bool ok = line["status"] == "ok";
+    csv += std::to_string(i) + "," + std::to_string(d.seed) + "," + (ok ? "ok" : "failed");
+    for (const Dispersion& x : d.dispersions) {
+      const auto& drawn = line["drawn"];
+      csv += ',';
+      if (drawn.contains(x.path)) csv += csv_field(drawn[x.path].get<std::string>());
+    }
+    for (const auto& c : columns) {
+      csv += ",";
+      if (ok && line["metrics"].contains(c) && line["metrics"][c].is_number()) {
+        csv += number_text(line["metrics"][c]);
+        values[c].push_back(line["metrics"][c].get<double>());
+      }
+    }
+    csv += "\n";
+    if (ok) {
+      for (const auto& [name, t] : line["types"].items()) types[name] = t.get<std::string>();
+    } else {
+      failures += std::to_string(i) + "," + std::to_string(d.seed) + "," +
+                  csv_field(line["error"].get<std::string>()) + "\n";
+      failure_list.push_back({{"run", i}, {"seed", d.seed}, {"error", line["error"]}});
+    }
+  }
+  Json summary;
+  summary["schema"] = "gpsatt.campaign_summary.v1";
+  summary["gpsatt_version"] = GPSATT_VERSION;
+  summary["scenario"] = d.name;
+  summary["seed"] = d.seed;
+  summary["runs"] = d.runs;
+  summary["succeeded"] = d.runs - static_cast<std::int64_t>(failure_list.size());
+  summary["failed"] = failure_list.size();
+  Json dispersions = Json::array();
+  for (const Dispersion& x : d.dispersions)
+    dispersions.push_back({{"key", x.path}, {"distribution", x.describe()}});
+  summary["dispersions"] = dispersions;
+  Json metrics = Json::object();
+  for (const auto& c : columns) metrics[c] = statistics_json(sample_statistics(values[c]));
+  summary["metrics"] = metrics;
+  // The multipath filter over the simple one, per variant, where a run has one of each.
+  Json ratios = Json::object();
+  for (const char* variant : {"kinematic", "dynamical"}) {
+    std::vector<std::string> simple, multipath;
+    for (const auto& [name, t] : types) {
+      if (t == std::string("simple_") + variant) simple.push_back(name);
+      if (t == std::string("multipath_") + variant) multipath.push_back(name);
+    }
+    if (simple.size() != 1 || multipath.size() != 1) continue;
+    std::vector<double> a, b;
+    for (const auto& [i, line] : runs) {
+      if (line["status"] != "ok") continue;
+      a.push_back(line["metrics"][multipath[0] + ".sigma_deg"].get<double>());
+      b.push_back(line["metrics"][simple[0] + ".sigma_deg"].get<double>());
+    }
+    const RatioEstimate r = ratio_of_means(a, b);
+    ratios[variant] = {{"multipath", multipath[0]}, {"simple", simple[0]},
+                       {"metric", "sigma_deg"},     {"n", r.n},
+                       {"ratio", r.ratio},          {"ci95", {r.ci95_low, r.ci95_high}}};
+  }
+  summary["ratio_multipath_over_simple"] = ratios;
+  summary["failures"] = failure_list;
+  write_file_atomically(folder, "runs.csv", csv);
+  write_file_atomically(folder, "failures.csv", failures);
+  write_file_atomically(folder, "summary.json", summary.dump(2) + "\n");
+
+  // The table printed: per metric the mean with its interval, and the ratios.
+  std::ostringstream out;
+  char row[512];
+  std::snprintf(row, sizeof row, "campaign '%s', master seed %llu: %lld runs, %lld failed\n",
+                d.name.c_str(), static_cast<unsigned long long>(d.seed),
+                static_cast<long long>(d.runs), static_cast<long long>(failure_list.size()));
+  out << row;
+  std::snprintf(row, sizeof row, "  %-34s %12s %25s %12s %12s\n", "metric", "mean",
+                "95 % interval of the mean", "std", "p95");
+  out << row;
+  for (const auto& c : columns) {
+    if (!c.ends_with(".sigma_deg") && !c.starts_with("snr.") && !c.starts_with("gps.avail"))
+      continue;
+    const SampleStatistics s = sample_statistics(values[c]);
+    std::snprintf(row, sizeof row, "  %-34s %12.6g   [%10.6g, %10.6g] %12.4g %12.6g\n", c.c_str(),
+                  s.mean, s.ci95_low, s.ci95_high, s.std, s.p95);
+    out << row;
+  }
+  for (const auto& [variant, r] : ratios.items()) {
+    std::snprintf(row, sizeof row, "  ratio %s / %s (%s): %.4f [%.4f, %.4f]\n",
+                  r["multipath"].get<std::string>().c_str(), r["simple"].get<std::string>().c_str(),
+                  variant.c_str(), r["ratio"].get<double>(), r["ci95"][0].get<double>(),
+                  r["ci95"][1].get<double>());
+    out << row;
+  }
+  out << "wrote " << folder.string() << "/: runs.csv summary.json failures.csv runs.jsonl\n";
+  return out.str();
+}
+
+std::string host_name() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0) return "unknown";
+  return name;
+}
+
+// Runs this process's missing runs of the campaign on `threads` workers, appending each to
+// the journal as it ends; then, if the journal is complete, the final files.
+CampaignOutcome execute(const Definition& d, const std::filesystem::path& folder, int threads,
+                        std::int64_t max_runs, bool quiet) {
+  std::map<std::int64_t, Json> done = read_journal(folder, true);
+  std::vector<std::int64_t> todo;
+  for (std::int64_t i = 0; i < d.runs; ++i)
+    if (d.mine(i) && !done.contains(i)) todo.push_back(i);
+  if (max_runs >= 0 && static_cast<std::int64_t>(todo.size()) > max_runs)
+    todo.resize(static_cast<std::size_t>(max_runs));
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads),
+                                                   std::max<std::size_t>(todo.size(), 1)));
+
+  std::FILE* journal = std::fopen((folder / "runs.jsonl").c_str(), "ab");
+  if (journal == nullptr) throw OutputError("cannot append to " + (folder / "runs.jsonl").string());
+  const bool show = !quiet && ::isatty(STDERR_FILENO) == 1;
+  const auto start = std::chrono::steady_clock::now();
+  std::atomic<std::size_t> next{0};
+  std::mutex journal_mutex;  // guards the journal file, `finished` and the progress line
+  std::size_t finished = 0;
+  bool write_failed = false;
+  double last_print = -1.0;
+  {
+    InterruptGuard guard;
+    std::vector<std::jthread> workers;
+    for (int w = 0; w < threads; ++w) {
+      workers.emplace_back([&] {
+        for (;;) {
+          if (g_interrupted.load()) return;
+          const std::size_t k = next.fetch_add(1);
+          if (k >= todo.size()) return;
+          const std::string line = execute_run(d, todo[k], folder);
+          const std::lock_guard lock(journal_mutex);
+          if (std::fwrite(line.data(), 1, line.size(), journal) != line.size() ||
+              std::fflush(journal) != 0)
+            write_failed = true;
+          ++finished;
+          const double elapsed =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          if (show && (elapsed - last_print > 0.5 || finished == todo.size())) {
+            last_print = elapsed;
+            const double rate = static_cast<double>(finished) / std::max(elapsed, 1e-9);
+            std::fprintf(stderr, "\r%zu/%zu runs, %.3g runs/s, %.0f s left   ", finished,
+                         todo.size(), rate,
+                         static_cast<double>(todo.size() - finished) / std::max(rate, 1e-9));
+            std::fflush(stderr);
+          }
+        }
+      });
+    }
+  }  // the workers join here
+  if (show) std::fprintf(stderr, "\n");
+  const bool closed = std::fclose(journal) == 0;
+  if (write_failed || !closed)
+    throw OutputError("cannot write " + (folder / "runs.jsonl").string() + " (disk full?)");
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  done = read_journal(folder, false);
+  std::int64_t mine_done = 0;
+  for (const auto& [i, line] : done) mine_done += d.mine(i) ? 1 : 0;
+  CampaignOutcome outcome;
+  outcome.complete = mine_done == d.my_runs();
+  outcome.interrupted = g_interrupted.load();
+  Json timing;
+  timing["host"] = host_name();
+  timing["threads"] = threads;
+  timing["hardware_threads"] = std::thread::hardware_concurrency();
+  timing["runs_this_execution"] = finished;
+  timing["wall_time_s"] = wall_s;
+  timing["runs_per_second"] = wall_s > 0.0 ? static_cast<double>(finished) / wall_s : 0.0;
+  write_file_atomically(folder, "timing.json", timing.dump(2) + "\n");
+  std::ostringstream out;
+  if (!outcome.complete) {
+    out << "stopped with " << mine_done << " of " << d.my_runs()
+        << " runs finished (each in runs.jsonl); complete it with: gpsatt mc --resume "
+        << folder.string() << "\n";
+    outcome.report = out.str();
+    return outcome;
+  }
+  if (d.shard_count > 1) {
+    out << "shard " << d.shard_index << "/" << d.shard_count << ": " << mine_done << " runs in "
+        << (folder / "runs.jsonl").string()
+        << "; merge the shards with: gpsatt merge --out DIR SHARD_DIR...\n";
+    outcome.report = out.str();
+    return outcome;
+  }
+  out << write_final_files(d, done, folder);
+  char line[160];
+  std::snprintf(line, sizeof line, "wall time %.3f s on %d threads (%.3g runs/s), timing.json\n",
+                wall_s, threads, timing["runs_per_second"].get<double>());
+  out << line;
+  outcome.report = out.str();
+  return outcome;
+}
+
+}  // namespace
+
+double student_t_975(std::size_t dof) {
+  // Exact to the digits shown for 1–30 degrees of freedom (standard tables); above, the
+  // Cornish–Fisher expansion about the normal quantile (Abramowitz & Stegun 26.7.5), within
+  // 1e-5 of the table at 30.
+  static constexpr double kTable[30] = {
+      12.7062047, 4.3026527, 3.1824463, 2.7764451, 2.5705818, 2.4469119, 2.3646243, 2.3060041,
+      2.2621572,  2.2281389, 2.2009852, 2.1788128, 2.1603687, 2.1447867, 2.1314495, 2.1199053,
+      2.1098155,  2.1009220, 2.0930241, 2.0859634, 2.0796138, 2.0738731, 2.0686576, 2.0638986,
+      2.0595386,  2.0555294, 2.0518305, 2.0484071, 2.0452296, 2.0422725};
+  if (dof == 0) return std::numeric_limits<double>::infinity();
+  if (dof <= 30) return kTable[dof - 1];
+  const double z = 1.959963984540054, v = static_cast<double>(dof);
+  const double z2 = z * z;
+  return z + z * (z2 + 1.0) / (4.0 * v) + z * ((5.0 * z2 + 16.0) * z2 + 3.0) / (96.0 * v * v) +
+         z * (((3.0 * z2 + 19.0) * z2 + 17.0) * z2 - 15.0) / (384.0 * v * v * v) +
+         z * ((((79.0 * z2 + 776.0) * z2 + 1482.0) * z2 - 1920.0) * z2 - 945.0) /
+             (92160.0 * v * v * v * v);
+}
+
+SampleStatistics sample_statistics(std::vector<double> values) {
+  SampleStatistics s;
+  s.n = values.size();
+  if (values.empty()) return s;
+  std::sort(values.begin(), values.end());
+  double sum = 0.0;
+  for (double x : values) sum += x;
+  s.mean = sum / static_cast<double>(s.n);
+  double m2 = 0.0;
+  for (double x : values) m2 += (x - s.mean) * (x - s.mean);
+  s.std = s.n > 1 ? std::sqrt(m2 / static_cast<double>(s.n - 1)) : 0.0;
+  s.min = values.front();
+  s.max = values.back();
+  // Percentiles by linear interpolation between order statistics (Hyndman & Fan type 7).
+  const auto percentile = [&](double p) {
+    const double h = p * static_cast<double>(s.n - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(h));
+    const std::size_t hi = std::min(lo + 1, s.n - 1);
+    return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
+  };
+  s.p5 = percentile(0.05);
+  s.p50 = percentile(0.5);
+  s.p95 = percentile(0.95);
+  const double half =
+      s.n > 1 ? student_t_975(s.n - 1) * s.std / std::sqrt(static_cast<double>(s.n)) : 0.0;
+  s.ci95_low = s.mean - half;
+  s.ci95_high = s.mean + half;
+  return s;
+}
+
+RatioEstimate ratio_of_means(const std::vector<double>& a, const std::vector<double>& b) {
+  RatioEstimate r;
+  r.n = std::min(a.size(), b.size());
+  if (r.n == 0) return r;
+  const double n = static_cast<double>(r.n);
+  double ma = 0.0, mb = 0.0;
+  for (std::size_t i = 0; i < r.n; ++i) {
+    ma += a[i];
+    mb += b[i];
+  }
+  ma /= n;
+  mb /= n;
+  r.ratio = ma / mb;
+  if (r.n < 2) {
+    r.ci95_low = r.ci95_high = r.ratio;
+    return r;
+  }
+  double saa = 0.0, sbb = 0.0, sab = 0.0;
+  for (std::size_t i = 0; i < r.n; ++i) {
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+    sab += (a[i] - ma) * (b[i] - mb);
+  }
+  saa /= n - 1.0;
+  sbb /= n - 1.0;
+  sab /= n - 1.0;
+  const double var =
+      std::max(saa - 2.0 * r.ratio * sab + r.ratio * r.ratio * sbb, 0.0) / (n * mb * mb);
+  const double half = student_t_975(r.n - 1) * std::sqrt(var);
+  r.ci95_low = r.ratio - half;
+  r.ci95_high = r.ratio + half;
+  return r;
+}
+
+CampaignOutcome run_campaign(const CampaignOptions& options) {
+  if (options.runs < 1) throw InputError("--runs: error: a campaign needs at least 1 run");
+  if (options.shard_count < 1 || options.shard_index < 0 ||
+      options.shard_index >= options.shard_count)
+    throw InputError("--shard: error: expected I/N with 0 <= I < N");
+  check_keep(options.keep);
+  Definition d = define(options.scenario_path, read_scenario_file_text(options.scenario_path),
+                        options.overrides);
+  d.runs = options.runs;
+  d.keep = options.keep;
+  d.shard_index = options.shard_index;
+  d.shard_count = options.shard_count;
+  const std::filesystem::path folder =
+      options.out.empty() ? std::filesystem::path("results") / (d.name + "-mc") : options.out;
+  if (std::filesystem::exists(folder / "campaign.json"))
+    throw OutputError(folder.string() +
+                      " holds a campaign already: complete it with gpsatt mc --resume " +
+                      folder.string() + ", or choose another --out");
+  OutputFolder output(folder);
+  write_file_atomically(folder, "campaign.yaml", d.scenario_text);
+  write_file_atomically(folder, "campaign.json", d.to_json().dump(2) + "\n");
+  output.keep();
+  return execute(d, folder, options.threads, options.max_runs, options.quiet);
+}
+
+CampaignOutcome resume_campaign(const std::filesystem::path& folder, const CampaignOptions& here) {
+  const Definition d = read_definition(folder);
+  return execute(d, folder, here.threads, here.max_runs, here.quiet);
+}
+
+std::string replay_campaign_run(const std::filesystem::path& folder, std::int64_t index) {
+  Definition d = read_definition(folder);
+  if (index < 0 || index >= d.runs)
+    throw InputError("--replay " + std::to_string(index) + ": error: the campaign has runs 0 to " +
+                     std::to_string(d.runs - 1));
+  d.keep = "all";
+  const std::string line = execute_run(d, index, folder);
+  const Json j = Json::parse(line);
+  if (j["status"] != "ok")
+    return "run " + std::to_string(index) + " failed: " + j["error"].get<std::string>() + "\n";
+  return "replayed run " + std::to_string(index) + " into " +
+         (folder / "runs" / std::to_string(index)).string() +
+         "/: scenario.yaml (gpsatt run on it alone reproduces it) summary.json timeseries.csv\n";
+}
+
+std::string merge_campaigns(const std::vector<std::filesystem::path>& shards,
+                            const std::filesystem::path& out) {
+  if (shards.empty()) throw InputError("gpsatt merge: error: no shard folders given");
+  Definition first = read_definition(shards.front());
+  std::map<std::int64_t, Json> runs;
+  std::string journal;
+  for (const auto& shard : shards) {
+    Definition d = read_definition(shard);
+    Json a = d.to_json(), b = first.to_json();
+    a.erase("shard");
+    b.erase("shard");
+    if (a != b || d.scenario_text != first.scenario_text)
+      throw InputError(shard.string() + ": error: a shard of another campaign than " +
+                       shards.front().string());
+    for (auto& [i, line] : read_journal(shard, false)) {
+      if (runs.contains(i))
+        throw InputError(shard.string() + ": error: run " + std::to_string(i) +
+                         " is in two shards");
+      runs[i] = line;
+    }
+  }
+  std::string missing;
+  for (std::int64_t i = 0; i < first.runs; ++i)
+    if (!runs.contains(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+  if (!missing.empty())
+    throw InputError("gpsatt merge: error: runs missing from the shards: " + missing);
+  first.shard_index = 0;
+  first.shard_count = 1;
+  if (std::filesystem::exists(out / "campaign.json"))
+    throw OutputError(out.string() + " holds a campaign already; choose another --out");
+  OutputFolder output(out);
+  for (const auto& [i, line] : runs) journal += line.dump() + "\n";
+  write_file_atomically(out, "campaign.yaml", first.scenario_text);
+  write_file_atomically(out, "campaign.json", first.to_json().dump(2) + "\n");
+  write_file_atomically(out, "runs.jsonl", journal);
+  const std::string report = write_final_files(first, runs, out);
+  output.keep();
+  return report;
+}
+
+}  // namespace gpsatt
+
+namespace gpsatt {
+namespace {
+
+struct Axis {
+  std::string name;
+  std::vector<std::string> keys;
+  std::vector<std::vector<std::string>> values;  // per point, one per key
+  std::vector<std::string> labels;               // per point
+};
+
+std::vector<std::string> range_values(double from, double to, std::int64_t count) {
+  std::vector<std::string> out;
+  for (std::int64_t i = 0; i < count; ++i) {
+    const double x =
+        count == 1 ? from
+                   : from + (to - from) * static_cast<double>(i) / static_cast<double>(count - 1);
+    out.push_back(format_double(x));
+  }
+  return out;
+}
+
+Axis axis_from_grid(const std::string& argument) {
+  const auto fail = [&](const std::string& why) {
+    throw InputError("--grid '" + argument + "': error: " + why);
+  };
+  const auto equals = argument.find('=');
+  if (equals == std::string::npos || equals == 0) fail("expected KEY[+KEY...]=VALUES");
+  Axis a;
+  std::stringstream keys(argument.substr(0, equals));
+  for (std::string k; std::getline(keys, k, '+');) {
+    if (k.empty()) fail("an empty key");
+    a.keys.push_back(k);
+  }
+  a.name = a.keys.front();
+  const std::string values = argument.substr(equals + 1);
+  std::vector<std::string> list;
+  if (std::count(values.begin(), values.end(), ':') == 2) {
+    double from = 0.0, to = 0.0;
+    long long count = 0;
+    char extra = 0;
+    if (std::sscanf(values.c_str(), "%lf:%lf:%lld%c", &from, &to, &count, &extra) != 3 ||
+        count < 1 || !std::isfinite(from) || !std::isfinite(to))
+      fail("a range is FROM:TO:COUNT with COUNT >= 1");
+    list = range_values(from, to, count);
+  } else {
+    std::stringstream items(values);
+    for (std::string v; std::getline(items, v, ',');) {
+      if (v.empty()) fail("an empty value");
+      list.push_back(v);
+    }
+  }
+  if (list.empty()) fail("no values");
+  for (const auto& v : list) {
+    a.values.emplace_back(a.keys.size(), v);
+    a.labels.push_back(v);
+  }
+  return a;
+}
+
+std::vector<Axis> axes_from_section(const YAML::Node& section, const SourceMap& sources) {
+  std::vector<Axis> axes;
+  if (!section.IsDefined() || section.IsNull()) return axes;
+  const auto fail = [&](const std::string& path, const YAML::Node& at, const std::string& why) {
+    throw InputError(sources.locate(path, at.Mark()) + ": error: " + path + ": " + why);
+  };
+  if (!section.IsSequence()) fail("sweep", section, "expected a list of axes");
+  for (std::size_t i = 0; i < section.size(); ++i) {
+    const std::string path = "sweep[" + std::to_string(i) + "]";
+    const YAML::Node item = section[i];
+    if (!item.IsMap()) fail(path, item, "expected a map {keys, values, labels}");
+    for (auto it = item.begin(); it != item.end(); ++it) {
+      const std::string k = it->first.Scalar();
+      if (k == "name" || k == "keys" || k == "values" || k == "labels") continue;
+      std::string nearest = "keys";
+      for (const char* known : {"name", "keys", "values", "labels"})
+        if (edit_distance(k, known) < edit_distance(k, nearest)) nearest = known;
+      throw InputError(sources.locate(path + "." + k, it->first.Mark()) + ": error: unknown key '" +
+                       k + "' in " + path + "; did you mean '" + nearest +
+                       "'? (valid keys: keys, labels, name, values)");
+    }
+    Axis a;
+    const YAML::Node keys = item["keys"];
+    if (!keys.IsDefined()) fail(path, item, "missing required key 'keys' (a list of keys)");
+    if (keys.IsScalar()) {
+      a.keys.push_back(keys.Scalar());
+    } else if (keys.IsSequence() && keys.size() > 0) {
+      for (std::size_t k = 0; k < keys.size(); ++k) a.keys.push_back(keys[k].Scalar());
+    } else {
+      fail(path + ".keys", keys, "expected a key or a list of keys");
+    }
+    a.name = item["name"].IsDefined() ? item["name"].Scalar() : a.keys.front();
+    const YAML::Node values = item["values"];
+    if (!values.IsDefined()) fail(path, item, "missing required key 'values'");
+    if (values.IsMap()) {
+      MapReader r(values, path + ".values", sources, YAML::Node(YAML::NodeType::Map));
+      const double from = r.required_number("from"), to = r.required_number("to");
+      const auto count = r.integer("count", 2, Bounds::closed(1, 10000));
+      r.finish();
+      for (const auto& v : range_values(from, to, count)) {
+        a.values.emplace_back(a.keys.size(), v);
+        a.labels.push_back(v);
+      }
+    } else if (values.IsSequence() && values.size() > 0) {
+      for (std::size_t p = 0; p < values.size(); ++p) {
+        const YAML::Node v = values[p];
+        if (v.IsScalar()) {
+          a.values.emplace_back(a.keys.size(), v.Scalar());
+          a.labels.push_back(v.Scalar());
+        } else if (v.IsSequence() && v.size() == a.keys.size()) {
+          std::vector<std::string> one;
+          std::string label;
+          for (std::size_t k = 0; k < v.size(); ++k) {
+            one.push_back(v[k].Scalar());
+            label += (k ? "/" : "") + v[k].Scalar();
+          }
+          a.values.push_back(one);
+          a.labels.push_back(label);
+        } else {
+          fail(path + ".values", v,
+               "each value is a single value or a list of one per key (" +
+                   std::to_string(a.keys.size()) + ")");
+        }
+      }
+    } else {
+      fail(path + ".values", values, "expected a list of values or {from, to, count}");
+    }
+    if (item["labels"].IsDefined()) {
+      const YAML::Node labels = item["labels"];
+      if (!labels.IsSequence() || labels.size() != a.values.size())
+        fail(path + ".labels", labels,
+             "expected one label per value (" + std::to_string(a.values.size()) + ")");
+      for (std::size_t p = 0; p < labels.size(); ++p) a.labels[p] = labels[p].Scalar();
+    }
+    axes.push_back(a);
+  }
+  return axes;
+}
+
+}  // namespace
+
+std::string run_sweep(const SweepOptions& options) {
+  const CampaignOptions& base = options.campaign;
+  if (base.runs < 1) throw InputError("--runs: error: each point needs at least 1 run");
+  const std::string text = read_scenario_file_text(base.scenario_path);
+  std::vector<Axis> axes;
+  for (const auto& g : options.grid) axes.push_back(axis_from_grid(g));
+  std::string name;
+  {
+    ScenarioDocument doc = parse_scenario_document(text, base.scenario_path, base.overrides);
+    if (axes.empty()) axes = axes_from_section(doc.document["sweep"], doc.sources);
+    name = doc.document["name"].IsScalar() ? doc.document["name"].Scalar() : "sweep";
+  }
+  if (axes.empty())
+    throw InputError(base.scenario_path +
+                     ": error: nothing to sweep: give --grid KEY=VALUES or a `sweep:` section");
+  // The points, the first axis fastest.
+  std::size_t points = 1;
+  for (const Axis& a : axes) points *= a.values.size();
+  const std::filesystem::path folder =
+      base.out.empty() ? std::filesystem::path("results") / (name + "-sweep") : base.out;
+  std::vector<CampaignOptions> campaigns;
+  std::vector<std::vector<std::size_t>> coordinates;
+  for (std::size_t p = 0; p < points; ++p) {
+    std::vector<std::size_t> at;
+    std::size_t rest = p;
+    CampaignOptions o = base;
+    for (const Axis& a : axes) {
+      const std::size_t k = rest % a.values.size();
+      rest /= a.values.size();
+      at.push_back(k);
+      for (std::size_t key = 0; key < a.keys.size(); ++key)
+        o.overrides.push_back(a.keys[key] + "=" + a.values[k][key]);
+    }
+    char id[24];
+    std::snprintf(id, sizeof id, "%03zu", p);
+    o.out = folder / "points" / id;
+    // Every point checked before any run: a bad value stops the sweep with nothing run.
+    (void)define(o.scenario_path, text, o.overrides);
+    campaigns.push_back(o);
+    coordinates.push_back(at);
+  }
+  OutputFolder output(folder);
+  output.keep();
+  std::vector<Json> summaries;
+  for (std::size_t p = 0; p < points; ++p) {
+    const CampaignOptions& o = campaigns[p];
+    if (!std::filesystem::exists(o.out / "summary.json")) {
+      const CampaignOutcome outcome = std::filesystem::exists(o.out / "campaign.json")
+                                          ? resume_campaign(o.out, o)
+                                          : run_campaign(o);
+      if (!outcome.complete)
+        return "sweep stopped at point " + std::to_string(p) + " of " + std::to_string(points) +
+               "; run the same gpsatt sweep command again to complete it\n";
+    }
+    summaries.push_back(Json::parse(read_text(o.out / "summary.json")));
+  }
+  // The metrics: each estimator's and the raw attitude's 1σ, and the ratios.
+  std::vector<std::string> metrics;
+  for (const auto& [k, v] : summaries.front()["metrics"].items())
+    if (k.ends_with(".sigma_deg")) metrics.push_back(k);
+  std::vector<std::string> ratios;
+  for (const auto& [k, v] : summaries.front()["ratio_multipath_over_simple"].items())
+    ratios.push_back(k);
+  std::string csv = "point";
+  for (const Axis& a : axes) {
+    csv += ',';
+    csv += csv_field(a.name);
+  }
+  for (const auto& m : metrics) csv += "," + m + ".mean," + m + ".ci95_low," + m + ".ci95_high";
+  for (const auto& r : ratios)
+    csv += ",ratio_" + r + ",ratio_" + r + ".ci95_low,ratio_" + r + ".ci95_high";
+  csv += ",failed\n";
+  for (std::size_t p = 0; p < points; ++p) {
+    const Json& s = summaries[p];
+    csv += std::to_string(p);
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      csv += ',';
+      csv += csv_field(axes[a].labels[coordinates[p][a]]);
+    }
+    for (const auto& m : metrics) {
+      if (!s["metrics"].contains(m)) {
+        csv += ",,,";
+        continue;
+      }
+      const Json& j = s["metrics"][m];
+      csv += "," + format_double(j["mean"].get<double>()) + "," +
+             format_double(j["ci95_mean"][0].get<double>()) + "," +
+             format_double(j["ci95_mean"][1].get<double>());
+    }
+    for (const auto& r : ratios) {
+      if (!s["ratio_multipath_over_simple"].contains(r)) {
+        csv += ",,,";
+        continue;
+      }
+      const Json& j = s["ratio_multipath_over_simple"][r];
+      csv += "," + format_double(j["ratio"].get<double>()) + "," +
+             format_double(j["ci95"][0].get<double>()) + "," +
+             format_double(j["ci95"][1].get<double>());
+    }
+    csv += "," + std::to_string(s["failed"].get<std::int64_t>()) + "\n";
+  }
+  write_file_atomically(folder, "sweep.csv", csv);
+
+  // Figures against the first axis (its labels where they are not numbers), one line and band
+  // per combination of the other axes.
+  const Axis& x_axis = axes.front();
+  bool numeric = true;
+  for (const auto& l : x_axis.labels) {
+    char* end = nullptr;
+    std::strtod(l.c_str(), &end);
+    numeric = numeric && end != l.c_str() && *end == '\0';
+  }
+  const std::filesystem::path data = folder / ".figures-data";
+  std::filesystem::create_directories(data);
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 900,560 font 'sans,11' noenhanced\nset grid\n"
+     << "set key outside right\nset style fill transparent solid 0.2 noborder\n";
+  std::vector<std::string> figures;
+  std::size_t series = points / x_axis.values.size();
+  const auto plot = [&](const std::string& label, const std::string& file_stem,
+                        const std::function<std::array<double, 3>(const Json&)>& value) {
+    std::ostringstream cmd;
+    for (std::size_t s = 0; s < series; ++s) {
+      std::string title;
+      for (std::size_t a = 1; a < axes.size(); ++a)
+        title += (a > 1 ? ", " : "") + axes[a].name + " " +
+                 axes[a].labels[coordinates[s * x_axis.values.size()][a]];
+      const std::filesystem::path dat = data / (file_stem + "_" + std::to_string(s) + ".dat");
+      std::ofstream f(dat);
+      for (std::size_t x = 0; x < x_axis.values.size(); ++x) {
+        const std::size_t p = s * x_axis.values.size() + x;
+        const auto v = value(summaries[p]);
+        f << (numeric ? x_axis.labels[x] : std::to_string(x)) << ' ' << format_double(v[0]) << ' '
+          << format_double(v[1]) << ' ' << format_double(v[2]) << '\n';
+      }
+      cmd << (s ? ", " : "") << gnuplot_quote(dat) << " using 1:3:4 with filledcurves notitle lc "
+          << s + 1 << ", " << gnuplot_quote(dat) << " using 1:2 with linespoints lw 2 lc " << s + 1
+          << " title '" << (title.empty() ? label : title) << "'";
+    }
+    const std::filesystem::path png = folder / ("sweep_" + file_stem + ".png");
+    gp << "set output " << gnuplot_quote(png) << "\nset title '" << label
+       << ": mean over the runs, 95 % interval of the mean'\nset xlabel '" << x_axis.name
+       << "'\nset ylabel '" << label << "'\nplot " << cmd.str() << "\n";
+    figures.push_back(png.filename().string());
+  };
+  if (!numeric) {
+    gp << "set xtics (";
+    for (std::size_t x = 0; x < x_axis.labels.size(); ++x)
+      gp << (x ? ", " : "") << "'" << x_axis.labels[x] << "' " << x;
+    gp << ")\n";
+  }
+  for (const auto& m : metrics) {
+    std::string stem = m.substr(0, m.size() - std::string(".sigma_deg").size());
+    plot(m, stem, [&](const Json& s) -> std::array<double, 3> {
+      if (!s["metrics"].contains(m)) return {NAN, NAN, NAN};
+      const Json& j = s["metrics"][m];
+      return {j["mean"].get<double>(), j["ci95_mean"][0].get<double>(),
+              j["ci95_mean"][1].get<double>()};
+    });
+  }
+  for (const auto& r : ratios) {
+    plot("ratio multipath/simple, " + r, "ratio_" + r, [&](const Json& s) -> std::array<double, 3> {
+      if (!s["ratio_multipath_over_simple"].contains(r)) return {NAN, NAN, NAN};
+      const Json& j = s["ratio_multipath_over_simple"][r];
+      return {j["ratio"].get<double>(), j["ci95"][0].get<double>(), j["ci95"][1].get<double>()};
+    });
+  }
+  run_gnuplot(gp.str(), data);
+
+  std::ostringstream out;
+  out << "sweep '" << name << "': " << points << " points x " << base.runs << " runs\n";
+  char row[256];
+  std::snprintf(row, sizeof row, "  %-28s", "point");
+  out << row;
+  for (const auto& r : ratios) {
+    std::snprintf(row, sizeof row, " %28s", ("ratio " + r + " [95 %]").c_str());
+    out << row;
+  }
+  out << "\n";
+  for (std::size_t p = 0; p < points; ++p) {
+    std::string label;
+    for (std::size_t a = 0; a < axes.size(); ++a)
+      label += (a ? ", " : "") + axes[a].labels[coordinates[p][a]];
+    std::snprintf(row, sizeof row, "  %-28s", label.c_str());
+    out << row;
+    for (const auto& r : ratios) {
+      const Json& j = summaries[p]["ratio_multipath_over_simple"][r];
+      std::snprintf(row, sizeof row, " %10.4f [%7.4f, %7.4f]", j["ratio"].get<double>(),
+                    j["ci95"][0].get<double>(), j["ci95"][1].get<double>());
+      out << row;
+    }
+    out << "\n";
+  }
+  out << "wrote " << folder.string() << "/: sweep.csv points/";
+  for (const auto& f : figures) out << ' ' << f;
+  out << "\n";
+  return out.str();
+}
+
+}  // namespace gpsatt
