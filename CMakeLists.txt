@@ -11,6 +11,7 @@ endif()
 option(GPSATT_WERROR "Treat compiler warnings as errors" OFF)
 option(GPSATT_BUILD_TESTS "Build the Catch2 tests" ON)
 option(GPSATT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(GPSATT_MPI "Spread Monte Carlo campaigns over MPI ranks (OpenMPI)" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunnonlinsolfixedpoint
@@ -80,6 +81,7 @@ add_library(gpsatt_sim STATIC
   sim/lut.cpp
   sim/lut_file.cpp
   sim/integrators.cpp
+  sim/mpi_world.cpp
   sim/output_files.cpp
   sim/report.cpp
   sim/run.cpp
@@ -94,6 +96,12 @@ target_link_libraries(gpsatt_sim
          SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
   PRIVATE gpsatt_warnings)
 target_compile_definitions(gpsatt_sim PUBLIC GPSATT_VERSION="${PROJECT_VERSION}")
+if(GPSATT_MPI)
+  # OpenMPI from Debian (libopenmpi-dev); only sim/mpi_world.cpp includes mpi.h.
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(gpsatt_sim PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(sim/mpi_world.cpp PROPERTIES COMPILE_DEFINITIONS GPSATT_WITH_MPI)
+endif()
 
 add_executable(gpsatt sim/main.cpp)
 target_link_libraries(gpsatt PRIVATE gpsatt_sim CLI11::CLI11 gpsatt_warnings)

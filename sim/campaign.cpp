@@ -20,6 +20,7 @@
 
 #include "sim/dispersion.hpp"
 #include "sim/integrators.hpp"
+#include "sim/mpi_world.hpp"
 #include "sim/output_files.hpp"
 #include "sim/report.hpp"
 #include "sim/run.hpp"
@@ -239,12 +240,12 @@ std::string execute_run(const Definition& d, std::int64_t index,
   return line.dump() + "\n";
 }
 
-// The journal's complete lines (a last line cut by a crash is dropped, and the file rewritten
-// without it so that appends start on a fresh line).
-std::map<std::int64_t, Json> read_journal(const std::filesystem::path& folder, bool repair) {
-  std::map<std::int64_t, Json> runs;
-  const std::filesystem::path file = folder / "runs.jsonl";
-  if (!std::filesystem::exists(file)) return runs;
+// One journal file's complete lines, by run (a last line cut by a crash is dropped, and with
+// `repair` the file rewritten without it, so that appends start on a fresh line).
+void read_journal_file(const std::filesystem::path& folder, const std::string& name, bool repair,
+                       std::map<std::int64_t, Json>& runs) {
+  const std::filesystem::path file = folder / name;
+  if (!std::filesystem::exists(file)) return;
   const std::string text = read_text(file);
   std::size_t start = 0, good_end = 0;
   while (start < text.size()) {
@@ -260,9 +261,25 @@ std::map<std::int64_t, Json> read_journal(const std::filesystem::path& folder, b
     }
     start = end + 1;
   }
-  if (repair && good_end != text.size()) {
-    write_file_atomically(folder, "runs.jsonl", text.substr(0, good_end));
+  if (repair && good_end != text.size())
+    write_file_atomically(folder, name, text.substr(0, good_end));
+}
+
+std::string rank_journal_name(int rank) { return "runs.rank" + std::to_string(rank) + ".jsonl"; }
+
+// The journal: runs.jsonl, and the MPI ranks' own journals of an execution that did not end
+// (each rank's are folded into runs.jsonl when it does).
+std::map<std::int64_t, Json> read_journal(const std::filesystem::path& folder, bool repair) {
+  std::map<std::int64_t, Json> runs;
+  std::vector<std::string> names;
+  std::error_code ignored;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ignored)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("runs.rank") && name.ends_with(".jsonl")) names.push_back(name);
   }
+  std::sort(names.begin(), names.end());
+  for (const auto& name : names) read_journal_file(folder, name, repair, runs);
+  read_journal_file(folder, "runs.jsonl", repair, runs);
   return runs;
 }
 
@@ -412,11 +429,18 @@ std::string host_name() {
   return name;
 }
 
-// Runs this process's missing runs of the campaign on `threads` workers, appending each to
-// the journal as it ends; then, if the journal is complete, the final files.
-CampaignOutcome execute(const Definition& d, const std::filesystem::path& folder, int threads,
-                        std::int64_t max_runs, bool quiet) {
-  std::map<std::int64_t, Json> done = read_journal(folder, true);
+// What one process's part of an execution did.
+struct Part {
+  std::size_t finished = 0;
+  double wall_s = 0.0;
+  int threads = 1;
+};
+
+// Runs this process's missing runs of the campaign (d.mine) on `threads` workers, appending each
+// to the journal `journal_name` as it ends.
+Part run_part(const Definition& d, const std::filesystem::path& folder,
+              const std::string& journal_name, int threads, std::int64_t max_runs, bool show) {
+  const std::map<std::int64_t, Json> done = read_journal(folder, true);
   std::vector<std::int64_t> todo;
   for (std::int64_t i = 0; i < d.runs; ++i)
     if (d.mine(i) && !done.contains(i)) todo.push_back(i);
@@ -425,14 +449,13 @@ CampaignOutcome execute(const Definition& d, const std::filesystem::path& folder
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads),
                                                    std::max<std::size_t>(todo.size(), 1)));
-
-  std::FILE* journal = std::fopen((folder / "runs.jsonl").c_str(), "ab");
-  if (journal == nullptr) throw OutputError("cannot append to " + (folder / "runs.jsonl").string());
-  const bool show = !quiet && ::isatty(STDERR_FILENO) == 1;
+  Part part;
+  part.threads = threads;
+  std::FILE* journal = std::fopen((folder / journal_name).c_str(), "ab");
+  if (journal == nullptr) throw OutputError("cannot append to " + (folder / journal_name).string());
   const auto start = std::chrono::steady_clock::now();
   std::atomic<std::size_t> next{0};
-  std::mutex journal_mutex;  // guards the journal file, `finished` and the progress line
-  std::size_t finished = 0;
+  std::mutex journal_mutex;  // guards the journal file, the counts and the progress line
   bool write_failed = false;
   double last_print = -1.0;
   {
@@ -449,29 +472,33 @@ CampaignOutcome execute(const Definition& d, const std::filesystem::path& folder
           if (std::fwrite(line.data(), 1, line.size(), journal) != line.size() ||
               std::fflush(journal) != 0)
             write_failed = true;
-          ++finished;
+          ++part.finished;
           const double elapsed =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          if (show && (elapsed - last_print > 0.5 || finished == todo.size())) {
+          if (show && (elapsed - last_print > 0.5 || part.finished == todo.size())) {
             last_print = elapsed;
-            const double rate = static_cast<double>(finished) / std::max(elapsed, 1e-9);
-            std::fprintf(stderr, "\r%zu/%zu runs, %.3g runs/s, %.0f s left   ", finished,
+            const double rate = static_cast<double>(part.finished) / std::max(elapsed, 1e-9);
+            std::fprintf(stderr, "\r%zu/%zu runs, %.3g runs/s, %.0f s left   ", part.finished,
                          todo.size(), rate,
-                         static_cast<double>(todo.size() - finished) / std::max(rate, 1e-9));
+                         static_cast<double>(todo.size() - part.finished) / std::max(rate, 1e-9));
             std::fflush(stderr);
           }
         }
       });
     }
   }  // the workers join here
-  if (show) std::fprintf(stderr, "\n");
+  if (show && part.finished > 0) std::fprintf(stderr, "\n");
   const bool closed = std::fclose(journal) == 0;
   if (write_failed || !closed)
-    throw OutputError("cannot write " + (folder / "runs.jsonl").string() + " (disk full?)");
-  const double wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    throw OutputError("cannot write " + (folder / journal_name).string() + " (disk full?)");
+  part.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return part;
+}
 
-  done = read_journal(folder, false);
+// After the runs: the timing, and the final files if the journal holds every run of the part.
+CampaignOutcome conclude(const Definition& d, const std::filesystem::path& folder, const Part& part,
+                         int ranks) {
+  const std::map<std::int64_t, Json> done = read_journal(folder, false);
   std::int64_t mine_done = 0;
   for (const auto& [i, line] : done) mine_done += d.mine(i) ? 1 : 0;
   CampaignOutcome outcome;
@@ -479,16 +506,18 @@ CampaignOutcome execute(const Definition& d, const std::filesystem::path& folder
   outcome.interrupted = g_interrupted.load();
   Json timing;
   timing["host"] = host_name();
-  timing["threads"] = threads;
+  timing["mpi_ranks"] = ranks;
+  timing["threads_per_rank"] = part.threads;
   timing["hardware_threads"] = std::thread::hardware_concurrency();
-  timing["runs_this_execution"] = finished;
-  timing["wall_time_s"] = wall_s;
-  timing["runs_per_second"] = wall_s > 0.0 ? static_cast<double>(finished) / wall_s : 0.0;
+  timing["runs_this_execution"] = part.finished;
+  timing["wall_time_s"] = part.wall_s;
+  timing["runs_per_second"] =
+      part.wall_s > 0.0 ? static_cast<double>(part.finished) / part.wall_s : 0.0;
   write_file_atomically(folder, "timing.json", timing.dump(2) + "\n");
   std::ostringstream out;
   if (!outcome.complete) {
     out << "stopped with " << mine_done << " of " << d.my_runs()
-        << " runs finished (each in runs.jsonl); complete it with: gpsatt mc --resume "
+        << " runs finished (each in the journal runs.jsonl); complete it with: gpsatt mc --resume "
         << folder.string() << "\n";
     outcome.report = out.str();
     return outcome;
@@ -501,12 +530,57 @@ CampaignOutcome execute(const Definition& d, const std::filesystem::path& folder
     return outcome;
   }
   out << write_final_files(d, done, folder);
-  char line[160];
-  std::snprintf(line, sizeof line, "wall time %.3f s on %d threads (%.3g runs/s), timing.json\n",
-                wall_s, threads, timing["runs_per_second"].get<double>());
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "wall time %.3f s, %d rank(s) x %d thread(s) (%.3g runs/s), timing.json\n",
+                part.wall_s, ranks, part.threads, timing["runs_per_second"].get<double>());
   out << line;
   outcome.report = out.str();
   return outcome;
+}
+
+CampaignOutcome execute(const Definition& d, const std::filesystem::path& folder, int threads,
+                        std::int64_t max_runs, bool quiet) {
+  const Part part =
+      run_part(d, folder, "runs.jsonl", threads, max_runs, !quiet && ::isatty(STDERR_FILENO) == 1);
+  return conclude(d, folder, part, 1);
+}
+
+// The campaign over MPI ranks: rank r runs the runs i with i mod P = r (on its threads, into
+// its own journal in its folder), then every rank's journal is gathered at rank 0, which
+// appends them to runs.jsonl and writes the final files: the same bytes as on one process.
+CampaignOutcome execute_mpi(const Definition& d, const std::filesystem::path& folder,
+                            const CampaignOptions& options, const MpiWorld& world) {
+  Definition mine = d;
+  mine.shard_index = world.rank();
+  mine.shard_count = world.size();
+  const std::string journal = world.rank() == 0 ? "runs.jsonl" : rank_journal_name(world.rank());
+  int threads = options.threads;
+  if (threads <= 0)
+    threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / world.size());
+  Part part = run_part(mine, folder, journal, threads, options.max_runs,
+                       world.rank() == 0 && !options.quiet && ::isatty(STDERR_FILENO) == 1);
+  const std::string text = world.rank() == 0 ? std::string() : read_text(folder / journal);
+  const std::vector<std::string> texts = world.gather(text);
+  // The slowest rank's wall time is the execution's.
+  world.barrier();
+  if (world.rank() != 0) {
+    std::error_code ignored;
+    std::filesystem::remove(folder / journal, ignored);
+    return {"", true, g_interrupted.load()};
+  }
+  {
+    std::FILE* all = std::fopen((folder / "runs.jsonl").c_str(), "ab");
+    if (all == nullptr) throw OutputError("cannot append to " + (folder / "runs.jsonl").string());
+    bool ok = true;
+    for (std::size_t r = 1; r < texts.size(); ++r)
+      ok = ok && std::fwrite(texts[r].data(), 1, texts[r].size(), all) == texts[r].size();
+    ok = std::fclose(all) == 0 && ok;
+    if (!ok) throw OutputError("cannot write " + (folder / "runs.jsonl").string());
+  }
+  for (std::size_t r = 1; r < texts.size(); ++r)
+    part.finished += static_cast<std::size_t>(std::count(texts[r].begin(), texts[r].end(), '\n'));
+  return conclude(d, folder, part, world.size());
 }
 
 }  // namespace
@@ -617,6 +691,33 @@ CampaignOutcome run_campaign(const CampaignOptions& options) {
   write_file_atomically(folder, "campaign.json", d.to_json().dump(2) + "\n");
   output.keep();
   return execute(d, folder, options.threads, options.max_runs, options.quiet);
+}
+
+CampaignOutcome run_campaign(const CampaignOptions& options, const MpiWorld& world) {
+  if (world.size() == 1) return run_campaign(options);
+  if (options.shard_count > 1)
+    throw InputError(
+        "--shard: error: under mpirun the ranks are the shards; give one or the other");
+  if (options.runs < 1) throw InputError("--runs: error: a campaign needs at least 1 run");
+  check_keep(options.keep);
+  // Every rank reads and validates the scenario: bad input stops all of them alike.
+  Definition d = define(options.scenario_path, read_scenario_file_text(options.scenario_path),
+                        options.overrides);
+  d.runs = options.runs;
+  d.keep = options.keep;
+  const std::filesystem::path folder =
+      options.out.empty() ? std::filesystem::path("results") / (d.name + "-mc") : options.out;
+  const bool fresh = world.rank() != 0 || !std::filesystem::exists(folder / "campaign.json");
+  if (!world.all(fresh))
+    throw OutputError(folder.string() + " holds a campaign already; choose another --out");
+  OutputFolder output(folder);  // on every rank: a rank's journal is in its own folder
+  if (world.rank() == 0) {
+    write_file_atomically(folder, "campaign.yaml", d.scenario_text);
+    write_file_atomically(folder, "campaign.json", d.to_json().dump(2) + "\n");
+  }
+  output.keep();
+  world.barrier();
+  return execute_mpi(d, folder, options, world);
 }
 
 CampaignOutcome resume_campaign(const std::filesystem::path& folder, const CampaignOptions& here) {

@@ -48,6 +48,9 @@ struct CampaignOutcome {
 // Starts a campaign in options.out (which must not hold one). Throws InputError for bad
 // input, OutputError for an unusable folder, before any run.
 CampaignOutcome run_campaign(const CampaignOptions& options);
+// The same spread over the ranks of an MPI world (rank 0 writes the campaign folder).
+class MpiWorld;
+CampaignOutcome run_campaign(const CampaignOptions& options, const MpiWorld& world);
 // Completes an interrupted campaign (its own options; threads, max_runs and quiet from here).
 CampaignOutcome resume_campaign(const std::filesystem::path& folder, const CampaignOptions& here);
 // Runs one run of a campaign again, with all its files, into folder/runs/IDX.

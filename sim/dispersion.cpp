@@ -45,6 +45,24 @@ void walk(const YAML::Node& node, const std::string& path,
   }
 }
 
+// Every key of a distribution's map is one of `allowed`, else the nearest is named (checked
+// before any is read, so that a misspelt required key is reported as misspelt, not missing).
+void check_keys(const YAML::Node& node, const std::string& path, const SourceMap& sources,
+                const std::vector<std::string>& allowed) {
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string nearest = allowed.front(), list;
+    for (const auto& a : allowed) {
+      if (edit_distance(key, a) < edit_distance(key, nearest)) nearest = a;
+      list += (list.empty() ? "" : ", ") + a;
+    }
+    throw InputError(sources.locate(path + "." + key, it->first.Mark()) + ": error: unknown key '" +
+                     key + "' in " + path + " (" + node.Tag() + "); did you mean '" + nearest +
+                     "'? (valid keys: " + list + ")");
+  }
+}
+
 Dispersion read_dispersion(const YAML::Node& node, const std::string& path,
                            const SourceMap& sources) {
   Dispersion d;
@@ -55,19 +73,13 @@ Dispersion read_dispersion(const YAML::Node& node, const std::string& path,
   };
   if (tag == "choice") {
     d.kind = Dispersion::Kind::choice;
-    YAML::Node values = node;
+    // (yaml-cpp's operator= writes through a handle; reset() rebinds it.)
+    YAML::Node values;
+    values.reset(node);
     std::vector<double> weights;
     if (node.IsMap()) {
-      for (auto it = node.begin(); it != node.end(); ++it) {
-        const std::string key = it->first.Scalar();
-        if (key == "values" || key == "weights") continue;
-        const char* nearest =
-            edit_distance(key, "values") <= edit_distance(key, "weights") ? "values" : "weights";
-        throw InputError(sources.locate(path + "." + key, it->first.Mark()) +
-                         ": error: unknown key '" + key + "' in " + path + "; did you mean '" +
-                         nearest + "'? (valid keys: values, weights)");
-      }
-      values = node["values"];
+      check_keys(node, path, sources, {"values", "weights"});
+      values.reset(node["values"]);
       if (!values.IsDefined()) fail("!choice needs 'values: [...]'");
       const YAML::Node w = node["weights"];
       if (w.IsDefined()) {
@@ -111,6 +123,9 @@ Dispersion read_dispersion(const YAML::Node& node, const std::string& path,
   if (!node.IsMap()) fail("!" + tag + " needs a map of its parameters, e.g. !" + tag + " {...}");
   YAML::Node scratch(YAML::NodeType::Map);
   MapReader r(node, path, sources, scratch);
+  if (tag == "normal") check_keys(node, path, sources, {"mean", "std"});
+  if (tag == "truncated_normal") check_keys(node, path, sources, {"mean", "std", "min", "max"});
+  if (tag == "uniform" || tag == "log_uniform") check_keys(node, path, sources, {"min", "max"});
   if (tag == "normal" || tag == "truncated_normal") {
     d.kind = tag == "normal" ? Dispersion::Kind::normal : Dispersion::Kind::truncated_normal;
     d.mean = r.required_number("mean");

@@ -13,6 +13,7 @@
 #include "sim/identify.hpp"
 #include "sim/integrators.hpp"
 #include "sim/lut.hpp"
+#include "sim/mpi_world.hpp"
 #include "sim/output_files.hpp"
 #include "sim/report.hpp"
 #include "sim/run.hpp"
@@ -242,7 +243,9 @@ int main(int argc, char** argv) {
         mc_options.scenario_path = scenario_path;
         mc_options.overrides = overrides_with_seed(overrides, seed);
         mc_options.out = out_dir;
-        outcome = gpsatt::run_campaign(mc_options);
+        const gpsatt::MpiWorld world;
+        outcome = gpsatt::run_campaign(mc_options, world);
+        if (world.rank() != 0) return outcome.interrupted ? 130 : 0;
       }
       (outcome.complete ? std::cout : std::cerr) << outcome.report;
       return outcome.interrupted ? 130 : 0;

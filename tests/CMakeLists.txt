@@ -28,6 +28,7 @@ add_executable(test_estimators
 target_link_libraries(test_estimators PRIVATE gpsatt_test_main gpsatt_estimators gpsatt_warnings)
 
 add_executable(test_sim
+  sim/test_campaign.cpp
   sim/test_closed_loop_truth.cpp
   sim/test_estimators_loop.cpp
   sim/test_gps_chain.cpp
@@ -39,7 +40,7 @@ target_link_libraries(test_sim PRIVATE gpsatt_test_main gpsatt_sim gpsatt_warnin
 target_compile_definitions(test_sim PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The command line, run as a user would: exit codes, messages, files.
-add_executable(test_cli sim/test_cli.cpp)
+add_executable(test_cli sim/test_cli.cpp sim/test_cli_campaign.cpp)
 target_link_libraries(test_cli PRIVATE gpsatt_test_main gpsatt_warnings)
 target_compile_definitions(test_cli PRIVATE GPSATT_EXE="$<TARGET_FILE:gpsatt>"
                                             GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -49,6 +50,13 @@ add_dependencies(test_cli gpsatt)
 foreach(t test_models test_estimators test_sim test_cli)
   catch_discover_tests(${t} TEST_PREFIX "${t}: " PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: ")
 endforeach()
+
+# The campaign over 2 MPI ranks gives the bytes of the threaded one.
+if(GPSATT_MPI)
+  add_test(NAME mc_mpi_two_ranks_matches_threads
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/sim/mc_mpi.sh $<TARGET_FILE:gpsatt>
+                   ${MPIEXEC_EXECUTABLE})
+endif()
 
 add_test(NAME estimators_include_no_truth_model
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}

@@ -12,8 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "cli_sandbox.hpp"
+
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
+using gpsatt::test::Result;
+using gpsatt::test::Sandbox;
+using gpsatt::test::slurp;
 
 namespace {
 
@@ -22,48 +27,6 @@ double metric_of(const std::string& summary_json, const std::string& metric,
                  const std::string& field) {
   return nlohmann::json::parse(summary_json).at("metrics").at(metric).at(field).get<double>();
 }
-
-struct Result {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-class Sandbox {
- public:
-  Sandbox() {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("gpsatt-cli-" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  ~Sandbox() {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  fs::path path(const std::string& name) const { return dir_ / name; }
-
-  Result gpsatt(const std::string& args) const {
-    const std::string command = std::string(GPSATT_EXE) + " " + args + " >" +
-                                (dir_ / "stdout").string() + " 2>" + (dir_ / "stderr").string();
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "stdout"),
-            slurp(dir_ / "stderr")};
-  }
-
- private:
-  fs::path dir_;
-};
 
 const char* const kGood = "name: cli\nseed: 5\nduration_s: 100\n";
 
