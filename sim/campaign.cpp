@@ -240,48 +240,78 @@ std::string execute_run(const Definition& d, std::int64_t index,
   return line.dump() + "\n";
 }
 
-// One journal file's complete lines, by run (a last line cut by a crash is dropped, and with
-// `repair` the file rewritten without it, so that appends start on a fresh line).
-void read_journal_file(const std::filesystem::path& folder, const std::string& name, bool repair,
-                       std::map<std::int64_t, Json>& runs) {
-  const std::filesystem::path file = folder / name;
-  if (!std::filesystem::exists(file)) return;
-  const std::string text = read_text(file);
-  std::size_t start = 0, good_end = 0;
-  while (start < text.size()) {
-    const std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) break;
-    try {
-      Json j = Json::parse(text.substr(start, end - start));
-      const auto index = j["run"].get<std::int64_t>();
-      runs[index] = std::move(j);
-      good_end = end + 1;
-    } catch (const Json::exception&) {
-      break;
-    }
-    start = end + 1;
-  }
-  if (repair && good_end != text.size())
-    write_file_atomically(folder, name, text.substr(0, good_end));
-}
-
 std::string rank_journal_name(int rank) { return "runs.rank" + std::to_string(rank) + ".jsonl"; }
 
-// The journal: runs.jsonl, and the MPI ranks' own journals of an execution that did not end
-// (each rank's are folded into runs.jsonl when it does).
-std::map<std::int64_t, Json> read_journal(const std::filesystem::path& folder, bool repair) {
-  std::map<std::int64_t, Json> runs;
-  std::vector<std::string> names;
-  std::error_code ignored;
-  for (const auto& entry : std::filesystem::directory_iterator(folder, ignored)) {
-    const std::string name = entry.path().filename().string();
-    if (name.starts_with("runs.rank") && name.ends_with(".jsonl")) names.push_back(name);
+// The journal as an index into its files (runs.jsonl, and the MPI ranks' own journals of an
+// execution that did not end): where each run's line is, so that a campaign of any size is
+// read back one line at a time and memory does not grow with the journal's text. A run in
+// two places (a rank's journal folded into runs.jsonl) reads the same line from either.
+class Journal {
+ public:
+  // With `repair`, a last line cut by a crash is cut off its file, so that appends start on a
+  // fresh line (that run is then done again).
+  Journal(const std::filesystem::path& folder, bool repair) {
+    std::vector<std::string> names;
+    std::error_code ignored;
+    for (const auto& entry : std::filesystem::directory_iterator(folder, ignored)) {
+      const std::string name = entry.path().filename().string();
+      if (name.starts_with("runs.rank") && name.ends_with(".jsonl")) names.push_back(name);
+    }
+    std::sort(names.begin(), names.end());
+    names.emplace_back("runs.jsonl");
+    for (const auto& name : names) scan(folder / name, repair);
   }
-  std::sort(names.begin(), names.end());
-  for (const auto& name : names) read_journal_file(folder, name, repair, runs);
-  read_journal_file(folder, "runs.jsonl", repair, runs);
-  return runs;
-}
+  bool contains(std::int64_t run) const { return where_.contains(run); }
+  std::size_t size() const { return where_.size(); }
+  // The runs in index order.
+  std::vector<std::int64_t> runs() const {
+    std::vector<std::int64_t> out;
+    out.reserve(where_.size());
+    for (const auto& [i, at] : where_) out.push_back(i);
+    return out;
+  }
+  Json line(std::int64_t run) const {
+    const Location& at = where_.at(run);
+    std::ifstream f(files_[at.file], std::ios::binary);
+    f.seekg(static_cast<std::streamoff>(at.offset));
+    std::string text(at.length, '\0');
+    f.read(text.data(), static_cast<std::streamsize>(at.length));
+    if (!f) throw OutputError("cannot read " + files_[at.file].string());
+    return Json::parse(text);
+  }
+
+ private:
+  struct Location {
+    std::size_t file = 0;
+    std::uint64_t offset = 0;
+    std::size_t length = 0;
+  };
+  void scan(const std::filesystem::path& path, bool repair) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) return;
+    const std::size_t id = files_.size();
+    files_.push_back(path);
+    std::uint64_t offset = 0, good_end = 0;
+    std::string text;
+    while (std::getline(f, text)) {
+      if (f.eof()) break;  // no newline: a cut line
+      try {
+        const auto index = Json::parse(text)["run"].get<std::int64_t>();
+        where_[index] = {id, offset, text.size()};
+        good_end = offset + text.size() + 1;
+      } catch (const Json::exception&) {
+        break;
+      }
+      offset += text.size() + 1;
+    }
+    f.close();
+    std::error_code ignored;
+    if (repair && good_end != std::filesystem::file_size(path, ignored))
+      std::filesystem::resize_file(path, good_end);
+  }
+  std::vector<std::filesystem::path> files_;
+  std::map<std::int64_t, Location> where_;
+};
 
 std::string csv_field(const std::string& text) {
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
@@ -311,25 +341,51 @@ Json statistics_json(const SampleStatistics& s) {
   return j;
 }
 
-// runs.csv, summary.json and failures.csv from a complete journal, sorted by run index.
-std::string write_final_files(const Definition& d, const std::map<std::int64_t, Json>& runs,
+// runs.csv, summary.json and failures.csv from a complete journal, sorted by run index: read
+// twice, a line at a time (the metrics' names, then the rows); what is kept is each metric's
+// values for the percentiles, 8 bytes a run and metric.
+std::string write_final_files(const Definition& d, const Journal& journal,
                               const std::filesystem::path& folder) {
+  const std::vector<std::int64_t> order = journal.runs();
   std::vector<std::string> columns;  // the metrics, in order of first appearance by run
   std::set<std::string> seen;
-  for (const auto& [i, line] : runs) {
+  std::map<std::string, std::string> types;
+  for (const std::int64_t i : order) {
+    const Json line = journal.line(i);
     if (line["status"] != "ok") continue;
     for (const auto& [k, v] : line["metrics"].items())
       if (seen.insert(k).second) columns.push_back(k);
+    for (const auto& [name, t] : line["types"].items()) types[name] = t.get<std::string>();
   }
+  // The ratios' pairs, per variant with one filter of each.
+  std::vector<std::array<std::string, 3>> pairs;  // variant, multipath, simple
+  for (const char* variant : {"kinematic", "dynamical"}) {
+    std::vector<std::string> simple, multipath;
+    for (const auto& [name, t] : types) {
+      if (t == std::string("simple_") + variant) simple.push_back(name);
+      if (t == std::string("multipath_") + variant) multipath.push_back(name);
+    }
+    if (simple.size() == 1 && multipath.size() == 1)
+      pairs.push_back({variant, multipath[0], simple[0]});
+  }
+  std::vector<std::array<std::vector<double>, 2>> paired(pairs.size());
+
+  OutputFile csv_file(folder, "runs.csv");
   std::string csv = "run,seed,status";
-  for (const Dispersion& x : d.dispersions) csv += "," + csv_field(x.path);
-  for (const auto& c : columns) csv += "," + csv_field(c);
+  for (const Dispersion& x : d.dispersions) {
+    csv += ',';
+    csv += csv_field(x.path);
+  }
+  for (const auto& c : columns) {
+    csv += ',';
+    csv += csv_field(c);
+  }
   csv += "\n";
   std::string failures = "run,seed,error\n";
   std::map<std::string, std::vector<double>> values;
   Json failure_list = Json::array();
-  std::map<std::string, std::string> types;
-  for (const auto& [i, line] : runs) {
+  for (const std::int64_t i : order) {
+    const Json line = journal.line(i);
     const bool ok = line["status"] == "ok";
     csv += std::to_string(i) + "," + std::to_string(d.seed) + "," + (ok ? "ok" : "failed");
     for (const Dispersion& x : d.dispersions) {
@@ -345,8 +401,13 @@ std::string write_final_files(const Definition& d, const std::map<std::int64_t, 
       }
     }
     csv += "\n";
+    csv_file.write(csv);
+    csv.clear();
     if (ok) {
-      for (const auto& [name, t] : line["types"].items()) types[name] = t.get<std::string>();
+      for (std::size_t p = 0; p < pairs.size(); ++p) {
+        paired[p][0].push_back(line["metrics"][pairs[p][1] + ".sigma_deg"].get<double>());
+        paired[p][1].push_back(line["metrics"][pairs[p][2] + ".sigma_deg"].get<double>());
+      }
     } else {
       failures += std::to_string(i) + "," + std::to_string(d.seed) + "," +
                   csv_field(line["error"].get<std::string>()) + "\n";
@@ -370,27 +431,15 @@ std::string write_final_files(const Definition& d, const std::map<std::int64_t, 
   summary["metrics"] = metrics;
   // The multipath filter over the simple one, per variant, where a run has one of each.
   Json ratios = Json::object();
-  for (const char* variant : {"kinematic", "dynamical"}) {
-    std::vector<std::string> simple, multipath;
-    for (const auto& [name, t] : types) {
-      if (t == std::string("simple_") + variant) simple.push_back(name);
-      if (t == std::string("multipath_") + variant) multipath.push_back(name);
-    }
-    if (simple.size() != 1 || multipath.size() != 1) continue;
-    std::vector<double> a, b;
-    for (const auto& [i, line] : runs) {
-      if (line["status"] != "ok") continue;
-      a.push_back(line["metrics"][multipath[0] + ".sigma_deg"].get<double>());
-      b.push_back(line["metrics"][simple[0] + ".sigma_deg"].get<double>());
-    }
-    const RatioEstimate r = ratio_of_means(a, b);
-    ratios[variant] = {{"multipath", multipath[0]}, {"simple", simple[0]},
-                       {"metric", "sigma_deg"},     {"n", r.n},
-                       {"ratio", r.ratio},          {"ci95", {r.ci95_low, r.ci95_high}}};
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const RatioEstimate r = ratio_of_means(paired[p][0], paired[p][1]);
+    ratios[pairs[p][0]] = {{"multipath", pairs[p][1]}, {"simple", pairs[p][2]},
+                           {"metric", "sigma_deg"},    {"n", r.n},
+                           {"ratio", r.ratio},         {"ci95", {r.ci95_low, r.ci95_high}}};
   }
   summary["ratio_multipath_over_simple"] = ratios;
   summary["failures"] = failure_list;
-  write_file_atomically(folder, "runs.csv", csv);
+  csv_file.commit();
   write_file_atomically(folder, "failures.csv", failures);
   write_file_atomically(folder, "summary.json", summary.dump(2) + "\n");
 
@@ -440,7 +489,7 @@ struct Part {
 // to the journal `journal_name` as it ends.
 Part run_part(const Definition& d, const std::filesystem::path& folder,
               const std::string& journal_name, int threads, std::int64_t max_runs, bool show) {
-  const std::map<std::int64_t, Json> done = read_journal(folder, true);
+  const Journal done(folder, true);
   std::vector<std::int64_t> todo;
   for (std::int64_t i = 0; i < d.runs; ++i)
     if (d.mine(i) && !done.contains(i)) todo.push_back(i);
@@ -498,9 +547,9 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
 // After the runs: the timing, and the final files if the journal holds every run of the part.
 CampaignOutcome conclude(const Definition& d, const std::filesystem::path& folder, const Part& part,
                          int ranks) {
-  const std::map<std::int64_t, Json> done = read_journal(folder, false);
+  const Journal done(folder, false);
   std::int64_t mine_done = 0;
-  for (const auto& [i, line] : done) mine_done += d.mine(i) ? 1 : 0;
+  for (const std::int64_t i : done.runs()) mine_done += d.mine(i) ? 1 : 0;
   CampaignOutcome outcome;
   outcome.complete = mine_done == d.my_runs();
   outcome.interrupted = g_interrupted.load();
@@ -744,8 +793,8 @@ std::string merge_campaigns(const std::vector<std::filesystem::path>& shards,
                             const std::filesystem::path& out) {
   if (shards.empty()) throw InputError("gpsatt merge: error: no shard folders given");
   Definition first = read_definition(shards.front());
-  std::map<std::int64_t, Json> runs;
-  std::string journal;
+  std::vector<Journal> journals;
+  std::map<std::int64_t, std::size_t> owner;  // run → its shard
   for (const auto& shard : shards) {
     Definition d = read_definition(shard);
     Json a = d.to_json(), b = first.to_json();
@@ -754,16 +803,17 @@ std::string merge_campaigns(const std::vector<std::filesystem::path>& shards,
     if (a != b || d.scenario_text != first.scenario_text)
       throw InputError(shard.string() + ": error: a shard of another campaign than " +
                        shards.front().string());
-    for (auto& [i, line] : read_journal(shard, false)) {
-      if (runs.contains(i))
+    journals.emplace_back(shard, false);
+    for (const std::int64_t i : journals.back().runs()) {
+      if (owner.contains(i))
         throw InputError(shard.string() + ": error: run " + std::to_string(i) +
                          " is in two shards");
-      runs[i] = line;
+      owner[i] = journals.size() - 1;
     }
   }
   std::string missing;
   for (std::int64_t i = 0; i < first.runs; ++i)
-    if (!runs.contains(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+    if (!owner.contains(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
   if (!missing.empty())
     throw InputError("gpsatt merge: error: runs missing from the shards: " + missing);
   first.shard_index = 0;
@@ -771,11 +821,14 @@ std::string merge_campaigns(const std::vector<std::filesystem::path>& shards,
   if (std::filesystem::exists(out / "campaign.json"))
     throw OutputError(out.string() + " holds a campaign already; choose another --out");
   OutputFolder output(out);
-  for (const auto& [i, line] : runs) journal += line.dump() + "\n";
   write_file_atomically(out, "campaign.yaml", first.scenario_text);
   write_file_atomically(out, "campaign.json", first.to_json().dump(2) + "\n");
-  write_file_atomically(out, "runs.jsonl", journal);
-  const std::string report = write_final_files(first, runs, out);
+  {
+    OutputFile merged(out, "runs.jsonl");
+    for (const auto& [i, shard] : owner) merged.write(journals[shard].line(i).dump() + "\n");
+    merged.commit();
+  }
+  const std::string report = write_final_files(first, Journal(out, false), out);
   output.keep();
   return report;
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sim/campaign.hpp"
+#include "sim/dispersion.hpp"
 #include "sim/identify.hpp"
 #include "sim/integrators.hpp"
 #include "sim/lut.hpp"
@@ -250,6 +251,24 @@ int main(int argc, char** argv) {
       (outcome.complete ? std::cout : std::cerr) << outcome.report;
       return outcome.interrupted ? 130 : 0;
     }
+    if (validate->parsed()) {
+      // A campaign's scenario is valid if it is at every dispersion's nominal value: printed
+      // there, with the distributions listed.
+      gpsatt::ScenarioDocument doc =
+          gpsatt::parse_scenario_document(gpsatt::read_scenario_file_text(scenario_path),
+                                          scenario_path, overrides_with_seed(overrides, seed));
+      const auto dispersions = gpsatt::find_dispersions(doc.document, doc.sources);
+      std::vector<std::string> nominal;
+      for (const auto& d : dispersions) nominal.push_back(d.nominal());
+      gpsatt::substitute_dispersions(doc.document, nominal);
+      const gpsatt::LoadedScenario loaded = gpsatt::read_scenario_document(doc);
+      std::cout << gpsatt::resolved_scenario_text(loaded.resolved);
+      for (const auto& d : dispersions)
+        std::cout << "# dispersed (shown at its nominal value): " << d.path << ": " << d.describe()
+                  << "\n";
+      std::cerr << scenario_path << ": valid\n";
+      return 0;
+    }
     const gpsatt::LoadedScenario loaded =
         gpsatt::load_scenario_file(scenario_path, overrides_with_seed(overrides, seed));
     if (tune->parsed()) {
@@ -261,11 +280,6 @@ int main(int argc, char** argv) {
               ? std::filesystem::path("results") / (loaded.scenario.name + "-tune-" + protocol)
               : std::filesystem::path(out_dir);
       std::cout << gpsatt::tune_scenario(loaded, p, folder);
-      return 0;
-    }
-    if (validate->parsed()) {
-      std::cout << gpsatt::resolved_scenario_text(loaded.resolved);
-      std::cerr << scenario_path << ": valid\n";
       return 0;
     }
     const std::filesystem::path folder = out_dir.empty()

@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 #include "estimators/gps_attitude.hpp"
 #include "estimators/multipath_table.hpp"
 #include "models/gps/receiver_model.hpp"
+#include "sim/campaign.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/scenario_loader.hpp"
 
@@ -208,6 +210,40 @@ void BM_FilterEpoch(benchmark::State& state) {
   state.SetLabel(which == 4 ? "all four" : filter_names[which]);
 }
 
+// A campaign of the paper's kinematic scenario (24 h at 1 s, the statistical raw attitude):
+// 16 runs per iteration on range(0) threads, with the fast integrator (exact, range(1) = 0) or
+// the default CVODE Adams (1). Counter "runs_per_s"; wall time (UseRealTime). The parallel
+// efficiency is runs_per_s on 2 threads over twice that on 1, from one invocation.
+void BM_Campaign(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const bool exact = state.range(1) == 0;
+  const auto folder = std::filesystem::temp_directory_path() / "gpsatt-bench-campaign";
+  constexpr int kRuns = 16;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::filesystem::remove_all(folder);
+    gpsatt::CampaignOptions o;
+    o.scenario_path = std::string(GPSATT_SOURCE_DIR) + "/scenarios/paper_kinematic.yaml";
+    o.overrides = {std::string("integrator.method=") + (exact ? "exact" : "adams")};
+    o.runs = kRuns;
+    o.threads = threads;
+    o.out = folder;
+    o.quiet = true;
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(gpsatt::run_campaign(o));
+  }
+  std::filesystem::remove_all(folder);
+  state.counters["runs_per_s"] = benchmark::Counter(kRuns * static_cast<double>(state.iterations()),
+                                                    benchmark::Counter::kIsRate);
+  state.SetLabel(std::to_string(threads) + (threads == 1 ? " thread, " : " threads, ") +
+                 (exact ? "exact" : "CVODE Adams"));
+}
+
+BENCHMARK(BM_Campaign)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3.0);
 BENCHMARK(BM_Day_Exact)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_Day_ArkodeErkVerner)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Day_CvodeAdamsDeviation)->Unit(benchmark::kMillisecond)->MinTime(3.0);

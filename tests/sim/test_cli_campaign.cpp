@@ -182,3 +182,19 @@ TEST_CASE("sweep: a grid of campaigns, its table and figures") {
              Contains("unknown key 'inertia'"));
   CHECK_FALSE(fs::exists(box.path("bad") / "points"));
 }
+
+TEST_CASE("validate: a campaign's scenario at its nominal values, the distributions listed") {
+  Sandbox box;
+  const auto scenario = box.write("c.yaml", kCampaign);
+  const auto r = box.gpsatt("validate " + scenario.string());
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("inertia_kgm2: 200") &&
+                        Contains("# dispersed (shown at its nominal value): "
+                                 "spacecraft.inertia_kgm2: normal(mean 200, std 10)") &&
+                        Contains("estimators[1].b_mp_deg: choice(0.03 p"));
+  // and a single run of it is refused, naming the key (exit 2, nothing written)
+  const auto run = box.gpsatt("run " + scenario.string() + " --out " + box.path("o").string());
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Contains("c.yaml:5:28:") && Contains("gpsatt mc"));
+  CHECK_FALSE(fs::exists(box.path("o")));
+}
