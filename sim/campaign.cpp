@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -98,8 +100,11 @@ struct Definition {
     if (keep == "all") return true;
     if (keep == "none") return false;
     std::stringstream list(keep);
-    for (std::string item; std::getline(list, item, ',');)
-      if (std::stoll(item) == run) return true;
+    for (std::string item; std::getline(list, item, ',');) {
+      std::int64_t k = -1;
+      std::from_chars(item.data(), item.data() + item.size(), k);  // checked by check_keep
+      if (k == run) return true;
+    }
     return false;
   }
   bool mine(std::int64_t run) const { return run % shard_count == shard_index; }
@@ -114,7 +119,9 @@ void check_keep(const std::string& keep) {
   if (keep == "all" || keep == "none") return;
   std::stringstream list(keep);
   for (std::string item; std::getline(list, item, ',');) {
-    if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos)
+    std::int64_t k = 0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), k);
+    if (item.empty() || ec != std::errc() || end != item.data() + item.size() || k < 0)
       throw InputError("--keep '" + keep + "': error: expected all, none or run indices '0,5,7'");
   }
 }
@@ -144,24 +151,15 @@ Definition define(const std::string& path, const std::string& text,
   d.seed = loaded.scenario.seed;
   d.name = loaded.scenario.name;
   // The master seed fixed in the definition (drawn once if the scenario had none).
-  overrides.push_back("seed=" + std::to_string(d.seed));
+  const std::string fixed = "seed=" + std::to_string(d.seed);
+  if (std::find(overrides.begin(), overrides.end(), fixed) == overrides.end())
+    overrides.push_back(fixed);
   d.overrides = overrides;
   return d;
 }
 
-Definition read_definition(const std::filesystem::path& folder) {
-  const std::filesystem::path file = folder / "campaign.json";
-  if (!std::filesystem::exists(file))
-    throw InputError(folder.string() + ": error: not a campaign folder (no campaign.json)");
-  Json j;
-  try {
-    j = Json::parse(read_text(file));
-  } catch (const Json::exception& e) {
-    throw InputError(file.string() + ": error: " + e.what());
-  }
-  if (j.value("schema", "") != kCampaignSchema)
-    throw InputError(file.string() + ": error: not a " + std::string(kCampaignSchema) + " file");
-  const std::string text = read_text(folder / "campaign.yaml");
+// A definition from its campaign.json and the scenario text (campaign.yaml).
+Definition definition_from(const Json& j, const std::string& text) {
   std::vector<std::string> overrides = j["overrides"].get<std::vector<std::string>>();
   // The scenario's text is the copy; its relative paths are from where it was.
   Definition d;
@@ -180,6 +178,21 @@ Definition read_definition(const std::filesystem::path& folder) {
   d.shard_index = j["shard"][0].get<int>();
   d.shard_count = j["shard"][1].get<int>();
   return d;
+}
+
+Definition read_definition(const std::filesystem::path& folder) {
+  const std::filesystem::path file = folder / "campaign.json";
+  if (!std::filesystem::exists(file))
+    throw InputError(folder.string() + ": error: not a campaign folder (no campaign.json)");
+  Json j;
+  try {
+    j = Json::parse(read_text(file));
+    if (j.value("schema", "") != kCampaignSchema)
+      throw InputError(file.string() + ": error: not a " + std::string(kCampaignSchema) + " file");
+    return definition_from(j, read_text(folder / "campaign.yaml"));
+  } catch (const Json::exception& e) {
+    throw InputError(file.string() + ": error: " + e.what());
+  }
 }
 
 // Every numeric leaf of the run's metrics (metrics.<name>.<field>), and a few run-level
@@ -220,8 +233,15 @@ std::string execute_run(const Definition& d, std::int64_t index,
     const Json summary = d.keeps(index)
                              ? run_scenario(loaded, folder / "runs" / std::to_string(index)).summary
                              : run_summary(loaded);
+    Json metrics = flatten_metrics(summary);
+    for (const auto& [k, v] : metrics.items()) {
+      if (v.is_number_float() && !std::isfinite(v.get<double>()))
+        throw std::runtime_error("the metric " + k + " is not finite (" +
+                                 format_double(v.get<double>()) +
+                                 ") over the run: its estimates diverged");
+    }
     line["status"] = "ok";
-    line["metrics"] = flatten_metrics(summary);
+    line["metrics"] = std::move(metrics);
     Json types = Json::object();
     for (const auto& [name, m] : summary["metrics"].items())
       if (m.contains("type")) types[name] = m["type"];
@@ -248,9 +268,10 @@ std::string rank_journal_name(int rank) { return "runs.rank" + std::to_string(ra
 // two places (a rank's journal folded into runs.jsonl) reads the same line from either.
 class Journal {
  public:
-  // With `repair`, a last line cut by a crash is cut off its file, so that appends start on a
-  // fresh line (that run is then done again).
-  Journal(const std::filesystem::path& folder, bool repair) {
+  // In the file named `repair` (the one this process appends to; empty: none), a last line cut
+  // by a crash is cut off, so that appends start on a fresh line (that run is then done
+  // again). Other files are only read: another MPI rank may be writing its own.
+  Journal(const std::filesystem::path& folder, const std::string& repair) {
     std::vector<std::string> names;
     std::error_code ignored;
     for (const auto& entry : std::filesystem::directory_iterator(folder, ignored)) {
@@ -259,7 +280,7 @@ class Journal {
     }
     std::sort(names.begin(), names.end());
     names.emplace_back("runs.jsonl");
-    for (const auto& name : names) scan(folder / name, repair);
+    for (const auto& name : names) scan(folder / name, name == repair);
   }
   bool contains(std::int64_t run) const { return where_.contains(run); }
   std::size_t size() const { return where_.size(); }
@@ -489,7 +510,7 @@ struct Part {
 // to the journal `journal_name` as it ends.
 Part run_part(const Definition& d, const std::filesystem::path& folder,
               const std::string& journal_name, int threads, std::int64_t max_runs, bool show) {
-  const Journal done(folder, true);
+  const Journal done(folder, journal_name);
   std::vector<std::int64_t> todo;
   for (std::int64_t i = 0; i < d.runs; ++i)
     if (d.mine(i) && !done.contains(i)) todo.push_back(i);
@@ -547,7 +568,7 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
 // After the runs: the timing, and the final files if the journal holds every run of the part.
 CampaignOutcome conclude(const Definition& d, const std::filesystem::path& folder, const Part& part,
                          int ranks) {
-  const Journal done(folder, false);
+  const Journal done(folder, "");
   std::int64_t mine_done = 0;
   for (const std::int64_t i : done.runs()) mine_done += d.mine(i) ? 1 : 0;
   CampaignOutcome outcome;
@@ -595,9 +616,27 @@ CampaignOutcome execute(const Definition& d, const std::filesystem::path& folder
   return conclude(d, folder, part, 1);
 }
 
+// Runs `step` on every rank and agrees on its outcome before anything collective follows: if
+// any rank failed, every rank throws (the failing ones their own error, the others a pointer
+// to it), so that no rank is left waiting in a collective and MPI ends on every rank alike.
+template <class Step>
+void on_all_ranks(const MpiWorld& world, const char* what, Step&& step) {
+  std::exception_ptr error;
+  try {
+    step();
+  } catch (...) {
+    error = std::current_exception();
+  }
+  if (world.all(!error)) return;
+  if (error) std::rethrow_exception(error);
+  throw OutputError(std::string("another MPI rank failed while ") + what +
+                    " (its message is above); the campaign stopped on every rank");
+}
+
 // The campaign over MPI ranks: rank r runs the runs i with i mod P = r (on its threads, into
 // its own journal in its folder), then every rank's journal is gathered at rank 0, which
 // appends them to runs.jsonl and writes the final files: the same bytes as on one process.
+// A rank's journal is removed only once rank 0 has appended it.
 CampaignOutcome execute_mpi(const Definition& d, const std::filesystem::path& folder,
                             const CampaignOptions& options, const MpiWorld& world) {
   Definition mine = d;
@@ -607,25 +646,29 @@ CampaignOutcome execute_mpi(const Definition& d, const std::filesystem::path& fo
   int threads = options.threads;
   if (threads <= 0)
     threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / world.size());
-  Part part = run_part(mine, folder, journal, threads, options.max_runs,
-                       world.rank() == 0 && !options.quiet && ::isatty(STDERR_FILENO) == 1);
-  const std::string text = world.rank() == 0 ? std::string() : read_text(folder / journal);
+  Part part;
+  std::string text;
+  on_all_ranks(world, "running its runs", [&] {
+    part = run_part(mine, folder, journal, threads, options.max_runs,
+                    world.rank() == 0 && !options.quiet && ::isatty(STDERR_FILENO) == 1);
+    if (world.rank() != 0) text = read_text(folder / journal);
+  });
   const std::vector<std::string> texts = world.gather(text);
-  // The slowest rank's wall time is the execution's.
-  world.barrier();
-  if (world.rank() != 0) {
-    std::error_code ignored;
-    std::filesystem::remove(folder / journal, ignored);
-    return {"", true, g_interrupted.load()};
-  }
-  {
+  on_all_ranks(world, "gathering the journals", [&] {
+    if (world.rank() != 0) return;
     std::FILE* all = std::fopen((folder / "runs.jsonl").c_str(), "ab");
     if (all == nullptr) throw OutputError("cannot append to " + (folder / "runs.jsonl").string());
     bool ok = true;
     for (std::size_t r = 1; r < texts.size(); ++r)
       ok = ok && std::fwrite(texts[r].data(), 1, texts[r].size(), all) == texts[r].size();
+    ok = std::fflush(all) == 0 && ok;
     ok = std::fclose(all) == 0 && ok;
     if (!ok) throw OutputError("cannot write " + (folder / "runs.jsonl").string());
+  });
+  if (world.rank() != 0) {
+    std::error_code ignored;
+    std::filesystem::remove(folder / journal, ignored);
+    return {"", true, g_interrupted.load()};
   }
   for (std::size_t r = 1; r < texts.size(); ++r)
     part.finished += static_cast<std::size_t>(std::count(texts[r].begin(), texts[r].end(), '\n'));
@@ -749,23 +792,38 @@ CampaignOutcome run_campaign(const CampaignOptions& options, const MpiWorld& wor
         "--shard: error: under mpirun the ranks are the shards; give one or the other");
   if (options.runs < 1) throw InputError("--runs: error: a campaign needs at least 1 run");
   check_keep(options.keep);
-  // Every rank reads and validates the scenario: bad input stops all of them alike.
-  Definition d = define(options.scenario_path, read_scenario_file_text(options.scenario_path),
-                        options.overrides);
-  d.runs = options.runs;
-  d.keep = options.keep;
-  const std::filesystem::path folder =
-      options.out.empty() ? std::filesystem::path("results") / (d.name + "-mc") : options.out;
-  const bool fresh = world.rank() != 0 || !std::filesystem::exists(folder / "campaign.json");
-  if (!world.all(fresh))
-    throw OutputError(folder.string() + " holds a campaign already; choose another --out");
-  OutputFolder output(folder);  // on every rank: a rank's journal is in its own folder
-  if (world.rank() == 0) {
+  // Rank 0 defines the campaign (drawing the master seed if the scenario has none) and writes
+  // its folder; every rank then takes rank 0's definition, so all draw from one seed.
+  std::string json_text, yaml_text;
+  std::filesystem::path folder = options.out;
+  on_all_ranks(world, "reading the scenario", [&] {
+    if (world.rank() != 0) return;
+    Definition d = define(options.scenario_path, read_scenario_file_text(options.scenario_path),
+                          options.overrides);
+    d.runs = options.runs;
+    d.keep = options.keep;
+    if (folder.empty()) folder = std::filesystem::path("results") / (d.name + "-mc");
+    if (std::filesystem::exists(folder / "campaign.json"))
+      throw OutputError(folder.string() +
+                        " holds a campaign already; choose another --out (or --resume it "
+                        "as one process)");
+    OutputFolder output(folder);
     write_file_atomically(folder, "campaign.yaml", d.scenario_text);
     write_file_atomically(folder, "campaign.json", d.to_json().dump(2) + "\n");
-  }
-  output.keep();
-  world.barrier();
+    output.keep();
+    json_text = d.to_json().dump();
+    yaml_text = d.scenario_text;
+  });
+  json_text = world.broadcast(json_text);
+  yaml_text = world.broadcast(yaml_text);
+  std::string folder_text = world.broadcast(folder.string());
+  folder = folder_text;
+  Definition d;
+  on_all_ranks(world, "preparing its folder", [&] {
+    d = definition_from(Json::parse(json_text), yaml_text);
+    OutputFolder output(folder);  // on every rank: a rank's journal is in its own folder
+    output.keep();
+  });
   return execute_mpi(d, folder, options, world);
 }
 
@@ -803,7 +861,7 @@ std::string merge_campaigns(const std::vector<std::filesystem::path>& shards,
     if (a != b || d.scenario_text != first.scenario_text)
       throw InputError(shard.string() + ": error: a shard of another campaign than " +
                        shards.front().string());
-    journals.emplace_back(shard, false);
+    journals.emplace_back(shard, "");
     for (const std::int64_t i : journals.back().runs()) {
       if (owner.contains(i))
         throw InputError(shard.string() + ": error: run " + std::to_string(i) +
@@ -821,16 +879,26 @@ std::string merge_campaigns(const std::vector<std::filesystem::path>& shards,
   if (std::filesystem::exists(out / "campaign.json"))
     throw OutputError(out.string() + " holds a campaign already; choose another --out");
   OutputFolder output(out);
-  write_file_atomically(out, "campaign.yaml", first.scenario_text);
-  write_file_atomically(out, "campaign.json", first.to_json().dump(2) + "\n");
-  {
-    OutputFile merged(out, "runs.jsonl");
-    for (const auto& [i, shard] : owner) merged.write(journals[shard].line(i).dump() + "\n");
-    merged.commit();
+  // campaign.json last: a merge that fails leaves none (and removes what it wrote), so that
+  // it can simply be run again.
+  const std::vector<std::string> written = {"runs.jsonl",   "runs.csv",      "failures.csv",
+                                            "summary.json", "campaign.yaml", "campaign.json"};
+  try {
+    {
+      OutputFile merged(out, "runs.jsonl");
+      for (const auto& [i, shard] : owner) merged.write(journals[shard].line(i).dump() + "\n");
+      merged.commit();
+    }
+    const std::string report = write_final_files(first, Journal(out, ""), out);
+    write_file_atomically(out, "campaign.yaml", first.scenario_text);
+    write_file_atomically(out, "campaign.json", first.to_json().dump(2) + "\n");
+    output.keep();
+    return report;
+  } catch (...) {
+    std::error_code ignored;
+    for (const auto& f : written) std::filesystem::remove(out / f, ignored);
+    throw;
   }
-  const std::string report = write_final_files(first, Journal(out, false), out);
-  output.keep();
-  return report;
 }
 
 }  // namespace gpsatt
@@ -982,6 +1050,9 @@ std::string run_sweep(const SweepOptions& options) {
   std::vector<Axis> axes;
   for (const auto& g : options.grid) axes.push_back(axis_from_grid(g));
   std::string name;
+  // One master seed for every point (drawn here once if the scenario has none).
+  const std::vector<std::string> base_overrides =
+      define(base.scenario_path, text, base.overrides).overrides;
   {
     ScenarioDocument doc = parse_scenario_document(text, base.scenario_path, base.overrides);
     if (axes.empty()) axes = axes_from_section(doc.document["sweep"], doc.sources);
@@ -1001,6 +1072,7 @@ std::string run_sweep(const SweepOptions& options) {
     std::vector<std::size_t> at;
     std::size_t rest = p;
     CampaignOptions o = base;
+    o.overrides = base_overrides;
     for (const Axis& a : axes) {
       const std::size_t k = rest % a.values.size();
       rest /= a.values.size();
@@ -1011,8 +1083,18 @@ std::string run_sweep(const SweepOptions& options) {
     char id[24];
     std::snprintf(id, sizeof id, "%03zu", p);
     o.out = folder / "points" / id;
-    // Every point checked before any run: a bad value stops the sweep with nothing run.
-    (void)define(o.scenario_path, text, o.overrides);
+    // Every point checked before any run: a bad value stops the sweep with nothing run; a
+    // point's folder from another sweep (other runs, keys or values) is refused, not reused.
+    Definition expected = define(o.scenario_path, text, o.overrides);
+    expected.runs = o.runs;
+    expected.keep = o.keep;
+    if (std::filesystem::exists(o.out / "campaign.json")) {
+      const Definition found = read_definition(o.out);
+      if (found.to_json() != expected.to_json() || found.scenario_text != expected.scenario_text)
+        throw OutputError((o.out).string() +
+                          " holds another campaign than this sweep's point (other runs, keys, "
+                          "values or scenario): choose another --out");
+    }
     campaigns.push_back(o);
     coordinates.push_back(at);
   }

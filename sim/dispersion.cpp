@@ -79,8 +79,8 @@ Dispersion read_dispersion(const YAML::Node& node, const std::string& path,
     std::vector<double> weights;
     if (node.IsMap()) {
       check_keys(node, path, sources, {"values", "weights"});
+      if (!node["values"].IsDefined()) fail("!choice needs 'values: [...]'");
       values.reset(node["values"]);
-      if (!values.IsDefined()) fail("!choice needs 'values: [...]'");
       const YAML::Node w = node["weights"];
       if (w.IsDefined()) {
         if (!w.IsSequence()) fail("weights: expected a list of numbers");
@@ -230,8 +230,18 @@ std::string Dispersion::describe() const {
 
 std::vector<Dispersion> find_dispersions(const YAML::Node& document, const SourceMap& sources) {
   std::vector<Dispersion> out;
+  std::vector<YAML::Node> nodes;
   walk(document, "", [&](const YAML::Node& node, const std::string& path) {
     if (is_dispersion_tag(node.Tag())) {
+      // An alias (*name) of a dispersion is the same node: one draw would land in two keys
+      // while the record named two. Each key draws its own, so each is written out.
+      for (std::size_t k = 0; k < nodes.size(); ++k) {
+        if (nodes[k].is(node))
+          throw InputError(sources.locate(path, node.Mark()) + ": error: " + path +
+                           ": the same distribution node as " + out[k].path +
+                           " (a YAML alias): each key draws its own, so write it out at each");
+      }
+      nodes.push_back(node);
       out.push_back(read_dispersion(node, path, sources));
     } else if (!node.Tag().empty() && node.Tag() != "!" && node.Tag() != "?" &&
                node.Tag().front() == '!' && node.Tag().find(':') == std::string::npos) {

@@ -206,6 +206,16 @@ int main(int argc, char** argv) {
       if (lut_study->parsed()) std::cout << gpsatt::lut_study(lut_options);
       return 0;
     }
+    // Under an MPI launcher only a new campaign is spread over the ranks; anything else run
+    // by every rank at once would do its work P times into one folder.
+    if (sweep->parsed() || merge->parsed() ||
+        (mc->parsed() && (mc_replay >= 0 || !mc_resume.empty()))) {
+      const gpsatt::MpiWorld world;
+      if (world.size() > 1)
+        throw gpsatt::InputError(
+            "gpsatt: error: under mpirun only `gpsatt mc SCENARIO --runs N` is spread over the "
+            "ranks; run sweep, merge, --resume and --replay as one process");
+    }
     if (sweep->parsed()) {
       sweep_options.campaign.scenario_path = scenario_path;
       sweep_options.campaign.overrides = overrides_with_seed(overrides, seed);

@@ -81,6 +81,21 @@ std::vector<std::string> MpiWorld::gather(const std::string& text) const {
   return {text};
 }
 
+std::string MpiWorld::broadcast(const std::string& text) const {
+#ifdef GPSATT_WITH_MPI
+  if (size_ > 1) {
+    unsigned long long length = text.size();
+    MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+    std::string out = rank_ == 0 ? text : std::string(static_cast<std::size_t>(length), '\0');
+    if (length > static_cast<unsigned long long>(std::numeric_limits<int>::max()))
+      throw std::runtime_error("a broadcast text exceeds 2 GiB");
+    MPI_Bcast(out.data(), static_cast<int>(length), MPI_CHAR, 0, MPI_COMM_WORLD);
+    return out;
+  }
+#endif
+  return text;
+}
+
 void MpiWorld::barrier() const {
 #ifdef GPSATT_WITH_MPI
   if (size_ > 1) MPI_Barrier(MPI_COMM_WORLD);

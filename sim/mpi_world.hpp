@@ -24,6 +24,8 @@ class MpiWorld {
   // Each rank's text, gathered at rank 0 (in rank order); empty on the other ranks.
   std::vector<std::string> gather(const std::string& text) const;
   void barrier() const;
+  // Rank 0's text, on every rank.
+  std::string broadcast(const std::string& text) const;
 
  private:
   bool initialised_ = false;

@@ -27,4 +27,16 @@ for f in runs.csv summary.json failures.csv; do
   cmp "$dir/threads/$f" "$dir/mpi/$f"
 done
 grep -q '"mpi_ranks": 2' "$dir/mpi/timing.json"
-echo "2 MPI ranks: runs.csv, summary.json, failures.csv identical to 2 threads"
+# Without a seed in the scenario, rank 0 draws the master seed and every rank uses it: one
+# seed in the journal, that of campaign.json, and a replayed run draws the values of its row.
+sed -i '/^seed:/d' "$dir/c.yaml"
+OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
+  "$mpirun" -n 2 --oversubscribe "$gpsatt" mc "$dir/c.yaml" --runs 4 --threads 1 -q \
+  --out "$dir/free" >/dev/null
+seeds=$(grep -o '"seed":[0-9]*' "$dir/free/runs.jsonl" | sort -u)
+[ "$(echo "$seeds" | wc -l)" = 1 ]
+grep -q "\"seed\": ${seeds#\"seed\":}," "$dir/free/campaign.json"
+"$gpsatt" mc "$dir/free" --replay 1 >/dev/null
+row=$(sed -n 3p "$dir/free/runs.csv" | cut -d, -f4)
+grep -q "inertia_kgm2: $row\$" "$dir/free/runs/1/scenario.yaml"
+echo "2 MPI ranks: runs.csv, summary.json, failures.csv identical to 2 threads; one drawn seed"

@@ -172,6 +172,13 @@ TEST_CASE("bad dispersions are refused with file, line, column and the nearest k
   CHECK_THAT(error_of(head + "spacecraft: {inertia_kgm2: !choice {values: [1, 2], weights: "
                              "[1]}}\n"),
              Contains("2 values but 1 weights"));
+  CHECK_THAT(error_of(head + "spacecraft: {inertia_kgm2: !choice {weights: [1]}}\n"),
+             Contains("d.yaml:3:28:") && Contains("!choice needs 'values"));
+  // One distribution under two keys through a YAML alias: one draw would land in both.
+  CHECK_THAT(error_of(head + "spacecraft: {inertia_kgm2: &j !normal {mean: 200, std: 1}}\n"
+                             "controller: {kd_nms_per_rad: *j}\n"),
+             Contains("controller.kd_nms_per_rad") && Contains("YAML alias") &&
+                 Contains("spacecraft.inertia_kgm2"));
   // A single run of a dispersed scenario: the message says what to do.
   try {
     (void)gpsatt::load_scenario_text(

@@ -1,6 +1,7 @@
 // gpsatt mc, merge and sweep as a user runs them: the same campaign gives the same bytes
 // whatever the threads, shards, ranks or interruptions; a run replays from its scenario alone.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -150,6 +151,29 @@ TEST_CASE("mc: a failing run is in the failures table and the others finish") {
   CHECK(summary["metrics"]["simple_kf.sigma_deg"]["n"] == 10 - failed);
 }
 
+TEST_CASE("mc: a run whose estimates diverge to NaN is a failed run, not a silent NaN") {
+  Sandbox box;
+  const auto scenario = box.write("c.yaml", kCampaign);
+  const fs::path dir = box.path("n");
+  REQUIRE(box.gpsatt("mc " + scenario.string() +
+                     " --runs 6 -q --set 'estimators.0.process_noise_std_deg=!choice [0.015, "
+                     "1e200]' --out " +
+                     dir.string())
+              .exit_code == 0);
+  const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
+  CHECK(summary["failed"].get<int>() > 0);
+  CHECK_THAT(slurp(dir / "failures.csv"), Contains("the metric simple_kf.sigma_deg is not finite"));
+  for (const auto& [name, m] : summary["metrics"].items()) {
+    INFO(name);
+    CHECK(std::isfinite(m["mean"].get<double>()));
+  }
+  // A --keep index out of range is bad input, before any run.
+  CHECK(box.gpsatt("mc " + scenario.string() + " --runs 2 --keep 99999999999999999999 --out " +
+                   box.path("k").string())
+            .exit_code == 2);
+  CHECK_FALSE(fs::exists(box.path("k")));
+}
+
 TEST_CASE("sweep: a grid of campaigns, its table and figures") {
   Sandbox box;
   const auto scenario = box.write("c.yaml", kCampaign);
@@ -173,6 +197,24 @@ TEST_CASE("sweep: a grid of campaigns, its table and figures") {
                      box.path("p1").string())
               .exit_code == 0);
   check_same(dir / "points" / "001", box.path("p1"));
+  // The same folder with other runs per point is refused, not mixed with the old points.
+  const auto again = box.gpsatt("sweep " + scenario.string() +
+                                " --runs 4 -q --grid 'estimators.0.process_noise_std_deg+"
+                                "estimators.1.process_noise_std_deg=0.005:0.02:2' --out " +
+                                dir.string());
+  CHECK(again.exit_code == 2);
+  CHECK_THAT(again.err, Contains("holds another campaign"));
+  // Without a seed in the scenario, one master seed is drawn for every point.
+  std::string unseeded = kCampaign;
+  unseeded.replace(unseeded.find("seed: 7\n"), 8, "");
+  const auto free_seed = box.write("u.yaml", unseeded);
+  REQUIRE(box.gpsatt("sweep " + free_seed.string() +
+                     " --runs 2 -q --grid estimators.0.measurement_noise_std_deg=0.1,0.3 --out " +
+                     box.path("u").string())
+              .exit_code == 0);
+  const auto seed0 = nlohmann::json::parse(slurp(box.path("u") / "points/000/campaign.json"));
+  const auto seed1 = nlohmann::json::parse(slurp(box.path("u") / "points/001/campaign.json"));
+  CHECK(seed0["seed"] == seed1["seed"]);
   // Bad grids: exit 2, nothing run.
   CHECK_THAT(box.gpsatt("sweep " + scenario.string() +
                         " --runs 2 --grid 'spacecraft.inertia=1,2' "
