@@ -84,6 +84,35 @@ TEST_CASE("mc: 1 and 2 threads, 2 merged shards and a resumed campaign give the 
   CHECK(box.gpsatt("mc " + s + " --runs 12 -q --out " + box.path("t1").string()).exit_code == 2);
 }
 
+TEST_CASE("mc: Ctrl-C keeps every finished run, exits 130, and --resume completes it") {
+  Sandbox box;
+  // Runs of 24 h with CVODE (0.3 s each): SIGINT once the first run is in the journal, while
+  // the other 19 are still to come.
+  std::string day = kCampaign;
+  day.replace(day.find("duration_s: 600\nintegrator: {method: exact}\n"), 44,
+              "duration_s: 86400\n");
+  const auto scenario = box.write("day.yaml", day);
+  const fs::path dir = box.path("i");
+  const std::string script = "( " + std::string(GPSATT_EXE) + " mc " + scenario.string() +
+                             " --runs 20 --threads 2 -q --out " + dir.string() + " 2>" +
+                             box.path("err").string() + " & pid=$!; " + "while [ ! -s " +
+                             (dir / "runs.jsonl").string() +
+                             " ]; do sleep 0.02; done; kill -INT $pid; wait $pid; echo $? > " +
+                             box.path("rc").string() + " )";
+  REQUIRE(std::system(("bash -c '" + script + "'").c_str()) == 0);
+  CHECK(slurp(box.path("rc")) == "130\n");
+  CHECK_THAT(slurp(box.path("err")), Contains("--resume"));
+  CHECK_FALSE(fs::exists(dir / "runs.csv"));
+  const std::string journal = slurp(dir / "runs.jsonl");
+  const auto finished = std::count(journal.begin(), journal.end(), '\n');
+  CHECK(finished >= 1);
+  CHECK(finished < 20);
+  REQUIRE(box.gpsatt("mc --resume " + dir.string() + " -q").exit_code == 0);
+  REQUIRE(box.gpsatt("mc " + scenario.string() + " --runs 20 -q --out " + box.path("u").string())
+              .exit_code == 0);
+  check_same(dir, box.path("u"));
+}
+
 TEST_CASE("mc: the summary's statistics, the drawn values and a replayed run") {
   Sandbox box;
   const auto scenario = box.write("c.yaml", kCampaign);
