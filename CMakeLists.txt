@@ -12,6 +12,14 @@ option(GPSATT_WERROR "Treat compiler warnings as errors" OFF)
 option(GPSATT_BUILD_TESTS "Build the Catch2 tests" ON)
 option(GPSATT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(GPSATT_MPI "Spread Monte Carlo campaigns over MPI ranks (OpenMPI)" ON)
+option(GPSATT_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(GPSATT_SANITIZE)
+  # Everything of ours instrumented (the Debian libraries are not); any finding aborts the
+  # test that made it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunnonlinsolfixedpoint

@@ -99,6 +99,15 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
     for (std::size_t i = 0; i < filters.size(); ++i) {
       epoch.estimates[i] =
           filters[i].step(epoch.raw_valid, epoch.raw_theta_rad, previous_torque_nm);
+      // A filter whose state or covariance overflowed (absurd process noise, inertia) ends
+      // the run as failed, with the time, rather than writing NaN into every later output.
+      const FilterEstimate& e = epoch.estimates[i];
+      if (e.valid && !(std::isfinite(e.theta_rad) && std::isfinite(e.theta_std_rad) &&
+                       std::isfinite(e.omega_rad_s))) {
+        throw NumericalError(t_s, "estimator '" + scenario.estimators[i].name +
+                                      "' diverged (a non-finite state or covariance): its "
+                                      "process noise or assumed inertia is out of range");
+      }
     }
     // Flight software: the feedback, from the attitude sensor or from an estimator.
     epoch.feedback = feedback.update(epoch.measurements);

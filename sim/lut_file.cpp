@@ -53,9 +53,8 @@ bool parse_finite_double(const std::string& text, double& value) {
   return r.ec == std::errc() && r.ptr == end && std::isfinite(value);
 }
 
-MultipathTable read_table(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the look-up table file");
+MultipathTable parse_table(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   std::string line;
   int number = 0;
   double cell_deg = 0.0;
@@ -148,6 +147,14 @@ MultipathTable read_table(const std::string& path) {
     table.set(i, j, value, static_cast<int>(samples));
   }
   return table;
+}
+
+MultipathTable read_table(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the look-up table file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_table(text.str(), path);
 }
 
 }  // namespace gpsatt

@@ -16,6 +16,8 @@ std::string format_table(const MultipathTable& table, int min_samples);
 
 // Throws InputError naming the file and line of what is wrong.
 MultipathTable read_table(const std::string& path);
+// The same from the file's text (tests, fuzzing); `origin` names it in messages.
+MultipathTable parse_table(const std::string& text, const std::string& origin);
 
 // The whole text as a finite number (std::from_chars: no leading space, no trailing junk).
 bool parse_finite_double(const std::string& text, double& value);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <numbers>
 #include <optional>
@@ -15,6 +16,33 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+// The first control character of a text, if any, and where: YAML holds printable text only
+// (YAML 1.2, 5.1), so one is refused before parsing. (yaml-cpp 0.7 can loop for ever on a NUL
+// inside a flow collection: found by fuzzing, tests/fuzz/regressions/scenario.)
+struct ControlCharacter {
+  int line = 1, column = 1;
+  std::string code;
+};
+std::optional<ControlCharacter> control_character(const std::string& text) {
+  ControlCharacter at;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F) {
+      char code[8];
+      std::snprintf(code, sizeof code, "0x%02X", c);
+      at.code = code;
+      return at;
+    }
+    if (c == '\n') {
+      ++at.line;
+      at.column = 1;
+    } else if ((c & 0xC0) != 0x80) {
+      ++at.column;  // a character, not a UTF-8 continuation byte
+    }
+  }
+  return std::nullopt;
+}
+
 // Applies one --set: walks (and creates) the maps along the dotted path, indexes lists by a
 // number, and puts the value (parsed as YAML, so lists and maps work too) at the end.
 void apply_override(YAML::Node& root, const std::string& argument, SourceMap& sources) {
@@ -25,6 +53,8 @@ void apply_override(YAML::Node& root, const std::string& argument, SourceMap& so
   if (equals == std::string::npos || equals == 0) fail("expected path.to.key=value");
   const std::string dotted = argument.substr(0, equals);
   const std::string text = argument.substr(equals + 1);
+  if (const auto bad = control_character(argument))
+    fail("a control character (" + bad->code + "): a value is printable text");
   YAML::Node value;
   try {
     value = YAML::Load(text);
@@ -400,6 +430,11 @@ void add_default_disturbances(YAML::Node& document) {
 }
 
 YAML::Node parse(const std::string& text, const std::string& origin) {
+  if (const auto bad = control_character(text)) {
+    throw InputError(origin + ":" + std::to_string(bad->line) + ":" + std::to_string(bad->column) +
+                     ": error: a control character (" + bad->code +
+                     ") in the scenario: a YAML file holds printable text only");
+  }
   try {
     std::vector<YAML::Node> documents = YAML::LoadAll(text);
     if (documents.size() > 1) {

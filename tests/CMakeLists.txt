@@ -58,6 +58,30 @@ if(GPSATT_MPI)
                    ${MPIEXEC_EXECUTABLE})
 endif()
 
+# libFuzzer targets (clang's -fsanitize=fuzzer, in the sanitizer build only): one program per
+# reader of user input, a bounded run each as a test, with the regressions found so far.
+if(GPSATT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(fuzz_seeds_scenario ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/scenario
+                          ${PROJECT_SOURCE_DIR}/scenarios)
+  set(fuzz_seeds_almanac ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/almanac)
+  set(fuzz_seeds_recorded ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/recorded)
+  set(fuzz_seeds_lut ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/lut)
+  set(fuzz_runs_scenario 6000)
+  set(fuzz_runs_almanac 20000)
+  set(fuzz_runs_recorded 20000)
+  set(fuzz_runs_lut 20000)
+  foreach(target scenario almanac recorded lut)
+    add_executable(fuzz_${target} fuzz/fuzz_inputs.cpp)
+    target_compile_definitions(fuzz_${target} PRIVATE FUZZ_FUNCTION=fuzz_${target})
+    target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(fuzz_${target} PRIVATE gpsatt_sim gpsatt_warnings)
+    add_test(NAME fuzz_${target}
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzz.sh $<TARGET_FILE:fuzz_${target}>
+                     ${target} ${fuzz_runs_${target}} ${fuzz_seeds_${target}})
+  endforeach()
+endif()
+
 add_test(NAME estimators_include_no_truth_model
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckEstimatorIncludes.cmake)

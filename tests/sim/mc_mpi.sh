@@ -19,8 +19,11 @@ estimators:
 YAML
 "$gpsatt" mc "$dir/c.yaml" --runs 9 --threads 2 -q --out "$dir/threads" >/dev/null
 # As root (CI), OpenMPI must be told that it is allowed; --oversubscribe lets 2 ranks run
-# on any machine.
-OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
+# on any machine. Under the sanitizer build, OpenMPI's own allocations (in its plugins,
+# unloaded by MPI_Finalize, so no suppression can name them) are not reported as leaks; every
+# other check stays on.
+mpi_asan="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
+ASAN_OPTIONS=$mpi_asan OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
   "$mpirun" -n 2 --oversubscribe "$gpsatt" mc "$dir/c.yaml" --runs 9 --threads 1 -q \
   --out "$dir/mpi" >/dev/null
 for f in runs.csv summary.json failures.csv; do
@@ -30,7 +33,7 @@ grep -q '"mpi_ranks": 2' "$dir/mpi/timing.json"
 # Without a seed in the scenario, rank 0 draws the master seed and every rank uses it: one
 # seed in the journal, that of campaign.json, and a replayed run draws the values of its row.
 sed -i '/^seed:/d' "$dir/c.yaml"
-OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
+ASAN_OPTIONS=$mpi_asan OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
   "$mpirun" -n 2 --oversubscribe "$gpsatt" mc "$dir/c.yaml" --runs 4 --threads 1 -q \
   --out "$dir/free" >/dev/null
 seeds=$(grep -o '"seed":[0-9]*' "$dir/free/runs.jsonl" | sort -u)

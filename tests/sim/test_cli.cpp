@@ -161,6 +161,20 @@ TEST_CASE("a diverging loop exits 1 with the time instead of writing NaN") {
   CHECK_FALSE(fs::exists(box.path("n")));
 }
 
+TEST_CASE("a filter that overflows exits 1 with the time and its name, not a silent NaN") {
+  Sandbox box;
+  // A process noise of 1e200 deg: its covariance overflows at the first prediction.
+  const auto file = box.write(
+      "q.yaml", std::string(kGood) +
+                    "raw_attitude: {source: statistical}\n"
+                    "estimators: [{name: wild, type: simple_kinematic, process_noise_std_deg: "
+                    "1e200}]\n");
+  const Result r = box.gpsatt("run " + file.string() + " --out " + box.path("q").string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Contains("run failed at t = 1 s") && Contains("estimator 'wild' diverged"));
+  CHECK_FALSE(fs::exists(box.path("q")));
+}
+
 TEST_CASE("output options: every n-th epoch; a rerun without time series leaves none behind") {
   Sandbox box;
   const auto file = box.write("good.yaml", kGood);

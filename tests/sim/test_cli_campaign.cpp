@@ -191,7 +191,7 @@ TEST_CASE("mc: a run whose estimates diverge to NaN is a failed run, not a silen
               .exit_code == 0);
   const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
   CHECK(summary["failed"].get<int>() > 0);
-  CHECK_THAT(slurp(dir / "failures.csv"), Contains("the metric simple_kf.sigma_deg is not finite"));
+  CHECK_THAT(slurp(dir / "failures.csv"), Contains("at t = 1 s: estimator 'simple_kf' diverged"));
   for (const auto& [name, m] : summary["metrics"].items()) {
     INFO(name);
     CHECK(std::isfinite(m["mean"].get<double>()));

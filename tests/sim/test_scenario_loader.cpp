@@ -113,8 +113,9 @@ TEST_CASE("bad input: each class names the file, line, column and key") {
                Contains("controller.reference.final_deg") && Contains("missing"));
   }
   SECTION("duplicate key") {
-    CHECK_THAT(error_of("name: x\nduration_s: 10\nspacecraft: {inertia_kgm2: 1, inertia_kgm2: 3}\n"),
-               Contains("s.yaml:3:31:") && Contains("given twice") && Contains("first at line 3"));
+    CHECK_THAT(
+        error_of("name: x\nduration_s: 10\nspacecraft: {inertia_kgm2: 1, inertia_kgm2: 3}\n"),
+        Contains("s.yaml:3:31:") && Contains("given twice") && Contains("first at line 3"));
     CHECK_THAT(error_of("name: x\nduration_s: 10\nname: y\n"),
                Contains("s.yaml:3:1:") && Contains("'name' given twice"));
   }
@@ -157,5 +158,26 @@ TEST_CASE("a missing scenario file is reported with its name") {
   } catch (const InputError& e) {
     CHECK_THAT(std::string(e.what()),
                Contains("/nonexistent/scenario.yaml") && Contains("cannot open"));
+  }
+}
+
+TEST_CASE("a control character is refused with its place, before the YAML parser sees it") {
+  // A NUL in a flow collection made yaml-cpp 0.7 loop for ever (found by fuzz_scenario; the
+  // input is tests/fuzz/regressions/scenario/yaml_cpp_hang_on_nul.yaml).
+  const std::string hang("# The p\x01\0\0\0's\n  ,\0\0\0\0g: 0.09}\n}\n", 32);
+  try {
+    (void)gpsatt::load_scenario_text(hang, "h.yaml");
+    FAIL("a control character was accepted");
+  } catch (const gpsatt::InputError& e) {
+    CHECK_THAT(std::string(e.what()),
+               Catch::Matchers::Contains("h.yaml:1:8:") && Catch::Matchers::Contains("0x01"));
+  }
+  try {
+    (void)gpsatt::load_scenario_text("name: x\nduration_s: 1\n", "g.yaml",
+                                     {std::string("seed=1\x02", 7)});
+    FAIL("a control character in --set was accepted");
+  } catch (const gpsatt::InputError& e) {
+    CHECK_THAT(std::string(e.what()),
+               Catch::Matchers::Contains("--set") && Catch::Matchers::Contains("0x02"));
   }
 }

@@ -1,0 +1,80 @@
+// libFuzzer targets for every reader of user input. One program, the target chosen by the
+// FUZZ_TARGET compile definition (scenario, almanac, recorded, lut). Each reader must either
+// accept its input or throw its documented error (InputError, DataFileError); anything else
+// (a crash, a sanitizer report, another exception escaping, a hang) is a finding.
+//
+// scenario: the input is a scenario's YAML; lines "#set KEY=VALUE" in it are also passed as
+//   --set overrides, and its dispersions are read and drawn as a campaign does.
+// almanac: YUMA and SEM parsers on the same text.
+// recorded: the recorded error-stream reader.
+// lut: the look-up-table reader.
+#include <cstddef>
+#include <cstdint>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "models/gps/almanac.hpp"
+#include "models/multipath.hpp"
+#include "sim/dispersion.hpp"
+#include "sim/lut_file.hpp"
+#include "sim/scenario_loader.hpp"
+
+namespace {
+
+[[maybe_unused]] void fuzz_scenario(const std::string& text) {
+  std::vector<std::string> overrides;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("#set ", 0) == 0) overrides.push_back(line.substr(5));
+  try {
+    gpsatt::ScenarioDocument doc = gpsatt::parse_scenario_document(text, "<fuzz>", overrides);
+    const auto dispersions = gpsatt::find_dispersions(doc.document, doc.sources);
+    std::vector<std::string> values;
+    for (const auto& d : dispersions) {
+      values.push_back(d.draw(1, 0));
+      (void)d.nominal();
+      (void)d.describe();
+    }
+    gpsatt::substitute_dispersions(doc.document, values);
+    const gpsatt::LoadedScenario loaded = gpsatt::read_scenario_document(doc);
+    (void)gpsatt::resolved_scenario_text(loaded.resolved);
+  } catch (const gpsatt::InputError&) {
+  } catch (const gpsatt::DataFileError&) {
+  }
+}
+
+[[maybe_unused]] void fuzz_almanac(const std::string& text) {
+  try {
+    (void)gpsatt::parse_yuma_almanac(text, "<fuzz>");
+  } catch (const gpsatt::DataFileError&) {
+  }
+  try {
+    (void)gpsatt::parse_sem_almanac(text, "<fuzz>");
+  } catch (const gpsatt::DataFileError&) {
+  }
+}
+
+[[maybe_unused]] void fuzz_recorded(const std::string& text) {
+  try {
+    const auto s = gpsatt::parse_recorded_stream(text, "<fuzz>", 1.0, true);
+    (void)s.at(0.0);
+    (void)s.at(1e6);
+  } catch (const gpsatt::DataFileError&) {
+  }
+}
+
+[[maybe_unused]] void fuzz_lut(const std::string& text) {
+  try {
+    (void)gpsatt::parse_table(text, "<fuzz>");
+  } catch (const gpsatt::InputError&) {
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  FUZZ_FUNCTION(text);
+  return 0;
+}
