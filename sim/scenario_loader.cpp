@@ -17,8 +17,8 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 // The first control character of a text, if any, and where: YAML holds printable text only
-// (YAML 1.2, 5.1), so one is refused before parsing. (yaml-cpp 0.7 can loop for ever on a NUL
-// inside a flow collection: found by fuzzing, tests/fuzz/regressions/scenario.)
+// (YAML 1.2, 5.1), so one is refused before parsing, with its place (yaml-cpp's own messages
+// for them are unhelpful; the first input fuzzing hung on had NULs next to a stray ',').
 struct ControlCharacter {
   int line = 1, column = 1;
   std::string code;
@@ -429,11 +429,72 @@ void add_default_disturbances(YAML::Node& document) {
   }
 }
 
+// A ',' beginning a line outside any [ ] or { } (and outside quotes, comments and block
+// scalars), and where: yaml-cpp 0.7 loops for ever on one at the top level or in a block
+// sequence (", b" or "- a\n, b"; found by fuzzing, tests/fuzz/regressions/scenario), and a
+// scenario never needs one, so it is refused before parsing.
+std::optional<std::pair<int, int>> stray_flow_entry(const std::string& text) {
+  int depth = 0, line = 1;
+  bool in_single = false, in_double = false;
+  int block_indent = -1;  // the indentation of the key a block scalar (| or >) belongs to
+  std::size_t i = 0;
+  while (i < text.size()) {
+    // A line: its indentation, then its content.
+    std::size_t indent = 0;
+    while (i + indent < text.size() && text[i + indent] == ' ') ++indent;
+    std::size_t end = text.find('\n', i);
+    if (end == std::string::npos) end = text.size();
+    const bool blank = i + indent >= end;
+    if (block_indent >= 0 && (blank || static_cast<int>(indent) > block_indent)) {
+      i = end + 1;
+      ++line;
+      continue;
+    }
+    block_indent = -1;
+    if (!blank && text[i + indent] == ',' && depth == 0 && !in_single && !in_double)
+      return std::pair{line, static_cast<int>(indent) + 1};
+    char last = ' ';
+    for (std::size_t k = i + indent; k < end; ++k) {
+      const char ch = text[k];
+      if (in_double) {
+        if (ch == '\\')
+          ++k;
+        else if (ch == '"')
+          in_double = false;
+        continue;
+      }
+      if (in_single) {
+        if (ch == '\'') in_single = false;
+        continue;
+      }
+      if (ch == '#' && (k == i + indent || text[k - 1] == ' ' || text[k - 1] == '\t')) break;
+      if (ch == '"') in_double = true;
+      if (ch == '\'') in_single = true;
+      if (ch == '[' || ch == '{') ++depth;
+      if ((ch == ']' || ch == '}') && depth > 0) --depth;
+      if (ch != ' ' && ch != '\t') last = ch;
+      if ((ch == '|' || ch == '>') && depth == 0)
+        last = '|';
+      else if (last == '|' && (ch == '+' || ch == '-' || (ch >= '0' && ch <= '9')))
+        last = '|';
+    }
+    if (last == '|' && depth == 0 && !in_single && !in_double)
+      block_indent = static_cast<int>(indent);
+    i = end + 1;
+    ++line;
+  }
+  return std::nullopt;
+}
+
 YAML::Node parse(const std::string& text, const std::string& origin) {
   if (const auto bad = control_character(text)) {
     throw InputError(origin + ":" + std::to_string(bad->line) + ":" + std::to_string(bad->column) +
                      ": error: a control character (" + bad->code +
                      ") in the scenario: a YAML file holds printable text only");
+  }
+  if (const auto at = stray_flow_entry(text)) {
+    throw InputError(origin + ":" + std::to_string(at->first) + ":" + std::to_string(at->second) +
+                     ": error: YAML syntax: a ',' outside a [...] or {...} list");
   }
   try {
     std::vector<YAML::Node> documents = YAML::LoadAll(text);

@@ -162,8 +162,8 @@ TEST_CASE("a missing scenario file is reported with its name") {
 }
 
 TEST_CASE("a control character is refused with its place, before the YAML parser sees it") {
-  // A NUL in a flow collection made yaml-cpp 0.7 loop for ever (found by fuzz_scenario; the
-  // input is tests/fuzz/regressions/scenario/yaml_cpp_hang_on_nul.yaml).
+  // The first input fuzz_scenario hung on (NULs next to a stray ','; yaml-cpp 0.7 loops on
+  // the ','): tests/fuzz/regressions/scenario/yaml_cpp_hang_on_nul.yaml.
   const std::string hang("# The p\x01\0\0\0's\n  ,\0\0\0\0g: 0.09}\n}\n", 32);
   try {
     (void)gpsatt::load_scenario_text(hang, "h.yaml");
@@ -172,6 +172,22 @@ TEST_CASE("a control character is refused with its place, before the YAML parser
     CHECK_THAT(std::string(e.what()),
                Catch::Matchers::Contains("h.yaml:1:8:") && Catch::Matchers::Contains("0x01"));
   }
+  // A ',' starting a line at the top level or in a block sequence made yaml-cpp loop for ever
+  // too (fuzz_scenario: tests/fuzz/regressions/scenario/yaml_cpp_hang_on_comma.yaml).
+  for (const std::string& comma : {std::string("#cp).\n, Teg:  []\n"), std::string(", b\n"),
+                                   std::string("name: x\nlist:\n  - a\n  , b\n")}) {
+    try {
+      (void)gpsatt::load_scenario_text(comma, "c.yaml");
+      FAIL("a stray ',' was accepted");
+    } catch (const gpsatt::InputError& e) {
+      CHECK_THAT(std::string(e.what()), Catch::Matchers::Contains("a ',' outside"));
+    }
+  }
+  // and the ',' where it belongs is untouched: in lists, quotes, comments and block scalars.
+  CHECK_NOTHROW(gpsatt::load_scenario_text(
+      "name: x # a, b\nduration_s: 10\ndisturbances: [\n  {type: constant, torque_nm: 0}\n  , "
+      "{type: constant, torque_nm: 0}]\nmetrics: {skip_initial_s: 0}\n",
+      "ok.yaml"));
   try {
     (void)gpsatt::load_scenario_text("name: x\nduration_s: 1\n", "g.yaml",
                                      {std::string("seed=1\x02", 7)});
