@@ -468,8 +468,14 @@ std::optional<std::pair<int, int>> stray_flow_entry(const std::string& text) {
         continue;
       }
       if (ch == '#' && (k == i + indent || text[k - 1] == ' ' || text[k - 1] == '\t')) break;
-      if (ch == '"') in_double = true;
-      if (ch == '\'') in_single = true;
+      // A quote opens a quoted scalar only where a scalar starts (mid-scalar, as in
+      // "the paper's", it is a plain character).
+      const char before = k == i + indent ? ' ' : text[k - 1];
+      const bool scalar_start = (before == ' ' || before == '[' || before == '{' || before == ',') &&
+                                (last == ' ' || last == ':' || last == '-' || last == '[' ||
+                                 last == '{' || last == ',' || last == '?');
+      if (ch == '"' && scalar_start) in_double = true;
+      if (ch == '\'' && scalar_start) in_single = true;
       if (ch == '[' || ch == '{') ++depth;
       if ((ch == ']' || ch == '}') && depth > 0) --depth;
       if (ch != ' ' && ch != '\t') last = ch;

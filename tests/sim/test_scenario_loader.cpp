@@ -175,7 +175,8 @@ TEST_CASE("a control character is refused with its place, before the YAML parser
   // A ',' starting a line at the top level or in a block sequence made yaml-cpp loop for ever
   // too (fuzz_scenario: tests/fuzz/regressions/scenario/yaml_cpp_hang_on_comma.yaml).
   for (const std::string& comma : {std::string("#cp).\n, Teg:  []\n"), std::string(", b\n"),
-                                   std::string("name: x\nlist:\n  - a\n  , b\n")}) {
+                                   std::string("name: x\nlist:\n  - a\n  , b\n"),
+                                   std::string("1 er' #0.led ft:\n  , forhe\n")}) {
     try {
       (void)gpsatt::load_scenario_text(comma, "c.yaml");
       FAIL("a stray ',' was accepted");
@@ -185,7 +186,7 @@ TEST_CASE("a control character is refused with its place, before the YAML parser
   }
   // and the ',' where it belongs is untouched: in lists, quotes, comments and block scalars.
   CHECK_NOTHROW(gpsatt::load_scenario_text(
-      "name: x # a, b\nduration_s: 10\ndisturbances: [\n  {type: constant, torque_nm: 0}\n  , "
+      "name: 'x'\nseed: 1 # the paper's, at 1 s\nduration_s: 10\ndisturbances: [\n  {type: constant, torque_nm: 0}\n  , "
       "{type: constant, torque_nm: 0}]\nmetrics: {skip_initial_s: 0}\n",
       "ok.yaml"));
   try {

@@ -1,0 +1,2 @@
+1 er' #0.led ft:
+  , forhe
