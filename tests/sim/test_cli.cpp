@@ -175,6 +175,23 @@ TEST_CASE("a filter that overflows exits 1 with the time and its name, not a sil
   CHECK_FALSE(fs::exists(box.path("q")));
 }
 
+TEST_CASE("a disk that fills during the run: exit 1, a clear message, no file half-written") {
+  Sandbox box;
+  // The file-size limit (ulimit -f, 64 KiB) stands for a full disk: writes past it fail with
+  // EFBIG, as they would with ENOSPC (SIGXFSZ ignored, as the shell's trap leaves it).
+  const auto file = box.write("full.yaml", "name: full\nseed: 1\nduration_s: 3600\n");
+  const fs::path out = box.path("full");
+  const std::string command = "bash -c \"trap '' XFSZ; ulimit -f 64; " + std::string(GPSATT_EXE) +
+                              " run " + file.string() + " --out " + out.string() + " >" +
+                              box.path("o").string() + " 2>" + box.path("e").string() + "\"";
+  const int status = std::system(command.c_str());
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 1);
+  CHECK_THAT(slurp(box.path("e")),
+             Contains("cannot write") && Contains("timeseries.csv") && Contains("disk full?"));
+  CHECK_FALSE(fs::exists(out));  // the folder it made is gone, and with it every temporary
+}
+
 TEST_CASE("output options: every n-th epoch; a rerun without time series leaves none behind") {
   Sandbox box;
   const auto file = box.write("good.yaml", kGood);
