@@ -133,19 +133,14 @@ Definition define(const std::string& path, const std::string& text,
   Definition d;
   d.scenario_path = std::filesystem::absolute(path).lexically_normal().string();
   d.scenario_text = text;
-  ScenarioDocument doc = parse_scenario_document(text, path, overrides);
-  d.dispersions = find_dispersions(doc.document, doc.sources);
-  std::vector<std::string> nominal;
-  for (const Dispersion& x : d.dispersions) nominal.push_back(x.nominal());
-  substitute_dispersions(doc.document, nominal);
-  const LoadedScenario loaded = read_scenario_document(doc);
+  d.dispersions = scenario_dispersions(text, path, overrides);
+  const std::vector<std::string> nominal = nominal_values(d.dispersions);
+  const LoadedScenario loaded = load_scenario_with_values(text, path, overrides, nominal);
   for (std::size_t k = 0; k < d.dispersions.size(); ++k) {
     for (std::size_t v = 1; v < d.dispersions[k].values.size(); ++v) {
-      ScenarioDocument other = parse_scenario_document(text, path, overrides);
       std::vector<std::string> values = nominal;
       values[k] = d.dispersions[k].values[v];
-      substitute_dispersions(other.document, values);
-      (void)read_scenario_document(other);
+      (void)load_scenario_with_values(text, path, overrides, values);
     }
   }
   d.seed = loaded.scenario.seed;
@@ -163,11 +158,7 @@ Definition definition_from(const Json& j, const std::string& text) {
   std::vector<std::string> overrides = j["overrides"].get<std::vector<std::string>>();
   // The scenario's text is the copy; its relative paths are from where it was.
   Definition d;
-  {
-    ScenarioDocument doc =
-        parse_scenario_document(text, j["scenario_path"].get<std::string>(), overrides);
-    d.dispersions = find_dispersions(doc.document, doc.sources);
-  }
+  d.dispersions = scenario_dispersions(text, j["scenario_path"].get<std::string>(), overrides);
   d.scenario_path = j["scenario_path"].get<std::string>();
   d.scenario_text = text;
   d.overrides = overrides;
@@ -227,9 +218,8 @@ std::string execute_run(const Definition& d, std::int64_t index,
     line["drawn"] = drawn;
     std::vector<std::string> overrides = d.overrides;
     overrides.push_back("run_index=" + std::to_string(index));
-    ScenarioDocument doc = parse_scenario_document(d.scenario_text, d.scenario_path, overrides);
-    substitute_dispersions(doc.document, values);
-    const LoadedScenario loaded = read_scenario_document(doc);
+    const LoadedScenario loaded =
+        load_scenario_with_values(d.scenario_text, d.scenario_path, overrides, values);
     const Json summary = d.keeps(index)
                              ? run_scenario(loaded, folder / "runs" / std::to_string(index)).summary
                              : run_summary(loaded);
@@ -760,7 +750,11 @@ RatioEstimate ratio_of_means(const std::vector<double>& a, const std::vector<dou
   return r;
 }
 
-CampaignOutcome run_campaign(const CampaignOptions& options) {
+namespace {
+
+// Checks the options, defines the campaign and writes its folder's campaign.yaml and
+// campaign.json: what starting a campaign does on one process, or on MPI's rank 0.
+std::pair<Definition, std::filesystem::path> create_campaign(const CampaignOptions& options) {
   if (options.runs < 1) throw InputError("--runs: error: a campaign needs at least 1 run");
   if (options.shard_count < 1 || options.shard_index < 0 ||
       options.shard_index >= options.shard_count)
@@ -777,11 +771,18 @@ CampaignOutcome run_campaign(const CampaignOptions& options) {
   if (std::filesystem::exists(folder / "campaign.json"))
     throw OutputError(folder.string() +
                       " holds a campaign already: complete it with gpsatt mc --resume " +
-                      folder.string() + ", or choose another --out");
+                      folder.string() + " (as one process), or choose another --out");
   OutputFolder output(folder);
   write_file_atomically(folder, "campaign.yaml", d.scenario_text);
   write_file_atomically(folder, "campaign.json", d.to_json().dump(2) + "\n");
   output.keep();
+  return {d, folder};
+}
+
+}  // namespace
+
+CampaignOutcome run_campaign(const CampaignOptions& options) {
+  const auto [d, folder] = create_campaign(options);
   return execute(d, folder, options.threads, options.max_runs, options.quiet);
 }
 
@@ -790,27 +791,14 @@ CampaignOutcome run_campaign(const CampaignOptions& options, const MpiWorld& wor
   if (options.shard_count > 1)
     throw InputError(
         "--shard: error: under mpirun the ranks are the shards; give one or the other");
-  if (options.runs < 1) throw InputError("--runs: error: a campaign needs at least 1 run");
-  check_keep(options.keep);
   // Rank 0 defines the campaign (drawing the master seed if the scenario has none) and writes
   // its folder; every rank then takes rank 0's definition, so all draw from one seed.
   std::string json_text, yaml_text;
-  std::filesystem::path folder = options.out;
+  std::filesystem::path folder;
   on_all_ranks(world, "reading the scenario", [&] {
     if (world.rank() != 0) return;
-    Definition d = define(options.scenario_path, read_scenario_file_text(options.scenario_path),
-                          options.overrides);
-    d.runs = options.runs;
-    d.keep = options.keep;
-    if (folder.empty()) folder = std::filesystem::path("results") / (d.name + "-mc");
-    if (std::filesystem::exists(folder / "campaign.json"))
-      throw OutputError(folder.string() +
-                        " holds a campaign already; choose another --out (or --resume it "
-                        "as one process)");
-    OutputFolder output(folder);
-    write_file_atomically(folder, "campaign.yaml", d.scenario_text);
-    write_file_atomically(folder, "campaign.json", d.to_json().dump(2) + "\n");
-    output.keep();
+    const auto [d, made] = create_campaign(options);
+    folder = made;
     json_text = d.to_json().dump();
     yaml_text = d.scenario_text;
   });

@@ -10,22 +10,6 @@
 namespace gpsatt {
 namespace {
 
-const char* kind_name(Dispersion::Kind kind) {
-  switch (kind) {
-    case Dispersion::Kind::normal:
-      return "normal";
-    case Dispersion::Kind::truncated_normal:
-      return "truncated_normal";
-    case Dispersion::Kind::uniform:
-      return "uniform";
-    case Dispersion::Kind::log_uniform:
-      return "log_uniform";
-    case Dispersion::Kind::choice:
-      return "choice";
-  }
-  return "?";
-}
-
 // Φ(x), the standard normal distribution function.
 double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
@@ -225,7 +209,7 @@ std::string Dispersion::describe() const {
       return text + ")";
     }
   }
-  return kind_name(kind);
+  return "?";
 }
 
 std::vector<Dispersion> find_dispersions(const YAML::Node& document, const SourceMap& sources) {
@@ -267,6 +251,30 @@ void substitute_dispersions(YAML::Node& document, const std::vector<std::string>
     node = values[next++];
     node.SetTag("?");
   }
+}
+
+}  // namespace gpsatt
+
+namespace gpsatt {
+
+std::vector<Dispersion> scenario_dispersions(const std::string& text, const std::string& origin,
+                                             const std::vector<std::string>& overrides) {
+  const ScenarioDocument doc = parse_scenario_document(text, origin, overrides);
+  return find_dispersions(doc.document, doc.sources);
+}
+
+std::vector<std::string> nominal_values(const std::vector<Dispersion>& dispersions) {
+  std::vector<std::string> out;
+  for (const Dispersion& d : dispersions) out.push_back(d.nominal());
+  return out;
+}
+
+LoadedScenario load_scenario_with_values(const std::string& text, const std::string& origin,
+                                         const std::vector<std::string>& overrides,
+                                         const std::vector<std::string>& values) {
+  ScenarioDocument doc = parse_scenario_document(text, origin, overrides);
+  substitute_dispersions(doc.document, values);
+  return read_scenario_document(doc);
 }
 
 }  // namespace gpsatt

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/scenario_loader.hpp"
 #include "sim/yaml_reader.hpp"
 
 namespace gpsatt {
@@ -52,5 +53,16 @@ std::vector<Dispersion> find_dispersions(const YAML::Node& document, const Sourc
 // Replaces each dispersion in `document` (a fresh parse: the nodes are changed in place) by
 // the given value texts, in the order find_dispersions returned them.
 void substitute_dispersions(YAML::Node& document, const std::vector<std::string>& values);
+
+// A scenario's text (with its --set) and its dispersions.
+std::vector<Dispersion> scenario_dispersions(const std::string& text, const std::string& origin,
+                                             const std::vector<std::string>& overrides);
+// Each dispersion's nominal value, in order.
+std::vector<std::string> nominal_values(const std::vector<Dispersion>& dispersions);
+// The scenario with its dispersions replaced by `values` (in scenario_dispersions' order),
+// validated as a single run's: what a campaign's run, its checks and `validate` load.
+LoadedScenario load_scenario_with_values(const std::string& text, const std::string& origin,
+                                         const std::vector<std::string>& overrides,
+                                         const std::vector<std::string>& values);
 
 }  // namespace gpsatt

@@ -264,14 +264,11 @@ int main(int argc, char** argv) {
     if (validate->parsed()) {
       // A campaign's scenario is valid if it is at every dispersion's nominal value: printed
       // there, with the distributions listed.
-      gpsatt::ScenarioDocument doc =
-          gpsatt::parse_scenario_document(gpsatt::read_scenario_file_text(scenario_path),
-                                          scenario_path, overrides_with_seed(overrides, seed));
-      const auto dispersions = gpsatt::find_dispersions(doc.document, doc.sources);
-      std::vector<std::string> nominal;
-      for (const auto& d : dispersions) nominal.push_back(d.nominal());
-      gpsatt::substitute_dispersions(doc.document, nominal);
-      const gpsatt::LoadedScenario loaded = gpsatt::read_scenario_document(doc);
+      const std::string text = gpsatt::read_scenario_file_text(scenario_path);
+      const auto with_seed = overrides_with_seed(overrides, seed);
+      const auto dispersions = gpsatt::scenario_dispersions(text, scenario_path, with_seed);
+      const gpsatt::LoadedScenario loaded = gpsatt::load_scenario_with_values(
+          text, scenario_path, with_seed, gpsatt::nominal_values(dispersions));
       std::cout << gpsatt::resolved_scenario_text(loaded.resolved);
       for (const auto& d : dispersions)
         std::cout << "# dispersed (shown at its nominal value): " << d.path << ": " << d.describe()
