@@ -18,6 +18,7 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "sim/dispersion.hpp"
@@ -516,7 +517,8 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
   const auto start = std::chrono::steady_clock::now();
   std::atomic<std::size_t> next{0};
   std::mutex journal_mutex;  // guards the journal file, the counts and the progress line
-  bool write_failed = false;
+  std::atomic<bool> write_failed{false};  // a full disk: the workers stop taking runs
+  std::size_t written = 0;                // runs whose journal line went out whole
   double last_print = -1.0;
   {
     InterruptGuard guard;
@@ -524,14 +526,18 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
     for (int w = 0; w < threads; ++w) {
       workers.emplace_back([&] {
         for (;;) {
-          if (g_interrupted.load()) return;
+          if (g_interrupted.load() || write_failed.load()) return;
           const std::size_t k = next.fetch_add(1);
           if (k >= todo.size()) return;
           const std::string line = execute_run(d, todo[k], folder);
           const std::lock_guard lock(journal_mutex);
+          if (write_failed.load()) return;
           if (std::fwrite(line.data(), 1, line.size(), journal) != line.size() ||
-              std::fflush(journal) != 0)
+              std::fflush(journal) != 0) {
             write_failed = true;
+            return;
+          }
+          ++written;
           ++part.finished;
           const double elapsed =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -549,8 +555,14 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
   }  // the workers join here
   if (show && part.finished > 0) std::fprintf(stderr, "\n");
   const bool closed = std::fclose(journal) == 0;
-  if (write_failed || !closed)
-    throw OutputError("cannot write " + (folder / journal_name).string() + " (disk full?)");
+  // Not an input error: the runs journalled whole before it are kept (a line cut short is
+  // dropped on reading), and --resume completes the campaign once there is room.
+  if (write_failed.load() || !closed)
+    throw std::runtime_error("cannot write " + (folder / journal_name).string() +
+                             " (disk full?); the " + std::to_string(done.runs().size() + written) +
+                             " runs journalled before it are kept: make room, then gpsatt mc "
+                             "--resume " +
+                             folder.string());
   part.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return part;
 }

@@ -47,8 +47,11 @@ target_compile_definitions(test_cli PRIVATE GPSATT_EXE="$<TARGET_FILE:gpsatt>"
 add_dependencies(test_cli gpsatt)
 
 # A test that needs the shared data and finds it absent says "skipped:" and is counted skipped.
+# --warn NoTests: a test whose name CTest cannot pass back to Catch (a ';' in it) matches no test
+# case and fails, instead of passing without running.
 foreach(t test_models test_estimators test_sim test_cli)
-  catch_discover_tests(${t} TEST_PREFIX "${t}: " PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: ")
+  catch_discover_tests(${t} TEST_PREFIX "${t}: " EXTRA_ARGS --warn NoTests
+                       PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: ")
 endforeach()
 
 # The campaign over 2 MPI ranks gives the bytes of the threaded one.

@@ -241,7 +241,7 @@ TEST_CASE("the iteration reaches the fixed point where the bound is below 1, one
   }
 }
 
-TEST_CASE("lookups near empty cells keep a bounded gradient; grids must divide the sphere") {
+TEST_CASE("lookups near empty cells keep a bounded gradient, and grids must divide the sphere") {
   // Two diagonal corners filled, 0 and 0.05 cycles: near the empty corners the renormalised
   // value is finite, and the gradient must stay within the largest edge difference over a
   // cell (no edge holds two values here, so zero), not grow as 1/distance.

@@ -192,7 +192,7 @@ TEST_CASE("a disk that fills during the run: exit 1, a clear message, no file ha
   CHECK_FALSE(fs::exists(out));  // the folder it made is gone, and with it every temporary
 }
 
-TEST_CASE("output options: every n-th epoch; a rerun without time series leaves none behind") {
+TEST_CASE("output options: every n-th epoch, and a rerun without time series leaves none behind") {
   Sandbox box;
   const auto file = box.write("good.yaml", kGood);
   REQUIRE(box.gpsatt("run " + file.string() + " --out " + box.path("o").string() +

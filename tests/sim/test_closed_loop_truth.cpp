@@ -235,7 +235,7 @@ TEST_CASE("the feedback noise has the configured sigma") {
   CHECK(std::abs(sum / n) < 4.5 * 0.1 * kDeg / std::sqrt(n));
 }
 
-TEST_CASE("same seed, same run; another seed, other noise") {
+TEST_CASE("same seed, same run, and another seed, other noise") {
   const auto a = run(kPaperLoop, {"duration_s=200"});
   const auto b = run(kPaperLoop, {"duration_s=200"});
   const auto c = run(kPaperLoop, {"duration_s=200", "seed=4"});
