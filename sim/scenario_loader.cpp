@@ -429,10 +429,13 @@ void add_default_disturbances(YAML::Node& document) {
   }
 }
 
-// A ',' beginning a line outside any [ ] or { } (and outside quotes, comments and block
-// scalars), and where: yaml-cpp 0.7 loops for ever on one at the top level or in a block
-// sequence (", b" or "- a\n, b"; found by fuzzing, tests/fuzz/regressions/scenario), and a
-// scenario never needs one, so it is refused before parsing.
+// A ',' outside any [ ] or { } (and outside quotes, comments and block scalars) that begins
+// a token: at the start of a line, or right after a quoted scalar, a flow collection or a
+// node property (a tag, anchor or alias). yaml-cpp 0.7 loops for ever on one at the top level
+// or in a block sequence (", b", "- a\n, b", "[a], b", "'a', b", "!t, b", "&a !t, b"; found
+// by fuzzing, tests/fuzz/regressions/scenario). Elsewhere it is a syntax error all the same,
+// and a scenario never needs one, so it is refused before parsing. (A ',' inside a plain
+// scalar, as in "a, b", begins no token and is left alone.)
 std::optional<std::pair<int, int>> stray_flow_entry(const std::string& text) {
   int depth = 0, line = 1;
   bool in_single = false, in_double = false;
@@ -454,30 +457,47 @@ std::optional<std::pair<int, int>> stray_flow_entry(const std::string& text) {
     if (!blank && text[i + indent] == ',' && depth == 0 && !in_single && !in_double)
       return std::pair{line, static_cast<int>(indent) + 1};
     char last = ' ';
+    bool after_node = false;   // a quoted scalar, a flow collection or a property just ended
+    bool in_property = false;  // within a tag (!t), an anchor (&a) or an alias (*a)
     for (std::size_t k = i + indent; k < end; ++k) {
       const char ch = text[k];
       if (in_double) {
         if (ch == '\\')
           ++k;
         else if (ch == '"')
-          in_double = false;
+          in_double = false, after_node = depth == 0;
         continue;
       }
       if (in_single) {
-        if (ch == '\'') in_single = false;
+        if (ch == '\'') in_single = false, after_node = depth == 0;
         continue;
       }
       if (ch == '#' && (k == i + indent || text[k - 1] == ' ' || text[k - 1] == '\t')) break;
+      if (ch == ',' && depth == 0 && (after_node || in_property))
+        return std::pair{line, static_cast<int>(k - i) + 1};
+      if (in_property) {
+        if (ch != ' ' && ch != '\t') continue;
+        in_property = false;
+        after_node = true;
+        last = ' ';  // a node may start after its properties
+      }
       // A quote opens a quoted scalar only where a scalar starts (mid-scalar, as in
       // "the paper's", it is a plain character).
       const char before = k == i + indent ? ' ' : text[k - 1];
-      const bool scalar_start = (before == ' ' || before == '[' || before == '{' || before == ',') &&
-                                (last == ' ' || last == ':' || last == '-' || last == '[' ||
-                                 last == '{' || last == ',' || last == '?');
+      const bool scalar_start =
+          (before == ' ' || before == '[' || before == '{' || before == ',') &&
+          (last == ' ' || last == ':' || last == '-' || last == '[' || last == '{' || last == ',' ||
+           last == '?');
       if (ch == '"' && scalar_start) in_double = true;
       if (ch == '\'' && scalar_start) in_single = true;
+      if ((ch == '!' || ch == '&' || ch == '*') && scalar_start && depth == 0) in_property = true;
       if (ch == '[' || ch == '{') ++depth;
-      if ((ch == ']' || ch == '}') && depth > 0) --depth;
+      if ((ch == ']' || ch == '}') && depth > 0) {
+        --depth;
+        after_node = depth == 0;
+      } else if (ch != ' ' && ch != '\t') {
+        after_node = false;
+      }
       if (ch != ' ' && ch != '\t') last = ch;
       if ((ch == '|' || ch == '>') && depth == 0)
         last = '|';

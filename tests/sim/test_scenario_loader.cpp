@@ -184,11 +184,38 @@ TEST_CASE("a control character is refused with its place, before the YAML parser
       CHECK_THAT(std::string(e.what()), Catch::Matchers::Contains("a ',' outside"));
     }
   }
+  // So did a ',' right after a node at the top level: a tag, an anchor, a quoted scalar, a
+  // flow collection (the hour-long fuzz run, regressions/scenario/yaml_cpp_hang_after_tag.yaml).
+  // Each is refused at the ',' itself.
+  for (const auto& [text, column] :
+       std::vector<std::pair<std::string, int>>{{"!a, b\n", 3},
+                                                {"!a , b\n", 4},
+                                                {"&a !b, c\n", 6},
+                                                {"[a] , b\n", 5},
+                                                {"\"a\", b\n", 4},
+                                                {"'a', b\n", 4},
+                                                {"{a: 1}, b\n", 7},
+                                                {"name: x\n!t, b\n", 3}}) {
+    INFO(text);
+    try {
+      (void)gpsatt::load_scenario_text(text, "t.yaml");
+      FAIL("a stray ',' was accepted");
+    } catch (const gpsatt::InputError& e) {
+      CHECK_THAT(std::string(e.what()),
+                 Catch::Matchers::Contains("a ',' outside") &&
+                     Catch::Matchers::Contains(":" + std::to_string(column) + ":"));
+    }
+  }
+  // A ',' inside a plain scalar begins no token and is left alone, after a tag too (the name
+  // is then refused for its own reason).
+  CHECK_THROWS_WITH(gpsatt::load_scenario_text("name: !!str a, b\nduration_s: 1\n", "p.yaml"),
+                    Catch::Matchers::Contains("name: must be a plain name"));
   // and the ',' where it belongs is untouched: in lists, quotes, comments and block scalars.
-  CHECK_NOTHROW(gpsatt::load_scenario_text(
-      "name: 'x'\nseed: 1 # the paper's, at 1 s\nduration_s: 10\ndisturbances: [\n  {type: constant, torque_nm: 0}\n  , "
-      "{type: constant, torque_nm: 0}]\nmetrics: {skip_initial_s: 0}\n",
-      "ok.yaml"));
+  CHECK_NOTHROW(
+      gpsatt::load_scenario_text("name: 'x'\nseed: 1 # the paper's, at 1 s\nduration_s: "
+                                 "10\ndisturbances: [\n  {type: constant, torque_nm: 0}\n  , "
+                                 "{type: constant, torque_nm: 0}]\nmetrics: {skip_initial_s: 0}\n",
+                                 "ok.yaml"));
   try {
     (void)gpsatt::load_scenario_text("name: x\nduration_s: 1\n", "g.yaml",
                                      {std::string("seed=1\x02", 7)});
