@@ -96,6 +96,7 @@ add_library(gpsatt_sim STATIC
   sim/integrators.cpp
   sim/mpi_world.cpp
   sim/output_files.cpp
+  sim/paper.cpp
   sim/report.cpp
   sim/run.cpp
   sim/scenario_gps.cpp
@@ -118,6 +119,8 @@ endif()
 
 add_executable(gpsatt sim/main.cpp)
 target_link_libraries(gpsatt PRIVATE gpsatt_sim CLI11::CLI11 gpsatt_warnings)
+# gpsatt paper runs the project's own scenarios: by default those of this source tree.
+target_compile_definitions(gpsatt PRIVATE GPSATT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
 if(GPSATT_BUILD_TESTS)
   enable_testing()

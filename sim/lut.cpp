@@ -178,11 +178,17 @@ class StudyObserver final : public EpochObserver {
   std::array<Block, 33> blocks_{};
 };
 
+// The apply day's length: a day, or its first seconds (LutCommandOptions::apply_duration_s).
+double day_length(const LutCommandOptions& o) {
+  return o.apply_duration_s > 0.0 ? o.apply_duration_s : kDaySeconds;
+}
+
 // The overrides that make one apply day of the scenario: its start moved on by whole days,
 // one day long, its own seed, and the table (if any) with its lookup.
 std::vector<std::string> apply_day_overrides(const Scenario& base, int day,
                                              const std::string& table_path,
-                                             const std::string& lookup, bool iterate) {
+                                             const std::string& lookup, bool iterate,
+                                             double day_s) {
   int week = base.gps.start_week;
   double tow = base.gps.start_tow_s + (day - 1) * kDaySeconds;
   while (tow >= 604800.0) {
@@ -190,7 +196,7 @@ std::vector<std::string> apply_day_overrides(const Scenario& base, int day,
     ++week;
   }
   std::vector<std::string> o = {
-      "duration_s=" + format_double(kDaySeconds),
+      "duration_s=" + format_double(day_s),
       "gps.start={week: " + std::to_string(week) + ", tow_s: " + format_double(tow) + "}",
       "seed=" + std::to_string(base.seed + static_cast<std::uint64_t>(day - 1))};
   if (base.gps.almanac.source.rfind("builtin", 0) == 0) {
@@ -392,7 +398,7 @@ std::string lut_apply(const LutCommandOptions& o, const std::string& table_path,
       load(o, apply_day_overrides(
                   base.scenario, d, table_path,
                   base.scenario.gps.software.lut.lookup_at_known_attitude ? "known" : "estimate",
-                  base.scenario.gps.software.lut.iterate));
+                  base.scenario.gps.software.lut.iterate, day_length(o)));
   const RunReport report = run_scenario(loaded, folder_of(o, base.scenario, "apply"));
   return format_run_table(report);
 }
@@ -417,7 +423,7 @@ std::string lut_study(const LutCommandOptions& o) {
       std::max(1, static_cast<int>(std::lround(b.lut.budget_average_s / b.sample_time_s)));
   const auto run_day = [&](const std::string& table, const std::string& lookup, bool iterate) {
     const LoadedScenario day =
-        load(o, apply_day_overrides(b, b.lut.apply_day, table, lookup, iterate));
+        load(o, apply_day_overrides(b, b.lut.apply_day, table, lookup, iterate, day_length(o)));
     StudyObserver observer(block, day.scenario.sample_time_ns);
     run_closed_loop(day.scenario, day.scenario.run_index, observer);
     return observer;
@@ -432,7 +438,7 @@ std::string lut_study(const LutCommandOptions& o) {
   // compensated in one pass; the exact eigenvalue shows whether iterating would have diverged.
   StudyObserver stress = [&] {
     std::vector<std::string> extra =
-        apply_day_overrides(b, b.lut.apply_day, path_of(cells[0]), "estimate", true);
+        apply_day_overrides(b, b.lut.apply_day, path_of(cells[0]), "estimate", true, day_length(o));
     extra.push_back("gps.antennas.elevation_mask_deg=" + format_double(b.lut.stress_mask_deg));
     const LoadedScenario day = load(o, extra);
     StudyObserver observer(block, day.scenario.sample_time_ns);
@@ -442,11 +448,12 @@ std::string lut_study(const LutCommandOptions& o) {
   // The standard output folders of the apply day: without a table, and with the finest
   // table under the scenario's own lookup and iteration settings.
   const LutConfig& own = b.gps.software.lut;
-  run_scenario(load(o, apply_day_overrides(b, b.lut.apply_day, "", "estimate", false)),
-               folder.path() / "apply_none");
+  run_scenario(
+      load(o, apply_day_overrides(b, b.lut.apply_day, "", "estimate", false, day_length(o))),
+      folder.path() / "apply_none");
   run_scenario(load(o, apply_day_overrides(b, b.lut.apply_day, path_of(cells[0]),
                                            own.lookup_at_known_attitude ? "known" : "estimate",
-                                           own.iterate)),
+                                           own.iterate, day_length(o))),
                folder.path() / "apply");
 
   if (none.before.all().count() == 0 || known[0].after.all().count() == 0) {

@@ -25,6 +25,8 @@ struct LutCommandOptions {
   std::filesystem::path out_dir;       // empty: results/<name>-lut-<command>
   // build: recorded survey runs (folders with observations.csv) instead of simulating one.
   std::vector<std::filesystem::path> from_runs;
+  // > 0: the apply day's first seconds only, not the whole day (gpsatt paper --duration-s).
+  double apply_duration_s = 0.0;
 };
 
 // Each returns the text printed. Throw InputError for bad input.

@@ -16,6 +16,7 @@
 #include "sim/lut.hpp"
 #include "sim/mpi_world.hpp"
 #include "sim/output_files.hpp"
+#include "sim/paper.hpp"
 #include "sim/report.hpp"
 #include "sim/run.hpp"
 #include "sim/scenario_loader.hpp"
@@ -180,6 +181,21 @@ int main(int argc, char** argv) {
   merge->add_option("shards", merge_shards, "The shards' campaign folders")->required();
   merge->add_option("--out", out_dir, "Merged campaign folder")->required();
 
+  gpsatt::PaperOptions paper_options;
+  paper_options.scenarios = GPSATT_SCENARIO_DIR;
+  CLI::App* paper = app.add_subcommand(
+      "paper", "Reproduce the paper: every table and figure, the paper's numbers beside ours");
+  paper->add_option("--out", paper_options.out, "Output folder (default: results/paper)");
+  paper->add_option("--runs", paper_options.runs,
+                    "Runs per campaign and per sweep point (default 20; 200 for the full study)");
+  paper->add_option("--threads", paper_options.threads, "Worker threads (default: one per core)");
+  paper->add_option("--duration-s", paper_options.duration_s,
+                    "Every run this long, the table surveyed for one day: a quick look (default: "
+                    "the scenarios' own, 24 h)");
+  paper->add_option("--scenarios", paper_options.scenarios,
+                    "The project's scenarios folder (default: the source tree's)");
+  paper->add_flag("--quiet,-q", paper_options.quiet, "Print nothing but errors and the tables");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -188,6 +204,10 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (paper->parsed()) {
+      std::cout << gpsatt::reproduce_paper(paper_options);
+      return 0;
+    }
     if (report_command->parsed()) {
       std::cout << gpsatt::report_run(run_dir);
       return 0;

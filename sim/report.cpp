@@ -189,6 +189,58 @@ bool snr_figures(const std::filesystem::path& dir, const std::filesystem::path& 
   return true;
 }
 
+// The paper's Fig. 2 from a run's observations.csv: the differential-phase error (and its
+// multipath part, from the truth columns) over the longest satellite pass. Streamed: each
+// PRN's current pass and the longest finished one are all that is held. Returns false when
+// the run has no observations.
+bool phase_figure(const std::filesystem::path& dir, const std::filesystem::path& data,
+                  const std::filesystem::path& figures, std::ostringstream& gp) {
+  const std::filesystem::path observations = dir / "observations.csv";
+  if (!std::filesystem::exists(observations)) return false;
+  CsvReader csv(observations);
+  const std::size_t c_t = csv.column("t_s"), c_prn = csv.column("prn"),
+                    c_error = csv.column("truth_phase_error_deg"),
+                    c_mp = csv.column("truth_multipath_deg");
+  struct Sample {
+    double t, error, multipath;
+  };
+  std::array<std::vector<Sample>, 33> current;
+  std::vector<Sample> longest;
+  int longest_prn = 0;
+  auto finish = [&](int prn) {
+    auto& pass = current[static_cast<std::size_t>(prn)];
+    if (pass.size() > longest.size()) {
+      longest.swap(pass);
+      longest_prn = prn;
+    }
+    pass.clear();
+  };
+  while (csv.next()) {
+    const auto& f = csv.fields();
+    const int prn = std::stoi(f[c_prn]);
+    if (prn < 1 || prn > 32 || f[c_error].empty()) continue;
+    const double t = std::stod(f[c_t]);
+    auto& pass = current[static_cast<std::size_t>(prn)];
+    if (!pass.empty() && t - pass.back().t > 10.0) finish(prn);
+    pass.push_back({t, std::stod(f[c_error]), std::stod(f[c_mp])});
+  }
+  for (int prn = 1; prn <= 32; ++prn) finish(prn);
+  if (longest.size() < 2) return false;
+  {
+    std::ofstream out(data / "fig2.dat");
+    for (const Sample& s : longest)
+      out << format_double(s.t) << ' ' << format_double(s.error) << ' '
+          << format_double(s.multipath) << '\n';
+  }
+  gp << "set output " << gnuplot_quote(figures / "fig2_differential_phase_error.png") << "\n"
+     << "set title 'Fig. 2: differential carrier-phase error, PRN " << longest_prn
+     << " over its longest pass'\nset xlabel 'time (s)'\nset ylabel 'error (deg of phase)'\n"
+     << "plot " << gnuplot_quote(data / "fig2.dat")
+     << " using 1:2 with lines lw 1 title 'total (multipath + receiver noise)', "
+     << gnuplot_quote(data / "fig2.dat") << " using 1:3 with lines lw 2 title 'multipath'\n";
+  return true;
+}
+
 // The figures of a look-up-table study (`gpsatt lut study`): one satellite's error before
 // and after compensation on the apply day (the paper's Fig. 7), the table as a sky map, and
 // the error against the cell size.
@@ -433,14 +485,16 @@ std::string report_run(const std::filesystem::path& dir) {
     }
     gp << "\n";
   }
+  gp << "unset logscale\nset autoscale\n";
+  phase_figure(dir, data, figures, gp);
   snr_figures(dir, data, figures, gp);
   run_gnuplot(gp.str(), data);
   folder.keep();
   std::string listing = "wrote " + figures.string() + "/:";
   for (const char* f :
-       {"fig10_raw_attitude_error.png", "fig11_psd_segments.png", "fig12_psd_fit.png",
-        "fig15_estimation_errors.png", "error_vs_process_noise.png", "fig17_snr_derivative.png",
-        "snr_per_satellite.png"}) {
+       {"fig2_differential_phase_error.png", "fig10_raw_attitude_error.png",
+        "fig11_psd_segments.png", "fig12_psd_fit.png", "fig15_estimation_errors.png",
+        "error_vs_process_noise.png", "fig17_snr_derivative.png", "snr_per_satellite.png"}) {
     if (std::filesystem::exists(figures / f)) listing += std::string(" ") + f;
   }
   return listing + "\n";

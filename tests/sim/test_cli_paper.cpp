@@ -1,0 +1,137 @@
+// gpsatt paper, reduced (3 h runs, 3 runs a campaign, a 1-day table survey): every table entry
+// present and finite, every figure a valid PNG, the entries the numbers of the studies' own
+// files, and the output folder's rules.
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <string>
+
+#include "cli_sandbox.hpp"
+
+using Catch::Matchers::Contains;
+using gpsatt::test::Sandbox;
+using gpsatt::test::slurp;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A PNG: the signature, an IHDR chunk first (13 bytes, width and height > 0), IEND last.
+// (From the PNG specification, ISO/IEC 15948, sections 5.2 and 11.2.)
+bool valid_png(const fs::path& p, std::string* why) {
+  const std::string b = slurp(p);
+  auto be32 = [&](std::size_t at) {
+    return (static_cast<std::uint32_t>(static_cast<unsigned char>(b[at])) << 24) |
+           (static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 1])) << 16) |
+           (static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 2])) << 8) |
+           static_cast<std::uint32_t>(static_cast<unsigned char>(b[at + 3]));
+  };
+  if (b.size() < 8 + 25 + 12) return *why = "too short", false;
+  if (b.compare(0, 8, std::string("\x89PNG\r\n\x1a\n", 8)) != 0) return *why = "signature", false;
+  if (be32(8) != 13 || b.compare(12, 4, "IHDR") != 0) return *why = "no IHDR first", false;
+  if (be32(16) == 0 || be32(20) == 0) return *why = "zero size", false;
+  const std::string iend("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+  if (b.compare(b.size() - 12, 12, iend) != 0) return *why = "no IEND last", false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("gpsatt paper, reduced: every table entry finite, every figure a PNG") {
+  Sandbox box;
+  const fs::path out = box.path("paper");
+  const auto r =
+      box.gpsatt("paper --out " + out.string() + " --runs 3 --duration-s 10800 --threads 2 -q");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json paper = nlohmann::json::parse(slurp(out / "paper.json"));
+  const std::string report = slurp(out / "report.md");
+  CHECK(paper["schema"] == "gpsatt.paper.v1");
+  CHECK(paper["runs"] == 3);
+
+  // The six tables, each entry with a finite figure of ours; where the paper gives one, an
+  // interval; where ours differs, a reason. Every entry is in the printed tables and report.
+  REQUIRE(paper["tables"].size() == 6);
+  std::size_t entries = 0, figures = 0;
+  std::set<std::string> pngs;
+  for (const auto& t : paper["tables"]) {
+    INFO(t["title"].get<std::string>());
+    CHECK_THAT(report, Contains("## " + t["title"].get<std::string>()));
+    CHECK_THAT(r.out, Contains(t["title"].get<std::string>()));
+    REQUIRE(t["entries"].size() >= 4);
+    for (const auto& e : t["entries"]) {
+      const std::string q = e["quantity"].get<std::string>();
+      INFO(q);
+      ++entries;
+      REQUIRE(e["ours"].is_number());  // a NaN is written as null
+      CHECK(std::isfinite(e["ours"].get<double>()));
+      CHECK_THAT(report, Contains("| " + q));
+      CHECK_THAT(r.out, Contains(q));
+      if (!e["ci95"][0].is_null()) {
+        CHECK(e["ci95"][0].get<double>() <= e["ours"].get<double>());
+        CHECK(e["ours"].get<double>() <= e["ci95"][1].get<double>());
+      }
+      if (!e["paper_interval"][0].is_null())
+        CHECK(e["paper_interval"][0].get<double>() <= e["paper_interval"][1].get<double>());
+      const std::string verdict = e["verdict"].get<std::string>();
+      CHECK((verdict == "agrees" || verdict == "close" || verdict == "differs" ||
+             (verdict.empty() && e["paper_interval"][0].is_null())));
+      if (verdict == "close" || verdict == "differs") {
+        REQUIRE(e.contains("why"));
+        CHECK_FALSE(e["why"].get<std::string>().empty());
+      }
+    }
+    REQUIRE(t["figures"].is_array());
+    for (const auto& f : t["figures"]) {
+      ++figures;
+      pngs.insert(f["path"].get<std::string>());
+    }
+  }
+  CHECK(entries >= 50);
+  // The paper's Figs. 2, 7, 10, 11, 12, 15 and 17 and the sweep's, each a valid PNG, each in
+  // the report.
+  for (const char* needed :
+       {"fig2_", "fig7_", "fig10_", "fig11_", "fig12_", "fig15_", "fig17_", "sweep_ratio"}) {
+    INFO(needed);
+    CHECK(std::any_of(pngs.begin(), pngs.end(),
+                      [&](const std::string& p) { return p.find(needed) != std::string::npos; }));
+  }
+  CHECK(figures == pngs.size());
+  for (const auto& p : pngs) {
+    INFO(p);
+    std::string why;
+    REQUIRE(fs::exists(out / p));
+    CHECK(valid_png(out / p, &why));
+    INFO(why);
+    CHECK_THAT(report, Contains("](" + p + ")"));
+  }
+  // and every image the report shows is one of them.
+  const std::regex image(R"(!\[[^\]]*\]\(([^)]+)\))");
+  for (auto m = std::sregex_iterator(report.begin(), report.end(), image);
+       m != std::sregex_iterator(); ++m)
+    CHECK(pngs.count((*m)[1].str()) == 1);
+
+  // The entries are the studies' own numbers (the files beside the report).
+  const auto ground = nlohmann::json::parse(slurp(out / "ground" / "summary.json"));
+  const auto kinematic = nlohmann::json::parse(slurp(out / "kinematic" / "summary.json"));
+  CHECK(paper["tables"][0]["entries"][0]["ours"].get<double>() ==
+        ground["metrics"]["phase"]["sigma_deg"].get<double>());
+  CHECK(paper["tables"][2]["entries"][2]["ours"].get<double>() ==
+        kinematic["metrics"]["multipath_kf.sigma_deg"]["mean"].get<double>());
+  CHECK(kinematic["runs"] == 3);
+  CHECK(ground["duration_s"].get<double>() == 10800.0);
+
+  // A folder with other files is refused before any work; a run too short for the
+  // identification too.
+  fs::create_directories(box.path("other"));
+  const auto other = box.write("other/notes.txt", "mine");
+  const auto refused = box.gpsatt("paper --out " + box.path("other").string() + " --runs 3");
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.err, Contains("holds other files"));
+  CHECK(slurp(other) == "mine");
+  CHECK(box.gpsatt("paper --out " + box.path("short").string() + " --duration-s 600").exit_code ==
+        2);
+  CHECK_FALSE(fs::exists(box.path("short")));
+}
