@@ -326,7 +326,7 @@ std::string report_lut_study(const std::filesystem::path& dir, const nlohmann::j
 
 }  // namespace
 
-std::string report_run(const std::filesystem::path& dir) {
+std::string report_run(const std::filesystem::path& dir, bool process_noise_sweep) {
   {
     std::ifstream in(dir / "summary.json");
     if (in) {
@@ -405,7 +405,8 @@ std::string report_run(const std::filesystem::path& dir) {
   bool sweep = false;
   {
     const LoadedScenario loaded = load_scenario_file((dir / "scenario.yaml").string());
-    if (!loaded.scenario.estimators.empty() && loaded.scenario.feedback.estimator < 0) {
+    if (process_noise_sweep && !loaded.scenario.estimators.empty() &&
+        loaded.scenario.feedback.estimator < 0) {
       sweep = true;
       std::ofstream out(data / "sweep.dat");
       for (int i = 0; i <= 16; ++i) {
