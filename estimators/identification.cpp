@@ -6,18 +6,30 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
 
 namespace gpsatt {
 namespace {
 
+// FFTW's planner is process-wide state: only fftw_execute may run on several threads at
+// once, so making and destroying plans is serialised here (gpsatt paper identifies and draws
+// runs side by side). The one lock stands for FFTW's own global state, not for ours.
+std::mutex& fftw_planner_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 // RAII for FFTW's aligned buffers and its plan.
 struct FftwFree {
   void operator()(void* p) const { fftw_free(p); }
 };
 struct FftwPlanDestroy {
-  void operator()(fftw_plan_s* p) const { fftw_destroy_plan(p); }
+  void operator()(fftw_plan_s* p) const {
+    const std::lock_guard lock(fftw_planner_mutex());
+    fftw_destroy_plan(p);
+  }
 };
 
 // Golden-section refinement of a one-dimensional cost on [lo, hi]: the middle of the last
@@ -52,8 +64,10 @@ PowerSpectrum welch_psd(std::span<const double> x, double T, int n) {
       static_cast<double*>(fftw_malloc(sizeof(double) * static_cast<std::size_t>(n))));
   std::unique_ptr<fftw_complex, FftwFree> out(static_cast<fftw_complex*>(
       fftw_malloc(sizeof(fftw_complex) * static_cast<std::size_t>(n / 2 + 1))));
-  std::unique_ptr<fftw_plan_s, FftwPlanDestroy> plan(
-      fftw_plan_dft_r2c_1d(n, in.get(), out.get(), FFTW_ESTIMATE));
+  std::unique_ptr<fftw_plan_s, FftwPlanDestroy> plan([&] {
+    const std::lock_guard lock(fftw_planner_mutex());
+    return fftw_plan_dft_r2c_1d(n, in.get(), out.get(), FFTW_ESTIMATE);
+  }());
   std::vector<double> window(static_cast<std::size_t>(n));
   double window_power = 0.0;
   for (int i = 0; i < n; ++i) {

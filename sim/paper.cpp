@@ -56,9 +56,9 @@ struct Entry {
   bool has_paper() const { return !std::isnan(paper_low); }
   // The verdict: "agrees" where ours (a campaign: its 95 % interval of the mean) reaches the
   // interval the paper's figure stands for; "close" where it reaches that interval widened by
-  // 5 % of the figure, about two standard deviations of a single 24 h run between seeds (1.4 to
-  // 5.5 % here), which is what each of the paper's figures is; "differs" beyond; "" where the
-  // paper gives nothing. A claim has its own verdict.
+  // 5 % of the figure, about two standard deviations of a single 24 h run between seeds (the
+  // report gives the campaigns' figure), which is what each of the paper's figures is;
+  // "differs" beyond; "" where the paper gives nothing. A claim has its own verdict.
   std::string verdict() const {
     if (agrees_override) return *agrees_override ? "agrees" : "differs";
     if (!has_paper()) return "";
@@ -254,20 +254,27 @@ Table phase_table(const std::filesystem::path& out, const std::string& span) {
   noise.why = "The scenario's receiver.phase_noise_std_mm sets it.";
   Entry mp = ours_only("… of which multipath", "deg", 2);
   mp.ours = number(ground, {"metrics", "multipath_phase", "sigma_deg"});
-  Entry ls = paper_figure("raw LS attitude error in orbit, 1σ", "0.20", "deg", 3);
+  Entry ls = paper_figure("raw attitude error, 1σ; ours: the GPS chain's LS attitude in orbit",
+                          "0.20", "deg", 3);
   ls.ours = number(leo, {"metrics", "raw", "sigma_deg"});
   ls.why =
       "The LEO reflectors (preset leo_spacecraft) were set so the GPS chain's LS error meets "
       "the paper's raw error, which its simulations took as given.";
-  Entry ea = paper_figure("identified generator a_mp (per 1 s sample)", "0.98", "", 3);
-  ea.ours = a;
+  // a_mp near 1 is judged by 1 − a_mp, the inverse of the correlation time in samples (0.98
+  // stands for 0.975–0.985, so 1 − a_mp for 0.015–0.025).
+  Entry ea = paper_range("identified generator: 1 − a_mp (per 1 s sample)", "0.02 (a_mp 0.98)",
+                         0.015, 0.025, "", 4);
+  ea.paper_value = 0.02;
+  ea.ours = 1.0 - a;
   Entry eb = paper_figure("identified generator b_mp", "0.044", "deg", 4);
   eb.ours = b;
   const double sigma = b / std::sqrt(1.0 - a * a);
   eb.why =
       "Ours is fitted to the LEO chain's own error, the paper's to ground data with its "
-      "frequencies scaled by 14; ours is slower (a nearer 1), so the same stationary σ (" +
-      fixed(sigma, 3) + " deg, the next row) needs a smaller b.";
+      "frequencies scaled by 14; ours is slower (a_mp " +
+      fixed(a, 3) + ", a correlation time of " + fixed(1.0 / (1.0 - a), 0) +
+      " s against 50 s), so about the same stationary σ (" + fixed(sigma, 3) +
+      " deg, the next row) needs a smaller b.";
   ea.why = eb.why;
   Entry es = paper_figure("… stationary σ = b/√(1 − a²)", "0.22", "deg", 3);
   es.ours = sigma;
@@ -300,7 +307,8 @@ Table lut_table(const std::filesystem::path& out) {
               (s["survey_days"].get<int>() == 1 ? " day" : " days") +
               " at the known attitude, applied on an independent day (its own seed), seed 1; "
               "the grid study for PRN " +
-              std::to_string(prn) + " (the paper's SV 4).";
+              std::to_string(prn) +
+              ", the satellite with the most samples (the paper's: its SV 4).";
   const double before = number(s, {"budget_deg", "before"});
   const double after = number(s, {"budget_deg", "after"});
   Entry b = paper_figure("differential-phase error before, 1σ", "10.8", "deg", 2);
@@ -318,13 +326,17 @@ Table lut_table(const std::filesystem::path& out) {
   r.ours = 100.0 * (1.0 - after / before);
   r.why = a.why;
   t.entries = {b, a, r};
-  const char* paper_grid[] = {"5.06", "6.09", "7.13"};
   const auto& tables = grid["tables"];
-  for (std::size_t k = 0; k < tables.size() && k < 3; ++k) {
+  for (std::size_t k = 0; k < tables.size(); ++k) {
     const double cell = tables[k]["cell_deg"].get<double>();
-    Entry g =
-        paper_figure("one satellite, " + fixed(cell, 0) + " × " + fixed(cell, 0) + " deg cells",
-                     paper_grid[k], "deg", 2);
+    // The paper's grid study: 1, 2 and 4 deg cells (a scenario with other cells has none).
+    const char* paper_cell = cell == 1.0   ? "5.06"
+                             : cell == 2.0 ? "6.09"
+                             : cell == 4.0 ? "7.13"
+                                           : "";
+    const std::string name =
+        "one satellite, " + format_double(cell) + " × " + format_double(cell) + " deg cells";
+    Entry g = *paper_cell ? paper_figure(name, paper_cell, "deg", 2) : ours_only(name, "deg", 2);
     g.ours = tables[k]["prn_sigma_deg"].get<double>();
     g.why =
         "One satellite's pass over one day: ours is another satellite in another sky, so "
@@ -350,7 +362,7 @@ Table lut_table(const std::filesystem::path& out) {
   Entry b4 = paper_figure("budget: from the initial-attitude uncertainty", "4.4", "deg", 2);
   b4.ours = number(s, {"budget_deg", "initial_attitude_uncertainty"});
   b4.why =
-      "Measured here, σ(table applied at the LS attitude)² − σ(at the known attitude)²; the "
+      "Measured here, √(σ(table applied at the LS attitude)² − σ(at the known attitude)²); the "
       "paper did not measure it but took half the adjacent-cell difference, which on our "
       "table gives " +
       fixed(number(s, {"budget_deg", "initial_attitude_uncertainty_paper_rule"}), 2) + " deg.";
@@ -380,8 +392,9 @@ Table filter_table(const std::filesystem::path& out, bool dynamical, std::int64_
               span +
               " "
               "a run, the mean with its 95 % interval; one process noise for both filters, set so "
-              "the simple filter meets the paper (the \"paper\" protocol). Then the same filters "
-              "on the physical GPS chain's LS attitude (leo_filters.yaml, seed 1).";
+              "the simple filter meets the paper (the \"paper\" protocol). Then the filters of "
+              "leo_filters.yaml on the physical GPS chain's LS attitude (seed 1): the same "
+              "process noise, the generator identified from the chain.";
   Entry raw = paper_figure("raw measurements, 1σ", "0.20", "deg", 4);
   from_campaign(raw, s, "raw.sigma_deg");
   raw.why =
@@ -389,7 +402,10 @@ Table filter_table(const std::filesystem::path& out, bool dynamical, std::int64_
       "the raw error is the paper's.";
   Entry simple = paper_figure("simple KF", dynamical ? "0.12" : "0.16", "deg", 4);
   from_campaign(simple, s, "simple_kf.sigma_deg");
-  simple.why = "Set: the process noise is chosen so this filter meets the paper.";
+  simple.why =
+      "Set: the process noise was chosen (bisection) so that this filter meets the paper in one "
+      "24 h run, seed 1; the mean over runs lies lower, one run scattering by a few per cent "
+      "between seeds.";
   Entry mp = paper_figure("multipath KF", dynamical ? "0.09" : "0.10", "deg", 4);
   from_campaign(mp, s, "multipath_kf.sigma_deg");
   const auto& ratio = s["ratio_multipath_over_simple"][variant];
@@ -416,18 +432,44 @@ Table filter_table(const std::filesystem::path& out, bool dynamical, std::int64_
   mp.why = why_ratio;
   rt.why = why_ratio;
   t.entries = {raw, simple, mp, rt};
+  if (dynamical) {
+    // The paper: "the improvement in going from simple to multipath KF was smaller than in the
+    // kinematic model case".
+    const auto kin = read_json(out / "kinematic" / "summary.json");
+    const double gain_kin =
+        100.0 * (1.0 - kin["ratio_multipath_over_simple"]["kinematic"]["ratio"].get<double>());
+    const double gain_dyn = 100.0 * (1.0 - rt.ours);
+    Entry order = ours_only("the multipath KF's gain, dynamical minus kinematic", "points", 1);
+    order.paper = "< 0 (25 against 37.5)";
+    order.ours = gain_dyn - gain_kin;
+    order.agrees_override = gain_dyn < gain_kin;
+    order.why = "Reversed here: " + fixed(gain_dyn, 1) + " % dynamical against " +
+                fixed(gain_kin, 1) +
+                " % kinematic, each under one process noise set so its simple filter meets the "
+                "paper. The gain follows the tuning (under best-each it is a few per cent, the "
+                "inertia table), and the paper does not give its dynamical tuning.";
+    t.entries.push_back(order);
+  }
   const std::string s_name = dynamical ? "simple_dyn" : "simple_kin";
   const std::string m_name = dynamical ? "multipath_dyn" : "multipath_kin";
   Entry gs = paper_figure("GPS chain: simple KF", dynamical ? "0.12" : "0.16", "deg", 4);
   gs.ours = number(leo, {"metrics", s_name.c_str(), "sigma_deg"});
   Entry gm = paper_figure("GPS chain: multipath KF", dynamical ? "0.09" : "0.10", "deg", 4);
   gm.ours = number(leo, {"metrics", m_name.c_str(), "sigma_deg"});
-  gs.why = gm.why =
-      "The filters keep the statistical tuning and the paper's generator; the chain's raw "
-      "error is " +
-      fixed(number(leo, {"metrics", "raw", "sigma_deg"}), 3) +
-      " deg but coloured differently (the identified generator above), so they do not meet "
-      "the paper's figures exactly.";
+  {
+    const YAML::Node leo_scenario = YAML::LoadFile((out / "leo" / "scenario.yaml").string());
+    const YAML::Node m = leo_scenario["estimators"][dynamical ? 3 : 1];
+    const YAML::Node sf = leo_scenario["estimators"][dynamical ? 2 : 0];
+    gs.why = gm.why =
+        "leo_filters.yaml gives the multipath filter the generator identified from the chain "
+        "(a_mp " +
+        fixed(m["a_mp"].as<double>(), 3) + ", b_mp " + fixed(m["b_mp_deg"].as<double>(), 4) +
+        " deg, white " + fixed(m["measurement_noise_std_deg"].as<double>(), 4) +
+        " deg) and the simple one the whole raw error (" +
+        fixed(sf["measurement_noise_std_deg"].as<double>(), 3) +
+        " deg), with the paper protocol's process noise: the chain's raw error is coloured "
+        "otherwise than the statistical one, so the filters do not meet the paper's figures.";
+  }
   t.entries.push_back(gs);
   t.entries.push_back(gm);
   if (!dynamical)
@@ -453,7 +495,7 @@ Table snr_table(const std::filesystem::path& out, const std::string& span) {
   k.ours = number(one, {"snr", "k_fit_over_geometry_r1", "median_ratio"});
   k.why = "The regression's slope is biased by the noise of the derivative.";
   Entry r1 = paper_range("one reflector: multipath removed by the causal compensation",
-                         "— (our target: ≥ 60)", 60.0, 100.0, "%", 1);
+                         "— (not the paper's: our target ≥ 60)", 60.0, 100.0, "%", 1);
   r1.ours = number(one, {"snr", "reduction_percent"});
   r1.why =
       "Causality and the target: the regression learns from the LS residual, not the "
@@ -462,16 +504,17 @@ Table snr_table(const std::filesystem::path& out, const std::string& span) {
   Entry share = paper_range("facility: share of time in R1", "20–30", 20.0, 30.0, "%", 1);
   share.ours = 100.0 * number(fac, {"snr", "regions", "R1", "share"});
   share.why =
-      "Our facility has several reflectors of comparable strength (the casing, the rod, the "
-      "parapet's edge, the wall), "
-      "and the classifier asks for a consistent slope over its whole window; the "
-      "paper labelled its plots by eye.";
+      "One reflector dominates (the motor casing, 0.38) but three weaker ones (the lightning "
+      "rod 0.17, the parapet's edge 0.12, the wall 0.08) add fringes of their own, and the "
+      "classifier asks for one consistent slope over its whole window; the paper labelled its "
+      "plots by eye.";
   Entry s2 = ours_only("facility: share in R2", "%", 1);
   s2.ours = 100.0 * number(fac, {"snr", "regions", "R2", "share"});
   Entry s3 = ours_only("facility: share in R3", "%", 1);
   s3.ours = 100.0 * number(fac, {"snr", "regions", "R3", "share"});
-  Entry all = paper_range("facility: multipath removed overall",
-                          "≈ 47 (Comp & Axelrad, IEEE TAES 1998)", 42.0, 52.0, "%", 1);
+  Entry all =
+      paper_range("facility: multipath removed overall",
+                  "— (not the paper's: Comp & Axelrad, IEEE TAES 1998, ≈ 47)", 42.0, 52.0, "%", 1);
   all.ours = number(fac, {"snr", "reduction_percent"});
   all.why =
       "Comp & Axelrad fit each reflection's parameters to the SNR through a calibrated "
@@ -526,7 +569,10 @@ Table inertia_table(const std::filesystem::path& out, std::int64_t runs) {
           "gain, J' error " + std::string(error > 0 ? "+" : "") + fixed(error, 0) + " %, " +
           (std::string(tuning) == "paper" ? "paper" : "best-each") + " tuning";
       Entry e;
-      if (error == 10.0) {
+      if (error == 0.0) {
+        // No mismatch: the paper's claim is about degraded models, so no claim here.
+        e = ours_only(label, "%", 1);
+      } else if (error == 10.0) {
         e = paper_range(label, "25 (1 − 0.09/0.12; 17–32 by the rounding)",
                         100.0 * (1.0 - 0.095 / 0.115), 100.0 * (1.0 - 0.085 / 0.125), "%", 1);
         e.paper_value = 25.0;
@@ -642,7 +688,24 @@ std::string text_tables(const std::vector<Table>& tables) {
   return o.str();
 }
 
+// How much one run's 1σ error scatters between seeds (std over mean, the filters' and the raw
+// error's, both campaigns): what each of the paper's single-run figures carries.
+std::pair<double, double> run_scatter_percent(const std::filesystem::path& out) {
+  double lo = 1e300, hi = 0.0;
+  for (const char* variant : {"kinematic", "dynamical"}) {
+    const auto s = read_json(out / variant / "summary.json");
+    for (const char* m : {"raw.sigma_deg", "simple_kf.sigma_deg", "multipath_kf.sigma_deg"}) {
+      const double r =
+          100.0 * s["metrics"][m]["std"].get<double>() / s["metrics"][m]["mean"].get<double>();
+      lo = std::min(lo, r);
+      hi = std::max(hi, r);
+    }
+  }
+  return {lo, hi};
+}
+
 std::string markdown(const std::vector<Table>& tables, const PaperOptions& o, double wall_s) {
+  const auto [scatter_lo, scatter_hi] = run_scatter_percent(o.out);
   std::ostringstream m;
   m << "# The paper reproduced\n\n"
     << "Pasetti & Giulicchi, *Experimental results on three multipath compensation techniques "
@@ -655,7 +718,9 @@ std::string markdown(const std::vector<Table>& tables, const PaperOptions& o, do
        "campaign, its 95 % interval of the mean) reaches the interval the paper's figure stands "
        "for: its rounding, or the range it gives. It is **close** where it reaches that "
        "interval widened by 5 % of the figure: each of the paper's figures is one 24 h run, "
-       "and one run scatters between seeds by 1.4 to 5.5 % (1σ) here. Beyond that it "
+       "and one run scatters between seeds by "
+    << fixed(scatter_lo, 1) << " to " << fixed(scatter_hi, 1)
+    << " % (1σ) here, from the campaigns. Beyond that it "
        "**differs**. Where it is close or differs, a note says why. A claim (the inertia rows) "
        "agrees where the point's interval reaches the +10 % point's. Every folder named below "
        "is beside this file, with each run's `scenario.yaml` (a campaign's `campaign.json`), "
@@ -773,17 +838,27 @@ std::string reproduce_paper(const PaperOptions& o) {
     c.quiet = true;
     return c;
   };
+  // A campaign's own failure message names `gpsatt mc --resume`; here the remedy is a rerun.
+  auto run_one = [](const CampaignOptions& c, const char* what) {
+    try {
+      if (!run_campaign(c).complete)
+        throw std::runtime_error(std::string("the ") + what + " did not complete");
+    } catch (const InputError&) {
+      throw;
+    } catch (const OutputError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      std::string m = e.what();
+      if (const auto cut = m.find("(disk full?)"); cut != std::string::npos)
+        m = m.substr(0, cut) + "(disk full?): make room, then run gpsatt paper again";
+      throw std::runtime_error(m);
+    }
+  };
   std::vector<Study> campaigns = {
       {"kinematic campaign",
-       [&] {
-         if (!run_campaign(campaign("paper_kinematic.yaml", out / "kinematic")).complete)
-           throw std::runtime_error("the kinematic campaign did not complete");
-       }},
+       [&] { run_one(campaign("paper_kinematic.yaml", out / "kinematic"), "kinematic campaign"); }},
       {"dynamical campaign",
-       [&] {
-         if (!run_campaign(campaign("paper_dynamical.yaml", out / "dynamical")).complete)
-           throw std::runtime_error("the dynamical campaign did not complete");
-       }},
+       [&] { run_one(campaign("paper_dynamical.yaml", out / "dynamical"), "dynamical campaign"); }},
       {"inertia-mismatch sweep",
        [&] {
          SweepOptions s;

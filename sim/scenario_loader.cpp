@@ -1,5 +1,7 @@
 #include "sim/scenario_loader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -429,87 +431,46 @@ void add_default_disturbances(YAML::Node& document) {
   }
 }
 
-// A ',' outside any [ ] or { } (and outside quotes, comments and block scalars) that begins
-// a token: at the start of a line, or right after a quoted scalar, a flow collection or a
-// node property (a tag, anchor or alias). yaml-cpp 0.7 loops for ever on one at the top level
-// or in a block sequence (", b", "- a\n, b", "[a], b", "'a', b", "!t, b", "&a !t, b"; found
-// by fuzzing, tests/fuzz/regressions/scenario). Elsewhere it is a syntax error all the same,
-// and a scenario never needs one, so it is refused before parsing. (A ',' inside a plain
-// scalar, as in "a, b", begins no token and is left alone.)
-std::optional<std::pair<int, int>> stray_flow_entry(const std::string& text) {
-  int depth = 0, line = 1;
-  bool in_single = false, in_double = false;
-  int block_indent = -1;  // the indentation of the key a block scalar (| or >) belongs to
-  std::size_t i = 0;
-  while (i < text.size()) {
-    // A line: its indentation, then its content.
-    std::size_t indent = 0;
-    while (i + indent < text.size() && text[i + indent] == ' ') ++indent;
-    std::size_t end = text.find('\n', i);
-    if (end == std::string::npos) end = text.size();
-    const bool blank = i + indent >= end;
-    if (block_indent >= 0 && (blank || static_cast<int>(indent) > block_indent)) {
-      i = end + 1;
-      ++line;
-      continue;
-    }
-    block_indent = -1;
-    if (!blank && text[i + indent] == ',' && depth == 0 && !in_single && !in_double)
-      return std::pair{line, static_cast<int>(indent) + 1};
-    char last = ' ';
-    bool after_node = false;   // a quoted scalar, a flow collection or a property just ended
-    bool in_property = false;  // within a tag (!t), an anchor (&a) or an alias (*a)
-    for (std::size_t k = i + indent; k < end; ++k) {
-      const char ch = text[k];
-      if (in_double) {
-        if (ch == '\\')
-          ++k;
-        else if (ch == '"')
-          in_double = false, after_node = depth == 0;
-        continue;
-      }
-      if (in_single) {
-        if (ch == '\'') in_single = false, after_node = depth == 0;
-        continue;
-      }
-      if (ch == '#' && (k == i + indent || text[k - 1] == ' ' || text[k - 1] == '\t')) break;
-      if (ch == ',' && depth == 0 && (after_node || in_property))
-        return std::pair{line, static_cast<int>(k - i) + 1};
-      if (in_property) {
-        if (ch != ' ' && ch != '\t') continue;
-        in_property = false;
-        after_node = true;
-        last = ' ';  // a node may start after its properties
-      }
-      // A quote opens a quoted scalar only where a scalar starts (mid-scalar, as in
-      // "the paper's", it is a plain character).
-      const char before = k == i + indent ? ' ' : text[k - 1];
-      const bool scalar_start =
-          (before == ' ' || before == '[' || before == '{' || before == ',') &&
-          (last == ' ' || last == ':' || last == '-' || last == '[' || last == '{' || last == ',' ||
-           last == '?');
-      if (ch == '"' && scalar_start) in_double = true;
-      if (ch == '\'' && scalar_start) in_single = true;
-      if ((ch == '!' || ch == '&' || ch == '*') && scalar_start && depth == 0) in_property = true;
-      if (ch == '[' || ch == '{') ++depth;
-      if ((ch == ']' || ch == '}') && depth > 0) {
-        --depth;
-        after_node = depth == 0;
-      } else if (ch != ' ' && ch != '\t') {
-        after_node = false;
-      }
-      if (ch != ' ' && ch != '\t') last = ch;
-      if ((ch == '|' || ch == '>') && depth == 0)
-        last = '|';
-      else if (last == '|' && (ch == '+' || ch == '-' || (ch >= '0' && ch <= '9')))
-        last = '|';
-    }
-    if (last == '|' && depth == 0 && !in_single && !in_double)
-      block_indent = static_cast<int>(indent);
-    i = end + 1;
-    ++line;
+// yaml-cpp 0.7's YAML::LoadAll loops for ever on a ',' that begins a token where a document's
+// node would start (", b", "!t, b", "[a] , b", "'a', b" at the top level; found by fuzzing,
+// tests/fuzz/regressions/scenario): it reads the ',' as an empty document without consuming
+// it, again and again, each one a node more in memory. So the documents are counted with
+// yaml-cpp's own parser, which is stopped at the second: that is refused, and where it starts
+// at a ',' the message says so. (A pre-scan of the text for such commas, tried first, could
+// not tell them from valid YAML such as "x: run[1], b" or a plain scalar's continuation.)
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  YAML::Mark last_start;
+  void OnDocumentStart(const YAML::Mark& mark) override { last_start = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// Throws InputError if the text holds more than one document (or a ',' that yaml-cpp reads as
+// endless empty ones).
+void check_one_document(const std::string& text, const std::string& origin) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  for (int documents = 0; parser.HandleNextDocument(counter);) {
+    if (++documents < 2) continue;
+    const YAML::Mark m = counter.last_start;
+    const std::string at = origin + ":" + std::to_string(m.line + 1) + ":" +
+                           std::to_string(m.column + 1) + ": error: ";
+    const auto pos = static_cast<std::size_t>(std::max(m.pos, 0));
+    if (pos < text.size() && text[pos] == ',')
+      throw InputError(at + "YAML syntax: a ',' outside a [...] or {...} list");
+    throw InputError(at + "a scenario file holds one YAML document, this is a second one");
   }
-  return std::nullopt;
 }
 
 YAML::Node parse(const std::string& text, const std::string& origin) {
@@ -518,19 +479,9 @@ YAML::Node parse(const std::string& text, const std::string& origin) {
                      ": error: a control character (" + bad->code +
                      ") in the scenario: a YAML file holds printable text only");
   }
-  if (const auto at = stray_flow_entry(text)) {
-    throw InputError(origin + ":" + std::to_string(at->first) + ":" + std::to_string(at->second) +
-                     ": error: YAML syntax: a ',' outside a [...] or {...} list");
-  }
   try {
-    std::vector<YAML::Node> documents = YAML::LoadAll(text);
-    if (documents.size() > 1) {
-      const YAML::Mark m = documents[1].Mark();
-      throw InputError(origin + ":" + std::to_string(m.line + 1) + ":" +
-                       std::to_string(m.column + 1) +
-                       ": error: a scenario file holds one YAML document, this is a second one");
-    }
-    return documents.empty() ? YAML::Node() : documents.front();
+    check_one_document(text, origin);
+    return YAML::Load(text);  // the first document alone: no loop over documents
   } catch (const YAML::ParserException& e) {
     throw InputError(origin + ":" + std::to_string(e.mark.line + 1) + ":" +
                      std::to_string(e.mark.column + 1) + ": error: YAML syntax: " + e.msg);

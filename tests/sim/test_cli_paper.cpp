@@ -7,7 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_sandbox.hpp"
 
@@ -65,8 +67,7 @@ TEST_CASE("gpsatt paper, reduced: every table entry finite, every figure a PNG")
       const std::string q = e["quantity"].get<std::string>();
       INFO(q);
       ++entries;
-      REQUIRE(e["ours"].is_number());  // a NaN is written as null
-      CHECK(std::isfinite(e["ours"].get<double>()));
+      REQUIRE(e["ours"].is_number());  // a NaN or an infinity is written as null
       CHECK_THAT(report, Contains("| " + q));
       CHECK_THAT(r.out, Contains(q));
       if (!e["ci95"][0].is_null()) {
@@ -113,13 +114,48 @@ TEST_CASE("gpsatt paper, reduced: every table entry finite, every figure a PNG")
        m != std::sregex_iterator(); ++m)
     CHECK(pngs.count((*m)[1].str()) == 1);
 
-  // The entries are the studies' own numbers (the files beside the report).
-  const auto ground = nlohmann::json::parse(slurp(out / "ground" / "summary.json"));
-  const auto kinematic = nlohmann::json::parse(slurp(out / "kinematic" / "summary.json"));
-  CHECK(paper["tables"][0]["entries"][0]["ours"].get<double>() ==
+  // The entries are the studies' own numbers (the files beside the report), one per table.
+  auto entry = [&](std::size_t table, const std::string& starts) {
+    for (const auto& e : paper["tables"][table]["entries"])
+      if (e["quantity"].get<std::string>().rfind(starts, 0) == 0) return e["ours"].get<double>();
+    FAIL("no entry '" << starts << "' in table " << table);
+    return 0.0;
+  };
+  const auto json = [&](const std::string& file) {
+    return nlohmann::json::parse(slurp(out / file));
+  };
+  const auto ground = json("ground/summary.json");
+  const auto kinematic = json("kinematic/summary.json");
+  const auto dynamical = json("dynamical/summary.json");
+  CHECK(entry(0, "differential-phase error") ==
         ground["metrics"]["phase"]["sigma_deg"].get<double>());
-  CHECK(paper["tables"][2]["entries"][2]["ours"].get<double>() ==
+  CHECK(entry(0, "raw attitude error") ==
+        json("leo/summary.json")["metrics"]["raw"]["sigma_deg"].get<double>());
+  CHECK(entry(1, "… after") == json("lut/summary.json")["budget_deg"]["after"].get<double>());
+  CHECK(entry(2, "multipath KF") ==
         kinematic["metrics"]["multipath_kf.sigma_deg"]["mean"].get<double>());
+  CHECK(entry(3, "multipath / simple") ==
+        dynamical["ratio_multipath_over_simple"]["dynamical"]["ratio"].get<double>());
+  CHECK(entry(4, "facility: share of time in R1") ==
+        100.0 * json("snr_facility/summary.json")["snr"]["regions"]["R1"]["share"].get<double>());
+  {  // the +10 % gain under the paper's tuning, from sweep.csv's ratio
+    std::ifstream sweep(out / "inertia" / "sweep.csv");
+    std::string line, header;
+    std::getline(sweep, header);
+    std::size_t column = 0;
+    for (std::size_t at = 0, c = 0; at != std::string::npos; at = header.find(',', at + 1), ++c)
+      if (header.compare(at == 0 ? 0 : at + 1, 16, "ratio_dynamical,") == 0) column = c;
+    REQUIRE(column > 0);
+    double ratio = -1.0;
+    while (std::getline(sweep, line)) {
+      std::vector<std::string> f;
+      std::stringstream row(line);
+      for (std::string x; std::getline(row, x, ',');) f.push_back(x);
+      if (f[1] == "10" && f[2] == "paper") ratio = std::stod(f[column]);
+    }
+    REQUIRE(ratio > 0.0);
+    CHECK(entry(5, "gain, J' error +10 %, paper") == Approx(100.0 * (1.0 - ratio)).epsilon(1e-12));
+  }
   CHECK(kinematic["runs"] == 3);
   CHECK(ground["duration_s"].get<double>() == 10800.0);
 
@@ -134,4 +170,22 @@ TEST_CASE("gpsatt paper, reduced: every table entry finite, every figure a PNG")
   CHECK(box.gpsatt("paper --out " + box.path("short").string() + " --duration-s 600").exit_code ==
         2);
   CHECK_FALSE(fs::exists(box.path("short")));
+
+  // An earlier reproduction is replaced: its study folders go, anything else stays. (Scenarios
+  // that do not parse stop the new one at its first study, after the folder was prepared.)
+  fs::create_directories(box.path("broken"));
+  for (const char* f : {"ground_facility.yaml", "leo_filters.yaml", "lut_ground.yaml",
+                        "paper_kinematic.yaml", "paper_dynamical.yaml", "snr_single_reflector.yaml",
+                        "snr_facility.yaml", "inertia_mismatch.yaml"})
+    box.write(std::string("broken/") + f, "name: [\n");
+  box.write("paper/mine.txt", "kept");
+  const auto again = box.gpsatt("paper --out " + out.string() + " --scenarios " +
+                                box.path("broken").string() + " --threads 1 -q");
+  CHECK(again.exit_code == 2);
+  CHECK_THAT(again.err, Contains("YAML syntax"));
+  for (const char* gone :
+       {"ground", "leo", "lut", "kinematic", "inertia", "report.md", "paper.json"})
+    CHECK_FALSE(fs::exists(out / gone));
+  CHECK(slurp(out / "mine.txt") == "kept");
+  CHECK(fs::exists(out / ".gpsatt-paper"));
 }

@@ -172,44 +172,41 @@ TEST_CASE("a control character is refused with its place, before the YAML parser
     CHECK_THAT(std::string(e.what()),
                Catch::Matchers::Contains("h.yaml:1:8:") && Catch::Matchers::Contains("0x01"));
   }
-  // A ',' starting a line at the top level or in a block sequence made yaml-cpp loop for ever
-  // too (fuzz_scenario: tests/fuzz/regressions/scenario/yaml_cpp_hang_on_comma.yaml).
-  for (const std::string& comma : {std::string("#cp).\n, Teg:  []\n"), std::string(", b\n"),
-                                   std::string("name: x\nlist:\n  - a\n  , b\n"),
-                                   std::string("1 er' #0.led ft:\n  , forhe\n")}) {
-    try {
-      (void)gpsatt::load_scenario_text(comma, "c.yaml");
-      FAIL("a stray ',' was accepted");
-    } catch (const gpsatt::InputError& e) {
-      CHECK_THAT(std::string(e.what()), Catch::Matchers::Contains("a ',' outside"));
-    }
-  }
-  // So did a ',' right after a node at the top level: a tag, an anchor, a quoted scalar, a
-  // flow collection (the hour-long fuzz run, regressions/scenario/yaml_cpp_hang_after_tag.yaml).
-  // Each is refused at the ',' itself.
-  for (const auto& [text, column] :
-       std::vector<std::pair<std::string, int>>{{"!a, b\n", 3},
-                                                {"!a , b\n", 4},
-                                                {"&a !b, c\n", 6},
-                                                {"[a] , b\n", 5},
-                                                {"\"a\", b\n", 4},
-                                                {"'a', b\n", 4},
-                                                {"{a: 1}, b\n", 7},
-                                                {"name: x\n!t, b\n", 3}}) {
+  // yaml-cpp 0.7's LoadAll loops for ever on a ',' where a document's node would start (it
+  // reads it as endless empty documents): at a line's start, or right after a top-level tag,
+  // anchor, quoted scalar or flow collection (fuzz_scenario, minutes and an hour of it:
+  // tests/fuzz/regressions/scenario/yaml_cpp_hang_*.yaml). The documents are counted with
+  // yaml-cpp's parser, stopped at the second, so each ends with an error at its place: the ','
+  // itself where the parser took it for a document, yaml-cpp's own message elsewhere.
+  for (const auto& [text, place] : std::vector<std::pair<std::string, std::string>>{
+           {"#cp).\n, Teg:  []\n", "c.yaml:2:1: error: YAML syntax: a ',' outside"},
+           {", b\n", "c.yaml:1:1: error: YAML syntax: a ',' outside"},
+           {"1 er' #0.led ft:\n  , forhe\n", "c.yaml:2:3: error: YAML syntax: a ',' outside"},
+           {"!a, b\n", "c.yaml:1:3: error: YAML syntax: a ',' outside"},
+           {"!a , b\n", "c.yaml:1:4: error: YAML syntax: a ',' outside"},
+           {"&a !b, c\n", "c.yaml:1:6: error: YAML syntax: a ',' outside"},
+           {"[a] , b\n", "c.yaml:1:5: error: YAML syntax: a ',' outside"},
+           {"\"a\", b\n", "c.yaml:1:4: error: YAML syntax: a ',' outside"},
+           {"'a', b\n", "c.yaml:1:4: error: YAML syntax: a ',' outside"},
+           {"{a: 1}, b\n", "c.yaml:1:7: error: YAML syntax: a ',' outside"},
+           {"name: x\nlist:\n  - a\n  , b\n", "c.yaml:4:3: error: YAML syntax:"},
+           {"name: x\n!t, b\n", "c.yaml:2:3: error: YAML syntax:"},
+           {"name: x\n---\nname: y\n",
+            "c.yaml:2:1: error: a scenario file holds one YAML "
+            "document, this is a second one"}}) {
     INFO(text);
-    try {
-      (void)gpsatt::load_scenario_text(text, "t.yaml");
-      FAIL("a stray ',' was accepted");
-    } catch (const gpsatt::InputError& e) {
-      CHECK_THAT(std::string(e.what()),
-                 Catch::Matchers::Contains("a ',' outside") &&
-                     Catch::Matchers::Contains(":" + std::to_string(column) + ":"));
-    }
+    CHECK_THROWS_WITH(gpsatt::load_scenario_text(text, "c.yaml"), Catch::Matchers::Contains(place));
   }
-  // A ',' inside a plain scalar begins no token and is left alone, after a tag too (the name
-  // is then refused for its own reason).
-  CHECK_THROWS_WITH(gpsatt::load_scenario_text("name: !!str a, b\nduration_s: 1\n", "p.yaml"),
-                    Catch::Matchers::Contains("name: must be a plain name"));
+  // Valid YAML with commas stays valid (each then fails for the missing name, not for YAML): a
+  // plain scalar with brackets, a plain scalar's continuation line starting with a quote, a
+  // verbatim tag, a ',' inside a plain scalar after a tag.
+  for (const std::string& text :
+       {std::string("x: d/run[1], b.csv\n"), std::string("x: a\n  'q', x\n"),
+        std::string("duration_s: !<tag:yaml.org,2002:int> 10\n"), std::string("x: !!str a, b\n")}) {
+    INFO(text);
+    CHECK_THROWS_WITH(gpsatt::load_scenario_text(text, "v.yaml"),
+                      Catch::Matchers::Contains("v.yaml:1:1: error: name: missing required key"));
+  }
   // and the ',' where it belongs is untouched: in lists, quotes, comments and block scalars.
   CHECK_NOTHROW(
       gpsatt::load_scenario_text("name: 'x'\nseed: 1 # the paper's, at 1 s\nduration_s: "
