@@ -134,7 +134,7 @@ TEST_CASE("bad input: each class names the file, line, column and key") {
   SECTION("empty file, second document") {
     CHECK_THAT(error_of(""), Contains("s.yaml:1:1:") && Contains("empty"));
     CHECK_THAT(error_of("name: x\nduration_s: 10\n---\nname: y\n"),
-               Contains("s.yaml:4:1:") && Contains("second"));
+               Contains("s.yaml:3:1:") && Contains("second"));
   }
   SECTION("YAML syntax") {
     CHECK_THAT(error_of("name: x\nduration_s: [10\n"), Contains("s.yaml:") && Contains("syntax"));
