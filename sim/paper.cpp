@@ -296,7 +296,7 @@ Table phase_table(const std::filesystem::path& out, const std::string& span) {
   return t;
 }
 
-Table lut_table(const std::filesystem::path& out) {
+Table lut_table(const std::filesystem::path& out, const std::string& span) {
   const auto s = read_json(out / "lut" / "summary.json");
   const auto& grid = s["grid"];
   const int prn = grid["prn"].get<int>();
@@ -305,7 +305,9 @@ Table lut_table(const std::filesystem::path& out) {
   t.setting = "gpsatt lut study scenarios/lut_ground.yaml: tables built from " +
               std::to_string(s["survey_days"].get<int>()) +
               (s["survey_days"].get<int>() == 1 ? " day" : " days") +
-              " at the known attitude, applied on an independent day (its own seed), seed 1; "
+              " at the known attitude, applied on an independent day (its own seed" +
+              (span == "24 h" ? std::string() : ", its first " + span) +
+              "), seed 1; "
               "the grid study for PRN " +
               std::to_string(prn) +
               ", the satellite with the most samples (the paper's: its SV 4).";
@@ -871,7 +873,7 @@ std::string reproduce_paper(const PaperOptions& o) {
   const std::string span =
       o.duration_s > 0 ? format_double(o.duration_s / 3600.0) + " h" : std::string("24 h");
   const std::vector<Table> tables = {phase_table(out, span),
-                                     lut_table(out),
+                                     lut_table(out, span),
                                      filter_table(out, false, o.runs, span),
                                      filter_table(out, true, o.runs, span),
                                      snr_table(out, span),
