@@ -518,7 +518,6 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
   std::atomic<std::size_t> next{0};
   std::mutex journal_mutex;  // guards the journal file, the counts and the progress line
   std::atomic<bool> write_failed{false};  // a full disk: the workers stop taking runs
-  std::size_t written = 0;                // runs whose journal line went out whole
   double last_print = -1.0;
   {
     InterruptGuard guard;
@@ -537,8 +536,7 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
             write_failed = true;
             return;
           }
-          ++written;
-          ++part.finished;
+          ++part.finished;  // its journal line went out whole
           const double elapsed =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           if (show && (elapsed - last_print > 0.5 || part.finished == todo.size())) {
@@ -559,7 +557,8 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
   // dropped on reading), and --resume completes the campaign once there is room.
   if (write_failed.load() || !closed)
     throw std::runtime_error("cannot write " + (folder / journal_name).string() +
-                             " (disk full?); the " + std::to_string(done.runs().size() + written) +
+                             " (disk full?); the " +
+                             std::to_string(done.runs().size() + part.finished) +
                              " runs journalled before it are kept: make room, then gpsatt mc "
                              "--resume " +
                              folder.string());

@@ -15,6 +15,7 @@
 #include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -459,16 +460,23 @@ Table filter_table(const std::filesystem::path& out, bool dynamical, std::int64_
   Entry gm = paper_figure("GPS chain: multipath KF", dynamical ? "0.09" : "0.10", "deg", 4);
   gm.ours = number(leo, {"metrics", m_name.c_str(), "sigma_deg"});
   {
-    const YAML::Node leo_scenario = YAML::LoadFile((out / "leo" / "scenario.yaml").string());
-    const YAML::Node m = leo_scenario["estimators"][dynamical ? 3 : 1];
-    const YAML::Node sf = leo_scenario["estimators"][dynamical ? 2 : 0];
+    // The filters as the run had them, from its resolved scenario, by name.
+    const Scenario leo_run = load_scenario_file((out / "leo" / "scenario.yaml").string()).scenario;
+    auto filter = [&](const std::string& name) -> const AttitudeFilterConfig& {
+      for (const auto& f : leo_run.estimators)
+        if (f.name == name) return f;
+      throw std::runtime_error((out / "leo" / "scenario.yaml").string() + ": no estimator '" +
+                               name + "'");
+    };
+    const AttitudeFilterConfig& m = filter(m_name);
+    const double to_deg = 180.0 / std::numbers::pi;
     gs.why = gm.why =
         "leo_filters.yaml gives the multipath filter the generator identified from the chain "
         "(a_mp " +
-        fixed(m["a_mp"].as<double>(), 3) + ", b_mp " + fixed(m["b_mp_deg"].as<double>(), 4) +
-        " deg, white " + fixed(m["measurement_noise_std_deg"].as<double>(), 4) +
+        fixed(m.a_mp, 3) + ", b_mp " + fixed(m.b_mp_rad * to_deg, 4) + " deg, white " +
+        fixed(m.measurement_noise_std_rad * to_deg, 4) +
         " deg) and the simple one the whole raw error (" +
-        fixed(sf["measurement_noise_std_deg"].as<double>(), 3) +
+        fixed(filter(s_name).measurement_noise_std_rad * to_deg, 3) +
         " deg), with the paper protocol's process noise: the chain's raw error is coloured "
         "otherwise than the statistical one, so the filters do not meet the paper's figures.";
   }

@@ -44,15 +44,25 @@ class Sandbox {
   }
   fs::path path(const std::string& name) const { return dir_ / name; }
 
-  Result gpsatt(const std::string& args) const {
-    const std::string command = std::string(GPSATT_EXE) + " " + args + " >" +
-                                (dir_ / "stdout").string() + " 2>" + (dir_ / "stderr").string();
+  Result gpsatt(const std::string& args) const { return run(std::string(GPSATT_EXE) + " " + args); }
+
+  // The same with the file-size limit (ulimit -f, KiB) standing for a disk that fills: writes
+  // past it fail with EFBIG as they would with ENOSPC (SIGXFSZ ignored, as the shell's trap
+  // leaves it).
+  Result gpsatt_on_small_disk(int kib, const std::string& args) const {
+    return run("bash -c \"trap '' XFSZ; ulimit -f " + std::to_string(kib) + "; " +
+               std::string(GPSATT_EXE) + " " + args + "\"");
+  }
+
+ private:
+  Result run(const std::string& command_line) const {
+    const std::string command =
+        command_line + " >" + (dir_ / "stdout").string() + " 2>" + (dir_ / "stderr").string();
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "stdout"),
             slurp(dir_ / "stderr")};
   }
 
- private:
   fs::path dir_;
 };
 

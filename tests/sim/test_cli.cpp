@@ -1,9 +1,7 @@
 // The gpsatt command as a user runs it: exit codes, messages, and the files it writes or not.
-#include <sys/wait.h>
 
 #include <array>
 #include <catch2/catch.hpp>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -177,17 +175,12 @@ TEST_CASE("a filter that overflows exits 1 with the time and its name, not a sil
 
 TEST_CASE("a disk that fills during the run: exit 1, a clear message, no file half-written") {
   Sandbox box;
-  // The file-size limit (ulimit -f, 64 KiB) stands for a full disk: writes past it fail with
-  // EFBIG, as they would with ENOSPC (SIGXFSZ ignored, as the shell's trap leaves it).
+  // 64 KiB of file size stands for the full disk.
   const auto file = box.write("full.yaml", "name: full\nseed: 1\nduration_s: 3600\n");
   const fs::path out = box.path("full");
-  const std::string command = "bash -c \"trap '' XFSZ; ulimit -f 64; " + std::string(GPSATT_EXE) +
-                              " run " + file.string() + " --out " + out.string() + " >" +
-                              box.path("o").string() + " 2>" + box.path("e").string() + "\"";
-  const int status = std::system(command.c_str());
-  CHECK(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 1);
-  CHECK_THAT(slurp(box.path("e")),
+  const Result r = box.gpsatt_on_small_disk(64, "run " + file.string() + " --out " + out.string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err,
              Contains("cannot write") && Contains("timeseries.csv") && Contains("disk full?"));
   CHECK_FALSE(fs::exists(out));  // the folder it made is gone, and with it every temporary
 }

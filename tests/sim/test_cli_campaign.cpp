@@ -1,7 +1,5 @@
 // gpsatt mc, merge and sweep as a user runs them: the same campaign gives the same bytes
 // whatever the threads, shards, ranks or interruptions; a run replays from its scenario alone.
-#include <sys/wait.h>
-
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
@@ -38,17 +36,6 @@ void check_same(const fs::path& a, const fs::path& b) {
     REQUIRE(fs::exists(b / f));
     CHECK(slurp(a / f) == slurp(b / f));
   }
-}
-
-// gpsatt ARGS with the file-size limit (ulimit -f, in KiB) standing for a disk that fills:
-// writes past it fail with EFBIG as they would with ENOSPC (SIGXFSZ ignored). Returns the exit
-// code; stderr goes to box/err.
-int gpsatt_on_small_disk(const Sandbox& box, int kib, const std::string& args) {
-  const std::string command = "bash -c \"trap '' XFSZ; ulimit -f " + std::to_string(kib) + "; " +
-                              std::string(GPSATT_EXE) + " " + args + " >" +
-                              box.path("out").string() + " 2>" + box.path("err").string() + "\"";
-  const int status = std::system(command.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 }  // namespace
@@ -298,9 +285,11 @@ TEST_CASE("mc: a disk that fills loses no finished run, and --resume completes t
   // 1. The journal fills (8 KiB: after 6 of 12 runs): exit 1, the runs journalled whole are kept,
   //    no final file exists, and --resume (room made) gives the uninterrupted campaign's bytes.
   const fs::path j = box.path("journal_full");
-  CHECK(gpsatt_on_small_disk(box, 8, "mc " + s + " --runs 12 -q --out " + j.string()) == 1);
-  CHECK_THAT(slurp(box.path("err")), Contains("cannot write") && Contains("runs.jsonl") &&
-                                         Contains("disk full?") && Contains("--resume"));
+  const auto journal_full =
+      box.gpsatt_on_small_disk(8, "mc " + s + " --runs 12 -q --out " + j.string());
+  CHECK(journal_full.exit_code == 1);
+  CHECK_THAT(journal_full.err, Contains("cannot write") && Contains("runs.jsonl") &&
+                                   Contains("disk full?") && Contains("--resume"));
   for (const char* f : {"runs.csv", "summary.json", "failures.csv"}) CHECK_FALSE(fs::exists(j / f));
   std::ifstream journal(j / "runs.jsonl");
   int whole = 0;
@@ -313,8 +302,10 @@ TEST_CASE("mc: a disk that fills loses no finished run, and --resume completes t
   // 2. The journal fits (6 runs, 7.5 KiB) but summary.json does not (9 KiB): exit 1, no
   //    summary.json and no temporary left, the files before it whole; --resume writes it.
   const fs::path f = box.path("summary_full");
-  CHECK(gpsatt_on_small_disk(box, 9, "mc " + s + " --runs 6 -q --out " + f.string()) == 1);
-  CHECK_THAT(slurp(box.path("err")), Contains("summary.json") && Contains("disk full?"));
+  const auto summary_full =
+      box.gpsatt_on_small_disk(9, "mc " + s + " --runs 6 -q --out " + f.string());
+  CHECK(summary_full.exit_code == 1);
+  CHECK_THAT(summary_full.err, Contains("summary.json") && Contains("disk full?"));
   CHECK_FALSE(fs::exists(f / "summary.json"));
   for (const auto& entry : fs::directory_iterator(f)) {
     INFO(entry.path().string());
