@@ -426,27 +426,21 @@ void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, 
   }
   if (!snr_->learns()) return;
   const double c = std::cos(theta_before), s = std::sin(theta_before);
-  const double det = normal_00_ * normal_11_ - normal_01_ * normal_01_;
+  SnrLsGeometry geometry;
+  geometry.with_bias = config_.estimate_line_bias;
+  geometry.n00 = normal_00_;
+  geometry.n01 = normal_01_;
+  geometry.n11 = normal_11_;
   std::array<double, kMaxTrackedSatellites> residual;
   residual.fill(std::numeric_limits<double>::quiet_NaN());
   for (int j = 0; j < n; ++j) {
     const auto jj = static_cast<std::size_t>(j);
     if (!solution_.fixed[jj]) continue;
-    // Over the redundancy number 1 − h_j N⁻¹ h_jᵀ (N = HᵀH, h_j = (∂pred/∂θ, 1 with the bias
-    // unknown)): the LS solution absorbs that share of a satellite's own error, so that the
-    // residual alone would understate its multipath (by about 1/n for n satellites).
-    const double h = models_[jj].rate(c, s);
-    const double leverage = config_.estimate_line_bias
-                                ? (normal_11_ * h * h - 2.0 * normal_01_ * h + normal_00_) / det
-                                : h * h / normal_00_;
-    const double redundancy = 1.0 - leverage;
-    if (!(redundancy > 0.2)) continue;
-    residual[jj] = (uncompensated[jj] - solution_.lut_correction_cycles[jj] - bias_change -
-                    models_[jj].at(c, s)) /
-                   redundancy;
-    solution_.snr[jj].residual_cycles = residual[jj];
+    geometry.h[jj] = models_[jj].rate(c, s);
+    residual[jj] = uncompensated[jj] - solution_.lut_correction_cycles[jj] - bias_change -
+                   models_[jj].at(c, s);
   }
-  snr_->learn(gps, residual, solution_.snr);
+  snr_->learn(gps, residual, geometry, solution_.snr);
 }
 
 const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& record) {

@@ -1,5 +1,6 @@
 #include "estimators/snr_compensation.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -205,6 +206,100 @@ RegressionFit RollingRegression::fit() const {
   return f;
 }
 
+JointRegression::JointRegression(int terms, double memory)
+    : terms_(terms),
+      forget_(std::exp(-1.0 / memory)),
+      normal_(Eigen::MatrixXd::Zero(kSlots * terms, kSlots * terms)),
+      right_(Eigen::VectorXd::Zero(kSlots * terms)) {
+  if (terms < 1 || terms > kMaxTerms)
+    throw std::invalid_argument("the joint regression has 1 to 3 terms");
+  if (!(memory >= 1.0))
+    throw std::invalid_argument("the joint regression's memory must be 1 epoch or more");
+}
+
+void JointRegression::clear(int slot) {
+  const Eigen::Index c = static_cast<Eigen::Index>(slot) * terms_;
+  normal_.middleRows(c, terms_).setZero();
+  normal_.middleCols(c, terms_).setZero();
+  right_.segment(c, terms_).setZero();
+  weight_[static_cast<std::size_t>(slot)] = 0.0;
+}
+
+void JointRegression::renormalise() {
+  const double inverse = 1.0 / scale_;
+  normal_ *= inverse;
+  right_ *= inverse;
+  for (double& w : weight_) w *= inverse;
+  scale_ = 1.0;
+}
+
+void JointRegression::add(std::span<const int> slots,
+                          std::span<const std::array<double, kMaxTerms>> terms,
+                          std::span<const double> residuals, std::span<const std::size_t> index,
+                          const SnrLsGeometry& geometry) {
+  // Forgetting by a growing scale on what is added rather than decaying every entry.
+  scale_ /= forget_;
+  if (scale_ > 1e100) renormalise();
+  // Xᵀ P X and Xᵀ r (P r = r for LS residuals), block by block; plain loops over the three
+  // terms at most, where Eigen's outer product of run-time sized maps may allocate.
+  const int p = terms_;
+  const SnrLsGeometry::Coupling coupling(geometry);
+  for (std::size_t a = 0; a < slots.size(); ++a) {
+    const Eigen::Index ca = static_cast<Eigen::Index>(slots[a]) * p;
+    const auto& fa = terms[a];
+    weight_[static_cast<std::size_t>(slots[a])] += scale_;
+    for (int u = 0; u < p; ++u)
+      right_(ca + u) += scale_ * residuals[a] * fa[static_cast<std::size_t>(u)];
+    for (std::size_t b = 0; b < slots.size(); ++b) {
+      const Eigen::Index cb = static_cast<Eigen::Index>(slots[b]) * p;
+      const auto& fb = terms[b];
+      const double g = scale_ * ((a == b ? 1.0 : 0.0) - coupling(index[a], index[b]));
+      for (int u = 0; u < p; ++u)
+        for (int v = 0; v < p; ++v)
+          normal_(ca + u, cb + v) +=
+              g * fa[static_cast<std::size_t>(u)] * fb[static_cast<std::size_t>(v)];
+    }
+  }
+}
+
+bool JointRegression::solve(std::span<const int> slots,
+                            std::span<std::array<double, kMaxTerms>> coefficients) const {
+  constexpr int kMax = kMaxSolved * kMaxTerms;
+  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1>;
+  const int p = terms_;
+  const auto n = static_cast<Eigen::Index>(slots.size());
+  if (n == 0 || n > kMaxSolved) return false;
+  Matrix a(n * p, n * p);
+  Vector rhs(n * p);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index ci = static_cast<Eigen::Index>(slots[static_cast<std::size_t>(i)]) * p;
+    rhs.segment(i * p, p) = right_.segment(ci, p);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Eigen::Index ck = static_cast<Eigen::Index>(slots[static_cast<std::size_t>(k)]) * p;
+      a.block(i * p, k * p, p, p) = normal_.block(ci, ck, p, p);
+    }
+  }
+  // The offsets are not all determined: those the solution's unknowns absorb (a common offset
+  // with the line bias, one along h with θ) leave P's null space. A ridge of 10⁻³ of each
+  // offset's own weight holds them at zero there and costs the slopes nothing measurable.
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Index o = i * p + p - 1;
+    a(o, o) += 1e-3 * a(o, o) + 1e-12 * scale_;
+  }
+  // Positive definite with the ridge (a sum of X_tᵀ P_t X_t, P_t a projection): Cholesky.
+  const Eigen::LLT<Matrix> llt(a);
+  if (llt.info() != Eigen::Success) return false;
+  const Vector x = llt.solve(rhs);
+  if (!x.allFinite()) return false;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    auto& c = coefficients[static_cast<std::size_t>(i)];
+    c.fill(0.0);
+    for (int t = 0; t < p; ++t) c[static_cast<std::size_t>(t)] = x(i * p + t);
+  }
+  return true;
+}
+
 const char* to_string(SnrRegion region) {
   switch (region) {
     case SnrRegion::none:
@@ -225,9 +320,20 @@ SnrRegion SnrClassifier::classify(const RegressionFit& fit) const {
   return std::abs(fit.offset) > offset_threshold_cycles ? SnrRegion::r2 : SnrRegion::r1;
 }
 
-SnrCompensator::SnrCompensator(const SnrConfig& config) : config_(config) {
+SnrCompensator::SnrCompensator(const SnrConfig& config)
+    : config_(config), joint_(joint_terms(config), config.joint_memory_samples) {
   satellites_.reserve(33);
   for (int prn = 0; prn < 33; ++prn) satellites_.emplace_back(config);
+}
+
+int SnrCompensator::joint_terms(const SnrConfig& c) {
+  return c.lead && c.derivative == SnrDerivative::kalman ? 3 : 2;
+}
+
+std::array<double, JointRegression::kMaxTerms> SnrCompensator::terms(
+    const SnrObservation& r) const {
+  if (joint_.terms() == 3) return {r.rate, r.acceleration, 1.0};
+  return {r.rate, 1.0, 0.0};
 }
 
 void SnrCompensator::observe(double t_s, const GpsMeasurements& gps,
@@ -250,6 +356,7 @@ void SnrCompensator::observe(double t_s, const GpsMeasurements& gps,
       sat.regression.reset();
       sat.raw_regression.reset();
       sat.predictor_regression.reset();
+      joint_.clear(o.prn);
       sat.smoothed = false;
     }
     const double a1 = amplitude_from_cn0(o.cn0_dbhz[0]), a2 = amplitude_from_cn0(o.cn0_dbhz[1]);
@@ -274,11 +381,12 @@ void SnrCompensator::observe(double t_s, const GpsMeasurements& gps,
       sat.kalman.update(t_s, da, variance);
       r.rate_valid = sat.samples >= config_.settle_samples;
       r.rate = sat.kalman.rate();
+      r.acceleration = sat.kalman.acceleration();
     } else {
       r.rate_valid = sat.window.push(da) && sat.samples >= config_.settle_samples;
       r.rate = r.rate_valid ? sat.window.slope() : 0.0;
     }
-    if (!r.rate_valid) r.rate = 0.0;
+    if (!r.rate_valid) r.rate = r.acceleration = 0.0;
   }
 }
 
@@ -286,6 +394,27 @@ int SnrCompensator::correct(const GpsMeasurements& gps,
                             const std::array<bool, kMaxTrackedSatellites>& used,
                             std::array<SnrObservation, kMaxTrackedSatellites>& out) const {
   constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+  const bool joint =
+      config_.scaling == SnrScaling::automatic && config_.regression == SnrRegression::joint;
+  // The joint regression's coefficients, once for the satellites it holds enough pairs of.
+  std::array<int, JointRegression::kMaxSolved> slots{};
+  std::array<std::size_t, JointRegression::kMaxSolved> index{};
+  std::array<std::array<double, JointRegression::kMaxTerms>, JointRegression::kMaxSolved>
+      coefficients{};
+  std::size_t solved = 0;
+  if (joint) {
+    for (int j = 0; j < gps.count && solved < slots.size(); ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      const int prn = gps.observations[jj].prn;
+      if (!out[jj].rate_valid || !used[jj] || joint_.weight(prn) < config_.classifier.min_samples)
+        continue;
+      slots[solved] = prn;
+      index[solved] = jj;
+      ++solved;
+    }
+    if (!joint_.solve(std::span(slots.data(), solved), std::span(coefficients.data(), solved)))
+      solved = 0;
+  }
   int corrected = 0;
   for (int j = 0; j < gps.count; ++j) {
     const auto jj = static_cast<std::size_t>(j);
@@ -302,44 +431,98 @@ int SnrCompensator::correct(const GpsMeasurements& gps,
     r.region = config_.classifier.classify(r.fit);
     r.k_slope = sat.raw_regression.fit().slope_deattenuated;
     r.k_abs = r.k_slope != 0.0 ? 1.0 / (kTwoPi * std::abs(r.k_slope)) : 0.0;
-    if (r.region == SnrRegion::r1 || r.region == SnrRegion::r2) {
+    const auto* hit =
+        std::find(index.begin(), index.begin() + static_cast<std::ptrdiff_t>(solved), jj);
+    const bool modelled = hit != index.begin() + static_cast<std::ptrdiff_t>(solved);
+    if (modelled) {
+      const auto& c = coefficients[static_cast<std::size_t>(hit - index.begin())];
+      const auto t = terms(r);
+      r.modelled = true;
+      r.model_cycles = 0.0;
+      for (int i = 0; i + 1 < joint_.terms(); ++i)
+        r.model_cycles += c[static_cast<std::size_t>(i)] * t[static_cast<std::size_t>(i)];
+      r.correction_slope = c[0];
+      r.correction_lead = joint_.terms() == 3 ? c[1] : 0.0;
+    }
+    if (r.region != SnrRegion::r1 && r.region != SnrRegion::r2) continue;
+    if (joint) {
+      if (!modelled) continue;
+      r.correction_cycles = r.model_cycles;
+    } else {
       // The raw pairs' slope, not the low-passed pairs': the latter, applied to the raw
       // derivative, over-corrects by the derivative's noise (1 to 2 points less reduction on
       // the three SNR scenarios).
       r.correction_slope = sat.predictor_regression.fit().slope;
       r.correction_cycles = r.correction_slope * r.rate;
-      if (r.region == SnrRegion::r2 && config_.compensate_offset)
-        r.correction_cycles += r.fit.offset;
-      ++corrected;
     }
+    if (r.region == SnrRegion::r2 && config_.compensate_offset) r.correction_cycles += r.fit.offset;
+    ++corrected;
   }
   return corrected;
 }
 
 void SnrCompensator::learn(const GpsMeasurements& gps,
                            const std::array<double, kMaxTrackedSatellites>& residual_cycles,
-                           const std::array<SnrObservation, kMaxTrackedSatellites>& out) {
+                           const SnrLsGeometry& geometry,
+                           std::array<SnrObservation, kMaxTrackedSatellites>& out) {
   if (!learns()) return;
+  std::array<int, kMaxTrackedSatellites> slots{};
+  std::array<std::size_t, kMaxTrackedSatellites> index{};
+  std::array<std::array<double, JointRegression::kMaxTerms>, kMaxTrackedSatellites> rows_terms{};
+  std::array<double, kMaxTrackedSatellites> raw{};
+  std::size_t rows = 0;
+  const SnrLsGeometry::Coupling coupling(geometry);
   for (int j = 0; j < gps.count; ++j) {
     const auto jj = static_cast<std::size_t>(j);
-    const SnrObservation& r = out[jj];
-    const double residual = residual_cycles[jj];
-    if (!r.rate_valid || std::isnan(residual)) continue;
+    SnrObservation& r = out[jj];
+    r.residual_cycles = std::numeric_limits<double>::quiet_NaN();
+    if (std::isnan(residual_cycles[jj])) continue;
+    // Over the redundancy number 1 − (H N⁻¹ Hᵀ)_jj: the LS solution absorbs that share of a
+    // satellite's own error, so that the residual alone would understate its multipath (by
+    // about 1/n for n satellites). The per-satellite regressions learn from that.
+    const double redundancy = 1.0 - coupling(jj, jj);
+    if (!(redundancy > 0.2)) continue;
+    // With the joint model, what the solution absorbed of the other satellites' modelled
+    // multipath put back: r_j = (1 − C_jj) m_j − Σ_k≠j C_jk m_k + noise, so that this leaves
+    // m_j with only the unmodelled part of the others' leaking in.
+    double leaked = 0.0;
+    for (int k = 0; k < gps.count; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      if (k != j && !std::isnan(residual_cycles[kk]) && out[kk].model_cycles != 0.0)
+        leaked += coupling(jj, kk) * out[kk].model_cycles;
+    }
+    const double residual = (residual_cycles[jj] + leaked) / redundancy;
+    r.residual_cycles = residual;
+    if (!r.rate_valid) continue;
     Satellite& sat = satellites_[static_cast<std::size_t>(gps.observations[jj].prn)];
+    slots[rows] = gps.observations[jj].prn;
+    index[rows] = jj;
+    raw[rows] = residual_cycles[jj];
+    rows_terms[rows] = terms(r);
+    ++rows;
     sat.raw_regression.push(r.k_rate, residual, r.k_rate_noise_variance);
     sat.predictor_regression.push(r.rate, residual);
+    // The regions: with the joint regression, from the residual against its multipath
+    // estimate (which has the derivative's lag taken out), from the first epoch it has one.
+    const bool joint = config_.regression == SnrRegression::joint;
+    if (joint && !r.modelled) continue;
+    const double x = joint ? r.model_cycles : r.rate;
     const double t_s = sat.last_t_s;
     if (!sat.smoothed || config_.smoothing_s <= 0.0) {
-      sat.smooth_x = r.rate;
+      sat.smooth_x = x;
       sat.smooth_y = residual;
       sat.smoothed = true;
     } else {
       const double w = -std::expm1(-(t_s - sat.smooth_t_s) / config_.smoothing_s);
-      sat.smooth_x += w * (r.rate - sat.smooth_x);
+      sat.smooth_x += w * (x - sat.smooth_x);
       sat.smooth_y += w * (residual - sat.smooth_y);
     }
     sat.smooth_t_s = t_s;
     sat.regression.push(sat.smooth_x, sat.smooth_y);
+  }
+  if (config_.regression == SnrRegression::joint && rows > 0) {
+    joint_.add(std::span(slots.data(), rows), std::span(rows_terms.data(), rows),
+               std::span(raw.data(), rows), std::span(index.data(), rows), geometry);
   }
 }
 

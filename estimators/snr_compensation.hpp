@@ -3,7 +3,9 @@
 // the paper's fixed scaling from that derivative to a differential-phase error estimate, and
 // the automatic algorithm the paper left as future work: per satellite, a rolling regression
 // of the LS phase residual on the derivative that labels each span R1 (proportional), R2
-// (proportional plus an offset) or R3 (no relation), and compensates in R1 and R2 only.
+// (proportional plus an offset) or R3 (no relation), and compensates in R1 and R2 only, the
+// correction's slopes from a joint regression of all satellites' residuals that models how
+// the LS solution spreads each satellite's error over the others.
 //
 // Why it works, for one dominant reflection of relative amplitude α whose phase at the two
 // antennas is β ± Δ/2: to first order in α the differential phase error is
@@ -91,6 +93,7 @@ class KalmanDifferentiator {
   int samples() const { return samples_; }
   double value() const { return x_(0); }
   double rate() const { return x_(1); }
+  double acceleration() const { return x_(2); }
   double rate_variance() const { return p_(1, 1); }
   // The part of the rate's error that the measurement noise causes, with the gains actually
   // used: N = (I − K H) F N Fᵀ (I − K H)ᵀ + K r Kᵀ, the filter's covariance without the
@@ -164,6 +167,77 @@ struct SnrClassifier {
 
 enum class SnrDerivative { kalman, window };
 enum class SnrScaling { automatic, fixed };
+enum class SnrRegression { joint, per_satellite };
+
+// The LS solution's geometry this epoch, for the joint regression: its residuals are P y with
+// P = I − H N⁻¹ Hᵀ, H's row j = (h_j, 1) with the line-bias unknown, (h_j) without, N = HᵀH.
+struct SnrLsGeometry {
+  std::array<double, kMaxTrackedSatellites> h{};  // ∂(predicted phase)/∂θ, cycles per rad
+  bool with_bias = false;
+  double n00 = 0.0, n01 = 0.0, n11 = 1.0;
+  // (H N⁻¹ Hᵀ)_ik: the share of observation k's error that the solution puts into residual i.
+  double coupling(std::size_t i, std::size_t k) const { return Coupling(*this)(i, k); }
+  // The same with N⁻¹ formed once, for many pairs.
+  struct Coupling {
+    const std::array<double, kMaxTrackedSatellites>* h;
+    double hh, h1, c;  // (H N⁻¹ Hᵀ)_ik = hh h_i h_k + h1 (h_i + h_k) + c
+    explicit Coupling(const SnrLsGeometry& g) : h(&g.h) {
+      if (!g.with_bias) {
+        hh = 1.0 / g.n00;
+        h1 = c = 0.0;
+        return;
+      }
+      const double det = g.n00 * g.n11 - g.n01 * g.n01;
+      hh = g.n11 / det;
+      h1 = -g.n01 / det;
+      c = g.n00 / det;
+    }
+    double operator()(std::size_t i, std::size_t k) const {
+      const double hi = (*h)[i], hk = (*h)[k];
+      return hh * hi * hk + h1 * (hi + hk) + c;
+    }
+  };
+};
+
+// The regression of all satellites' LS residuals at once on their derivatives, with the
+// solution's projection in the model: r_t = P_t (X_t c + n_t), X_t's row for satellite j
+// holding its terms (the rate, the rate's rate where `terms` is 3, and 1 for its offset) in
+// j's own columns. Each satellite's multipath leaks into the others' residuals through the
+// attitude it pulls (P's off-diagonal), which a per-satellite regression takes for noise in
+// its target: slowly varying, so not averaged out over a window (3.8 deg rms on the
+// single-reflector scenario, against 9.3 deg of multipath). The normal equations are summed
+// with exponential forgetting (memory `memory` epochs) over every satellite's columns; a new
+// pass clears its own. Storage is reserved at construction.
+class JointRegression {
+ public:
+  static constexpr int kSlots = 33;  // by PRN
+  static constexpr int kMaxTerms = 3;
+  static constexpr int kMaxSolved = kMaxTrackedSatellites;  // satellites in one solve
+  JointRegression(int terms, double memory);
+  int terms() const { return terms_; }
+  void clear(int slot);
+  // One epoch's rows: the satellites (slots), their terms (`terms()` of them, the last 1 for
+  // the offset) and their raw LS residuals, with the solution's geometry at the observations'
+  // indices `index`.
+  void add(std::span<const int> slots, std::span<const std::array<double, kMaxTerms>> terms,
+           std::span<const double> residuals, std::span<const std::size_t> index,
+           const SnrLsGeometry& geometry);
+  // Effective pairs of a satellite (the forgetting's weights summed).
+  double weight(int slot) const { return weight_[static_cast<std::size_t>(slot)] / scale_; }
+  // The coefficients of the given satellites from their joint normal equations (false when
+  // singular); coefficients[i] for slots[i].
+  bool solve(std::span<const int> slots,
+             std::span<std::array<double, kMaxTerms>> coefficients) const;
+
+ private:
+  int terms_;
+  double forget_;
+  double scale_ = 1.0;  // the entries are stored times scale_ (grows as λ^−t), renormalised
+  Eigen::MatrixXd normal_;
+  Eigen::VectorXd right_;
+  std::array<double, kSlots> weight_{};
+  void renormalise();
+};
 
 struct SnrConfig {
   bool enabled = false;
@@ -198,6 +272,19 @@ struct SnrConfig {
   // the raw residuals on the raw derivative: the LS predictor from the noisy derivative.
   double smoothing_s = 30.0;
   SnrClassifier classifier;
+  // Which regression gives the correction: `joint`, all satellites' raw residuals at once with
+  // the LS projection modelled (JointRegression; 61 % of the multipath removed on the
+  // single-reflector scenario against 52 %), or `per_satellite`, each satellite's residual
+  // (over its redundancy number) on its raw derivative over the window. With `joint`, the
+  // per-satellite regressions (the regions, k) learn from residuals with the modelled leak of
+  // the other satellites put back, and the regions' regressor is the joint estimate.
+  SnrRegression regression = SnrRegression::joint;
+  // The joint regression's memory: the time constant of its exponential forgetting, epochs.
+  double joint_memory_samples = 300.0;
+  // The joint regression also on the derivative's own rate (the differentiator's third state):
+  // the causal derivative lags the fringe, and x(t − τ) ≈ x − τ ẋ, so that the regression
+  // learns the lead it needs (Kalman derivative only).
+  bool lead = true;
   // In R2, subtract the fitted offset too. Off by default: the offset of a residual carries
   // the LS attitude's own slow error (−h_j δθ, over the redundancy number), and subtracting it
   // lowered each satellite's multipath a little further but made the attitude worse
@@ -209,16 +296,24 @@ struct SnrConfig {
 struct SnrObservation {
   double differential_amplitude = 0.0;  // √Hz
   bool rate_valid = false;
-  double rate = 0.0;  // dΔA/dt, √Hz/s
+  double rate = 0.0;          // dΔA/dt, √Hz/s
+  double acceleration = 0.0;  // d²ΔA/dt², √Hz/s² (the Kalman differentiator's)
   // The wider differentiator's rate and its error's variance from the C/N0 noise (for k).
   double k_rate = 0.0;
   double k_rate_noise_variance = 0.0;
   SnrRegion region = SnrRegion::none;
   // The window's fit on the low-passed pairs (automatic scaling): the region and R2's offset.
   RegressionFit fit;
-  // The slope of the raw residuals on the raw derivative, the correction's (cycles per √Hz/s):
-  // the least-squares predictor from the noisy derivative, its attenuation included.
+  // The correction's slope on the derivative (cycles per √Hz/s): the joint regression's, or
+  // (per_satellite) that of the raw residuals on the raw derivative, the least-squares
+  // predictor from the noisy derivative, its attenuation included.
   double correction_slope = 0.0;
+  double correction_lead = 0.0;  // the joint regression's coefficient of the acceleration
+  // The joint regression's multipath estimate from this epoch's derivative, whatever the
+  // region (0: none): what the LS solution absorbed of it is put back into the residuals that
+  // the per-satellite regressions learn from (learn()).
+  double model_cycles = 0.0;
+  bool modelled = false;  // the joint regression held enough pairs of it to give one
   // k from the raw pairs with the derivative's noise taken out (slope_deattenuated): |k| =
   // 1 / (2π |slope|), √Hz s⁻¹ per rad (0: none), and the signed slope it comes from.
   double k_abs = 0.0;
@@ -241,9 +336,12 @@ class SnrCompensator {
   // Region, fit and correction per used observation; returns the number corrected.
   int correct(const GpsMeasurements& gps, const std::array<bool, kMaxTrackedSatellites>& used,
               std::array<SnrObservation, kMaxTrackedSatellites>& out) const;
+  // The LS residuals (raw: NaN where none) and the solution's geometry; the residual the
+  // per-satellite regressions learn from (over its redundancy number, with the joint
+  // regression's modelled leak put back) goes into out[j].residual_cycles (NaN: none).
   void learn(const GpsMeasurements& gps,
              const std::array<double, kMaxTrackedSatellites>& residual_cycles,
-             const std::array<SnrObservation, kMaxTrackedSatellites>& out);
+             const SnrLsGeometry& geometry, std::array<SnrObservation, kMaxTrackedSatellites>& out);
   // Whether learn() has anything to learn (the automatic scaling's regressions).
   bool learns() const { return config_.scaling == SnrScaling::automatic; }
 
@@ -271,8 +369,12 @@ class SnrCompensator {
     RollingRegression raw_regression;        // raw pairs of the wider derivative: k
     RollingRegression predictor_regression;  // raw pairs of this derivative: the correction
   };
+  // The joint regression's terms for an observation (the last, 1, for its offset).
+  std::array<double, JointRegression::kMaxTerms> terms(const SnrObservation& r) const;
+  static int joint_terms(const SnrConfig& config);
   SnrConfig config_;
   std::vector<Satellite> satellites_;  // by PRN
+  JointRegression joint_;
 };
 
 }  // namespace gpsatt

@@ -18,7 +18,11 @@ receiver:
     # Fringes turn about 14 times faster in orbit than on the ground: a wider differentiator,
     # a shorter regression (measured on 6 h: 25 % of the multipath removed, against 5 % worse
     # with the ground's settings).
-    snr: {enabled: true, jerk_psd: 2e-5, regression_samples: 300, smoothing_s: 5}
+    # The per-satellite regression: the joint one (the default) removes less (23.2 % against
+    # 24.5 %) and leaves a larger LS attitude error (0.188 deg against 0.182; README, SNR
+    # section).
+    snr: {enabled: true, jerk_psd: 2e-5, regression_samples: 300, smoothing_s: 5,
+          regression: per_satellite}
 raw_attitude: {source: gps}
 estimators:
   - {name: simple_kin, type: simple_kinematic, process_noise_std_deg: 0.01501,

@@ -4,9 +4,10 @@
 # baseline would see the same reflection at both, and no differential error). For one
 # reflection dΔA/dt = −A ω_mp Δφ_mp, with A the direct amplitude and ω_mp the reflection's
 # fringe rate: the receiver software estimates the derivative causally (a Kalman
-# differentiator on the differential amplitude from both antennas' C/N0) and, per satellite,
-# regresses its LS phase residuals on it over the last 900 s, compensating where they are
-# proportional (R1) or proportional plus an offset (R2).
+# differentiator on the differential amplitude from both antennas' C/N0), labels each
+# satellite's spans R1 (proportional), R2 (proportional plus an offset) or R3 over the last
+# 900 s, and compensates in R1 and R2 with the joint regression of all satellites' LS
+# residuals on their derivatives (the default; 61 % of the multipath removed over 24 h).
 #   gpsatt run scenarios/snr_single_reflector.yaml      summary.json: metrics.multipath_phase,
 #                                                       metrics.multipath_phase_snr, snr.*
 #   gpsatt report results/snr_single_reflector          Fig. 17 and before/after per satellite

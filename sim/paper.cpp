@@ -498,7 +498,9 @@ Table snr_table(const std::filesystem::path& out, const std::string& span) {
       "reflectors), " +
       span +
       ", seed 1: the causal Kalman derivative of the differential amplitude, "
-      "the automatic R1/R2/R3 regression per satellite, compensation before the LS attitude; "
+      "the automatic R1/R2/R3 regions per satellite, the correction's slopes from the joint "
+      "regression of all satellites' LS residuals (one reflector) or per satellite (the "
+      "facility), compensation before the LS attitude; "
       "reductions of the multipath part of the differential-phase error (1σ, truth columns).";
   Entry k = paper_range("one reflector: fitted k / (A ω_mp), median in R1",
                         "1 (k = A ω_mp, its theory)", 0.9, 1.1, "", 3);
@@ -508,9 +510,9 @@ Table snr_table(const std::filesystem::path& out, const std::string& span) {
                          "— (not the paper's: our target ≥ 60)", 60.0, 100.0, "%", 1);
   r1.ours = number(one, {"snr", "reduction_percent"});
   r1.why =
-      "Causality and the target: the regression learns from the LS residual, not the "
-      "truth, and from the past alone; fitted to the truth, the same causal regression "
-      "removes 62–63 % (measured offline over 6 h), centred windows 66 %.";
+      "What is left is mostly where the derivative cannot see the error: low passes whose "
+      "fringe stops at culmination (a steady error of up to 30 deg, R2's offset, which is not "
+      "subtracted), R3 spans, and the derivative's own noise at high elevation.";
   Entry share = paper_range("facility: share of time in R1", "20–30", 20.0, 30.0, "%", 1);
   share.ours = 100.0 * number(fac, {"snr", "regions", "R1", "share"});
   share.why =

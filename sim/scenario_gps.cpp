@@ -328,6 +328,12 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       t.regression_samples = static_cast<int>(
           m.integer("regression_samples", t.regression_samples, Bounds::closed(10, 10000)));
       t.smoothing_s = m.number("smoothing_s", t.smoothing_s, Bounds::non_negative());
+      t.regression = m.choice("regression", "joint", {"joint", "per_satellite"}) == "per_satellite"
+                         ? SnrRegression::per_satellite
+                         : SnrRegression::joint;
+      t.lead = m.flag("lead", t.lead);
+      t.joint_memory_samples =
+          m.number("joint_memory_samples", t.joint_memory_samples, Bounds::closed(10.0, 100000.0));
       t.classifier.min_correlation =
           m.number("min_correlation", t.classifier.min_correlation, Bounds::closed(0.0, 1.0));
       t.classifier.offset_threshold_cycles =
@@ -335,6 +341,12 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       t.classifier.min_samples = static_cast<int>(
           m.integer("min_samples", std::min(t.classifier.min_samples, t.regression_samples),
                     Bounds::closed(3, t.regression_samples)));
+      if (t.regression == SnrRegression::joint &&
+          t.joint_memory_samples <= t.classifier.min_samples) {
+        // Its weights grow towards the memory and would never reach min_samples.
+        m.fail("joint_memory_samples",
+               "must exceed min_samples (" + std::to_string(t.classifier.min_samples) + ")");
+      }
       t.compensate_offset = m.flag("compensate_offset", t.compensate_offset);
       if (t.enabled && c.three_dimensional) {
         m.fail("enabled", "SNR compensation needs the single-axis solution");

@@ -151,15 +151,17 @@ void BM_LutSoftwareEpoch(benchmark::State& state) {
   state.SetLabel(mode == 0 ? "no table" : mode == 1 ? "table, one pass" : "table, iterated");
 }
 
-// The receiver software with and without the SNR compensation (automatic: differentiator,
-// regression, region, one more LS solution) on 6000 recorded epochs of the same chain, the
+// The receiver software without the SNR compensation (0), with it (automatic: differentiator,
+// regressions, region, one more LS solution) and the joint regression (1, the default) or the
+// per-satellite one (2), on 6000 recorded epochs of the same chain, the
 // software made anew (outside the timing) each time the records start again.
 void BM_SnrSoftwareEpoch(benchmark::State& state) {
   const gpsatt::Scenario s = bench_gps_scenario();
   const gpsatt::GpsConfig& g = s.gps;
   const std::vector<gpsatt::MeasurementRecord> records = bench_records(g, 6000);
   gpsatt::GpsAttitudeConfig config = g.software;
-  config.snr.enabled = state.range(0) == 1;
+  config.snr.enabled = state.range(0) >= 1;
+  if (state.range(0) == 2) config.snr.regression = gpsatt::SnrRegression::per_satellite;
   auto software = std::make_unique<gpsatt::GpsAttitudeSolver>(config);
   std::size_t k = 0;
   double corrected = 0.0;
@@ -175,7 +177,9 @@ void BM_SnrSoftwareEpoch(benchmark::State& state) {
     }
   }
   state.counters["corrected"] = corrected / static_cast<double>(state.iterations());
-  state.SetLabel(config.snr.enabled ? "SNR compensation" : "none");
+  state.SetLabel(!config.snr.enabled   ? "none"
+                 : state.range(0) == 1 ? "SNR compensation, joint regression"
+                                       : "SNR compensation, per-satellite regression");
 }
 
 // The LEO closed loop for 24 h with everything on (no files).
@@ -253,7 +257,7 @@ BENCHMARK(BM_Day_CvodeBdfDeviation)->Unit(benchmark::kMillisecond)->MinTime(3.0)
 BENCHMARK(BM_FilterEpoch)->DenseRange(0, 4)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_GpsChainEpoch)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 BENCHMARK(BM_LutSoftwareEpoch)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
-BENCHMARK(BM_SnrSoftwareEpoch)->DenseRange(0, 1)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK(BM_SnrSoftwareEpoch)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_LeoDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_LeoDay_CvodeAdams)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 

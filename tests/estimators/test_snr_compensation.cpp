@@ -246,3 +246,184 @@ TEST_CASE("k from the wider differentiator with its noise taken out matches A ω
   CHECK(narrow_ratio > 1.1);
   CHECK(std::abs(wide_ratio - 1.0) < 0.1);
 }
+
+namespace {
+
+// Five satellites of a single-axis solution with the line bias: H's rows (h_j, 1), h_j the
+// phase's partial in cycles per rad (a 1 m baseline, 5.26 cycles per rad, times the sine of
+// each line of sight's angle to it).
+struct Geometry {
+  static constexpr int kSatellites = 5;
+  std::array<int, kSatellites> prn = {3, 7, 12, 21, 30};
+  std::array<std::size_t, kSatellites> index = {0, 1, 2, 3, 4};
+  gpsatt::SnrLsGeometry ls;
+  Geometry() {
+    const std::array<double, kSatellites> angle = {-1.1, -0.35, 0.2, 0.8, 1.3};
+    ls.with_bias = true;
+    ls.n11 = kSatellites;
+    for (int j = 0; j < kSatellites; ++j) {
+      const double h = 5.26 * std::sin(angle[static_cast<std::size_t>(j)]);
+      ls.h[static_cast<std::size_t>(j)] = h;
+      ls.n00 += h * h;
+      ls.n01 += h;
+    }
+  }
+  // The LS residuals of errors e: P e, P = I − H N⁻¹ Hᵀ.
+  std::array<double, kSatellites> residuals(const std::array<double, kSatellites>& e) const {
+    std::array<double, kSatellites> r{};
+    for (std::size_t i = 0; i < kSatellites; ++i) {
+      r[i] = e[i];
+      for (std::size_t k = 0; k < kSatellites; ++k) r[i] -= ls.coupling(i, k) * e[k];
+    }
+    return r;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the joint regression recovers each satellite's slope from the LS residuals") {
+  // Multipath m_j = c_j x_j + o_j with x_j fringes of different periods, no noise: the LS
+  // residuals are P m, in which each satellite's multipath leaks into the others' through
+  // the attitude it pulls. The joint regression models P and recovers c_j; the only error
+  // is the ridge that holds the offsets P cannot see (10⁻³ of their weight), which moves the
+  // slopes by less than 10⁻³ of themselves. The per-satellite regression of the residual over
+  // its redundancy number on x_j, over 600 epochs (its window's mean age that of the joint
+  // memory 300), takes the leakage for noise: off by 16 % to 180 % here (measured).
+  const Geometry g;
+  const std::array<double, Geometry::kSatellites> slope = {0.05, -0.08, 0.1, 0.06, -0.04},
+                                                  offset = {0.01, -0.02, 0.0, 0.015, 0.005},
+                                                  period = {610, 730, 890, 1070, 1300},
+                                                  phase = {0.3, 2.0, 4.1, 1.2, 5.5};
+  gpsatt::JointRegression joint(2, 300.0);
+  std::vector<gpsatt::RollingRegression> single(Geometry::kSatellites,
+                                                gpsatt::RollingRegression(600));
+  std::array<std::array<double, gpsatt::JointRegression::kMaxTerms>, Geometry::kSatellites> terms{};
+  for (int t = 0; t < 3000; ++t) {
+    std::array<double, Geometry::kSatellites> m{};
+    for (std::size_t j = 0; j < Geometry::kSatellites; ++j) {
+      const double x = std::sin(kTwoPi * t / period[j] + phase[j]);
+      terms[j] = {x, 1.0, 0.0};
+      m[j] = slope[j] * x + offset[j];
+    }
+    const auto r = g.residuals(m);
+    joint.add(g.prn, terms, r, g.index, g.ls);
+    for (std::size_t j = 0; j < Geometry::kSatellites; ++j)
+      single[j].push(terms[j][0], r[j] / (1.0 - g.ls.coupling(j, j)));
+  }
+  std::array<std::array<double, gpsatt::JointRegression::kMaxTerms>, Geometry::kSatellites>
+      fitted{};
+  REQUIRE(joint.solve(g.prn, fitted));
+  double worst_single = 0.0;
+  for (std::size_t j = 0; j < Geometry::kSatellites; ++j) {
+    INFO("satellite " << j << ": joint " << fitted[j][0] << ", single " << single[j].fit().slope
+                      << ", true " << slope[j]);
+    CHECK(std::abs(fitted[j][0] / slope[j] - 1.0) < 1e-3);
+    worst_single = std::max(worst_single, std::abs(single[j].fit().slope / slope[j] - 1.0));
+  }
+  CHECK(worst_single > 0.5);
+  // 300 epochs' memory: the weights summed are Σ λ^k over the 3000 epochs, λ = e^(−1/300).
+  const double lambda = std::exp(-1.0 / 300.0);
+  CHECK(std::abs(joint.weight(12) - (1.0 - std::pow(lambda, 3000)) / (1.0 - lambda)) < 1e-6);
+  // A new pass clears a satellite's columns: no weight. The others' pairs from before still
+  // hold its leakage, unexplained now, until the memory has forgotten them: 3000 epochs later
+  // (e^−10) the four left give their slopes again.
+  joint.clear(12);
+  CHECK(joint.weight(12) == 0.0);
+  const std::array<int, 4> others = {3, 7, 21, 30};
+  const std::array<std::size_t, 4> at = {0, 1, 3, 4};
+  gpsatt::SnrLsGeometry four;
+  four.with_bias = true;
+  four.n11 = 4;
+  for (std::size_t i = 0; i < 4; ++i) {
+    four.h[i] = g.ls.h[at[i]];
+    four.n00 += four.h[i] * four.h[i];
+    four.n01 += four.h[i];
+  }
+  std::array<std::array<double, gpsatt::JointRegression::kMaxTerms>, 4> rest{}, rest_terms{};
+  const std::array<std::size_t, 4> rest_index = {0, 1, 2, 3};
+  for (int t = 3000; t < 6000; ++t) {
+    std::array<double, 4> m{}, r{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      const std::size_t j = at[i];
+      const double x = std::sin(kTwoPi * t / period[j] + phase[j]);
+      rest_terms[i] = {x, 1.0, 0.0};
+      m[i] = slope[j] * x + offset[j];
+    }
+    for (std::size_t i = 0; i < 4; ++i) {
+      r[i] = m[i];
+      for (std::size_t k = 0; k < 4; ++k) r[i] -= four.coupling(i, k) * m[k];
+    }
+    joint.add(others, rest_terms, r, rest_index, four);
+  }
+  REQUIRE(joint.solve(others, rest));
+  for (std::size_t i = 0; i < 4; ++i) CHECK(std::abs(rest[i][0] / slope[at[i]] - 1.0) < 1e-3);
+}
+
+TEST_CASE("the joint regression's lead term takes out the derivative's lag, in closed form") {
+  // The software's derivative lags: it sees s(t − τ) and its rate ṡ(t − τ), where the
+  // multipath is c s(t), s = sin ωt. Exactly, sin ωt = cos ωτ s(t − τ) + (sin ωτ / ω) ṡ(t − τ):
+  // the two coefficients are c cos ωτ and c sin ωτ / ω (τ = 25 s, ω = 2π/700 s: a lag of
+  // 0.22 rad, which the slope alone would leave as 22 % of the multipath). Noise-free, so only
+  // the offsets' ridge (below 10⁻³) separates the fit from the closed form.
+  const Geometry g;
+  const double tau = 25.0, omega = kTwoPi / 700.0;
+  const std::array<double, Geometry::kSatellites> slope = {0.05, -0.08, 0.1, 0.06, -0.04},
+                                                  phase = {0.3, 2.0, 4.1, 1.2, 5.5};
+  gpsatt::JointRegression joint(3, 300.0);
+  std::array<std::array<double, gpsatt::JointRegression::kMaxTerms>, Geometry::kSatellites> terms{};
+  for (int t = 0; t < 3000; ++t) {
+    std::array<double, Geometry::kSatellites> m{};
+    for (std::size_t j = 0; j < Geometry::kSatellites; ++j) {
+      // Each satellite's fringe at its own rate (ω times 0.8 to 1.2), so that they differ.
+      const double w = omega * (0.8 + 0.1 * static_cast<double>(j));
+      const double late = w * (t - tau) + phase[j];
+      terms[j] = {std::sin(late), w * std::cos(late), 1.0};
+      m[j] = slope[j] * std::sin(w * t + phase[j]);
+    }
+    joint.add(g.prn, terms, g.residuals(m), g.index, g.ls);
+  }
+  std::array<std::array<double, gpsatt::JointRegression::kMaxTerms>, Geometry::kSatellites>
+      fitted{};
+  REQUIRE(joint.solve(g.prn, fitted));
+  for (std::size_t j = 0; j < Geometry::kSatellites; ++j) {
+    const double w = omega * (0.8 + 0.1 * static_cast<double>(j));
+    INFO("satellite " << j);
+    CHECK(std::abs(fitted[j][0] / (slope[j] * std::cos(w * tau)) - 1.0) < 1e-3);
+    CHECK(std::abs(fitted[j][1] / (slope[j] * std::sin(w * tau) / w) - 1.0) < 1e-3);
+  }
+}
+
+TEST_CASE("the joint regression forgets with its memory") {
+  // A slope that steps from c₀ to c₁ at epoch 3000, on fast fringes (periods 37 to 49 s, so
+  // that their power is even over the memory): T epochs later the exponentially weighted fit
+  // is c₁ + (c₀ − c₁) e^(−T/300) for one satellite alone. With five, the window that mixes
+  // both slopes couples them through P: at T = 300 each keeps 0.29 to 0.58 of the old slope
+  // (e^−1 = 0.37; measured, not checked); at T = 900 and 1800 each is within 2 % of the step
+  // of the single-satellite value.
+  const Geometry g;
+  gpsatt::JointRegression joint(2, 300.0);
+  std::array<std::array<double, gpsatt::JointRegression::kMaxTerms>, Geometry::kSatellites> terms{};
+  const double c0 = 0.05, c1 = 0.15;
+  std::array<std::array<double, gpsatt::JointRegression::kMaxTerms>, Geometry::kSatellites>
+      fitted{};
+  for (int t = 0; t < 4800; ++t) {
+    std::array<double, Geometry::kSatellites> m{};
+    for (std::size_t j = 0; j < Geometry::kSatellites; ++j) {
+      const double x = std::sin(kTwoPi * t / (37.0 + 3.0 * static_cast<double>(j)) +
+                                1.1 * static_cast<double>(j));
+      terms[j] = {x, 1.0, 0.0};
+      m[j] = (t < 3000 ? c0 : c1) * x;
+    }
+    joint.add(g.prn, terms, g.residuals(m), g.index, g.ls);
+    if (t + 1 == 3900 || t + 1 == 4800) {
+      REQUIRE(joint.solve(g.prn, fitted));
+      const double expected = c1 + (c0 - c1) * std::exp(-(t + 1 - 3000) / 300.0);
+      for (std::size_t j = 0; j < Geometry::kSatellites; ++j) {
+        INFO("T " << t + 1 - 3000 << " satellite " << j << ": share of the old slope "
+                  << (fitted[j][0] - c1) / (c0 - c1) << ", e^(-T/300) "
+                  << (expected - c1) / (c0 - c1));
+        CHECK(std::abs(fitted[j][0] - expected) < 0.02 * (c1 - c0));
+      }
+    }
+  }
+}

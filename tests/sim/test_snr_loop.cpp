@@ -23,29 +23,40 @@ const std::string kSingle = std::string(GPSATT_SOURCE_DIR) + "/scenarios/snr_sin
 
 }  // namespace
 
-TEST_CASE("one dominant reflector: the causal SNR compensation removes half the multipath") {
-  // Two hours of the 24 h scenario, seed 1. Measured: 54 % over 2 h (seeds 2, 3: 49 %, 52 %),
-  // 51 % over 24 h; the bound 45 % leaves room for the seed. The raw LS attitude error must
-  // fall too (measured 0.144 → 0.112 deg over 2 h).
+TEST_CASE("one dominant reflector: the causal SNR compensation removes 60 % of the multipath") {
+  // Two hours of the 24 h scenario, seed 1. Measured with the joint regression (the default):
+  // 61.2 % over 2 h (seeds 2, 3: 60.3 %, 62.1 %), 61.1 % over 24 h (seeds 2 to 4: 60.8 to
+  // 61.1 %); the bound 57 % leaves room for the seed. The per-satellite regression on the same
+  // observations: 54.4 % over 2 h (52.1 % over 24 h), so the joint one must gain at least 4
+  // points here (measured 6.7; seeds 2, 3 the same within 0.5). The raw LS attitude error must
+  // fall too (measured 0.144 → 0.104 deg over 2 h, 0.111 with the per-satellite regression).
   const std::vector<std::string> base = {"duration_s=7200", "output.timeseries=false",
                                          "output.observations=false"};
   const auto on = summary_of_file(kSingle, base);
   auto off_set = base;
   off_set.push_back("receiver.software.snr.enabled=false");
   const auto off = summary_of_file(kSingle, off_set);
+  auto per_satellite_set = base;
+  per_satellite_set.push_back("receiver.software.snr.regression=per_satellite");
+  const auto per_satellite = summary_of_file(kSingle, per_satellite_set);
   const auto& snr = on["snr"];
   const double before = on["metrics"]["multipath_phase"]["rms_deg"].get<double>();
   const double after = on["metrics"]["multipath_phase_snr"]["rms_deg"].get<double>();
   INFO("multipath " << before << " -> " << after << " deg");
   CHECK(before > 7.0);
-  CHECK(after < 0.55 * before);
+  CHECK(after < 0.43 * before);
+  CHECK(per_satellite["metrics"]["multipath_phase"]["rms_deg"].get<double>() == before);
+  CHECK(snr["reduction_percent"].get<double>() >
+        per_satellite["snr"]["reduction_percent"].get<double>() + 4.0);
+  CHECK(on["metrics"]["raw"]["sigma_deg"].get<double>() <
+        per_satellite["metrics"]["raw"]["sigma_deg"].get<double>());
   CHECK(std::abs(snr["reduction_percent"].get<double>() - 100.0 * (1.0 - after / before)) < 1e-9);
   // The same observations before, with or without the compensation (it changes no truth).
   CHECK(off["metrics"]["multipath_phase"]["rms_deg"].get<double>() == before);
   CHECK_FALSE(off.contains("snr"));
   CHECK(on["metrics"]["raw"]["sigma_deg"].get<double>() <
         0.9 * off["metrics"]["raw"]["sigma_deg"].get<double>());
-  // The regions cover every observation once; R1 holds most of the time here (measured 64 %).
+  // The regions cover every observation once; R1 holds most of the time here (measured 73 %).
   double shares = 0.0;
   for (const auto& [name, region] : snr["regions"].items()) shares += region["share"].get<double>();
   CHECK(std::abs(shares - 1.0) < 1e-12);
@@ -53,8 +64,8 @@ TEST_CASE("one dominant reflector: the causal SNR compensation removes half the 
   CHECK(snr["regions"]["R3"]["multipath_after"]["rms_deg"].get<double>() ==
         snr["regions"]["R3"]["multipath_before"]["rms_deg"].get<double>());
   // The fitted k (the wider differentiator's, its noise taken out) against A ω_mp from the
-  // truth geometry at each R1 epoch: measured median 1.047 over 2 h (seeds 2, 3: 1.072; 24 h:
-  // 1.047), within the issue's 10 %; the histogram's step is 2.3 %.
+  // truth geometry at each R1 epoch: measured median 1.072 over 2 h (seeds 2, 3: 1.096; 24 h:
+  // 1.072), within the issue's 10 %; the histogram's step is 2.3 %.
   const double median = snr["k_fit_over_geometry_r1"]["median_ratio"].get<double>();
   CHECK(median > 0.9);
   CHECK(median < 1.1);
@@ -72,6 +83,13 @@ TEST_CASE(
                     Contains("single-axis"));
   CHECK_THROWS_WITH(gpsatt::load_scenario_file(kSingle, {"receiver.software.snr.jerk=1"}),
                     Contains("jerk_psd"));
+  // A joint memory its weights could never fill to min_samples, and an unknown regression.
+  CHECK_THROWS_WITH(
+      gpsatt::load_scenario_file(kSingle, {"receiver.software.snr.joint_memory_samples=50"}),
+      Contains("must exceed min_samples (60)"));
+  CHECK_THROWS_WITH(
+      gpsatt::load_scenario_file(kSingle, {"receiver.software.snr.regression=pooled"}),
+      Contains("joint"));
 }
 
 TEST_CASE("the truth's fringe rate is the ground reflection's, from the geometry") {
