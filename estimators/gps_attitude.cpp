@@ -425,21 +425,33 @@ void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, 
     solution_.corrected_phase_cycles = uncompensated;
   }
   if (!snr_->learns()) return;
+  // The residuals and the geometry at the attitude before the SNR correction, N = HᵀH formed
+  // from the same partials (the solver's own normal matrix is that of its last solution,
+  // the compensated one), so that P = I − H N⁻¹ Hᵀ is the projection these residuals are in.
   const double c = std::cos(theta_before), s = std::sin(theta_before);
   SnrLsGeometry geometry;
   geometry.with_bias = config_.estimate_line_bias;
-  geometry.n00 = normal_00_;
-  geometry.n01 = normal_01_;
-  geometry.n11 = normal_11_;
   std::array<double, kMaxTrackedSatellites> residual;
   residual.fill(std::numeric_limits<double>::quiet_NaN());
+  int used = 0;
   for (int j = 0; j < n; ++j) {
     const auto jj = static_cast<std::size_t>(j);
     if (!solution_.fixed[jj]) continue;
-    geometry.h[jj] = models_[jj].rate(c, s);
+    const double h = models_[jj].rate(c, s);
+    geometry.h[jj] = h;
+    geometry.n00 += h * h;
+    geometry.n01 += h;
+    ++used;
     residual[jj] = uncompensated[jj] - solution_.lut_correction_cycles[jj] - bias_change -
                    models_[jj].at(c, s);
   }
+  if (geometry.with_bias) {
+    geometry.n11 = used;
+  } else {
+    geometry.n01 = 0.0;
+  }
+  // As the solver requires of its own normal matrix.
+  if (!(std::abs(geometry.n00 * geometry.n11 - geometry.n01 * geometry.n01) >= 1e-12)) return;
   snr_->learn(gps, residual, geometry, solution_.snr);
 }
 

@@ -283,10 +283,13 @@ bool JointRegression::solve(std::span<const int> slots,
   // The offsets are not all determined: those the solution's unknowns absorb (a common offset
   // with the line bias, one along h with θ) leave P's null space. A ridge of 10⁻³ of each
   // offset's own weight holds them at zero there and costs the slopes nothing measurable.
+  // And 10⁻⁹ of every diagonal entry: it bounds the condition number near 10⁹, so that terms
+  // the pairs hardly tell apart give bounded coefficients rather than rounding's.
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Index o = i * p + p - 1;
     a(o, o) += 1e-3 * a(o, o) + 1e-12 * scale_;
   }
+  a.diagonal() *= 1.0 + 1e-9;
   // Positive definite with the ridge (a sum of X_tᵀ P_t X_t, P_t a projection): Cholesky.
   const Eigen::LLT<Matrix> llt(a);
   if (llt.info() != Eigen::Success) return false;
@@ -495,10 +498,16 @@ void SnrCompensator::learn(const GpsMeasurements& gps,
     r.residual_cycles = residual;
     if (!r.rate_valid) continue;
     Satellite& sat = satellites_[static_cast<std::size_t>(gps.observations[jj].prn)];
+    const auto row = terms(r);
+    // A non-finite pair would spoil the joint normal equations of every satellite until this
+    // one's next pass: it is left out (and so are its per-satellite pairs).
+    if (!std::isfinite(residual) ||
+        !std::all_of(row.begin(), row.end(), [](double v) { return std::isfinite(v); }))
+      continue;
     slots[rows] = gps.observations[jj].prn;
     index[rows] = jj;
     raw[rows] = residual_cycles[jj];
-    rows_terms[rows] = terms(r);
+    rows_terms[rows] = row;
     ++rows;
     sat.raw_regression.push(r.k_rate, residual, r.k_rate_noise_variance);
     sat.predictor_regression.push(r.rate, residual);

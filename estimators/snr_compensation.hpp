@@ -206,8 +206,9 @@ struct SnrLsGeometry {
 // attitude it pulls (P's off-diagonal), which a per-satellite regression takes for noise in
 // its target: slowly varying, so not averaged out over a window (3.8 deg rms on the
 // single-reflector scenario, against 9.3 deg of multipath). The normal equations are summed
-// with exponential forgetting (memory `memory` epochs) over every satellite's columns; a new
-// pass clears its own. Storage is reserved at construction.
+// with exponential forgetting (memory `memory` calls of add(), the epochs that have pairs)
+// over every satellite's columns; a new pass clears its own. Storage is reserved at
+// construction.
 class JointRegression {
  public:
   static constexpr int kSlots = 33;  // by PRN

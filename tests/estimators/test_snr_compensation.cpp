@@ -1,5 +1,6 @@
 // The SNR technique's building blocks on a synthetic two-ray signal, against the closed form:
 // Δψ = −(dΔA/dt) / (A β̇) to first order in the reflection's amplitude α.
+#include <Eigen/LU>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <complex>
@@ -257,24 +258,30 @@ struct Geometry {
   std::array<int, kSatellites> prn = {3, 7, 12, 21, 30};
   std::array<std::size_t, kSatellites> index = {0, 1, 2, 3, 4};
   gpsatt::SnrLsGeometry ls;
-  Geometry() {
+  // P = I − H (HᵀH)⁻¹ Hᵀ formed here from H itself (Eigen), not from the code's coupling.
+  Eigen::Matrix<double, kSatellites, kSatellites> projection;
+  explicit Geometry(bool with_bias = true) {
     const std::array<double, kSatellites> angle = {-1.1, -0.35, 0.2, 0.8, 1.3};
-    ls.with_bias = true;
-    ls.n11 = kSatellites;
+    ls.with_bias = with_bias;
+    ls.n11 = with_bias ? kSatellites : 1.0;
+    Eigen::Matrix<double, kSatellites, Eigen::Dynamic> h(kSatellites, with_bias ? 2 : 1);
     for (int j = 0; j < kSatellites; ++j) {
-      const double h = 5.26 * std::sin(angle[static_cast<std::size_t>(j)]);
-      ls.h[static_cast<std::size_t>(j)] = h;
-      ls.n00 += h * h;
-      ls.n01 += h;
+      const double hj = 5.26 * std::sin(angle[static_cast<std::size_t>(j)]);
+      ls.h[static_cast<std::size_t>(j)] = hj;
+      ls.n00 += hj * hj;
+      if (with_bias) ls.n01 += hj;
+      h(j, 0) = hj;
+      if (with_bias) h(j, 1) = 1.0;
     }
+    const Eigen::MatrixXd n = h.transpose() * h;
+    projection = Eigen::Matrix<double, kSatellites, kSatellites>::Identity() -
+                 h * n.inverse() * h.transpose();
   }
-  // The LS residuals of errors e: P e, P = I − H N⁻¹ Hᵀ.
+  // The LS residuals of errors e: P e.
   std::array<double, kSatellites> residuals(const std::array<double, kSatellites>& e) const {
+    const Eigen::Map<const Eigen::Matrix<double, kSatellites, 1>> in(e.data());
     std::array<double, kSatellites> r{};
-    for (std::size_t i = 0; i < kSatellites; ++i) {
-      r[i] = e[i];
-      for (std::size_t k = 0; k < kSatellites; ++k) r[i] -= ls.coupling(i, k) * e[k];
-    }
+    Eigen::Map<Eigen::Matrix<double, kSatellites, 1>>(r.data()) = projection * in;
     return r;
   }
 };
@@ -288,8 +295,17 @@ TEST_CASE("the joint regression recovers each satellite's slope from the LS resi
   // is the ridge that holds the offsets P cannot see (10⁻³ of their weight), which moves the
   // slopes by less than 10⁻³ of themselves. The per-satellite regression of the residual over
   // its redundancy number on x_j, over 600 epochs (its window's mean age that of the joint
-  // memory 300), takes the leakage for noise: off by 16 % to 180 % here (measured).
-  const Geometry g;
+  // memory 300), takes the leakage for noise: off by 39 % to 184 % here (measured, with the
+  // bias unknown).
+  const bool with_bias = GENERATE(true, false);
+  INFO((with_bias ? "with" : "without") << " the line-bias unknown");
+  const Geometry g(with_bias);
+  // The code's coupling against H (HᵀH)⁻¹ Hᵀ formed directly.
+  for (std::size_t i = 0; i < Geometry::kSatellites; ++i)
+    for (std::size_t k = 0; k < Geometry::kSatellites; ++k)
+      CHECK(std::abs(g.ls.coupling(i, k) -
+                     ((i == k ? 1.0 : 0.0) - g.projection(static_cast<Eigen::Index>(i),
+                                                          static_cast<Eigen::Index>(k)))) < 1e-14);
   const std::array<double, Geometry::kSatellites> slope = {0.05, -0.08, 0.1, 0.06, -0.04},
                                                   offset = {0.01, -0.02, 0.0, 0.015, 0.005},
                                                   period = {610, 730, 890, 1070, 1300},
@@ -332,12 +348,12 @@ TEST_CASE("the joint regression recovers each satellite's slope from the LS resi
   const std::array<int, 4> others = {3, 7, 21, 30};
   const std::array<std::size_t, 4> at = {0, 1, 3, 4};
   gpsatt::SnrLsGeometry four;
-  four.with_bias = true;
-  four.n11 = 4;
+  four.with_bias = with_bias;
+  four.n11 = with_bias ? 4.0 : 1.0;
   for (std::size_t i = 0; i < 4; ++i) {
     four.h[i] = g.ls.h[at[i]];
     four.n00 += four.h[i] * four.h[i];
-    four.n01 += four.h[i];
+    if (with_bias) four.n01 += four.h[i];
   }
   std::array<std::array<double, gpsatt::JointRegression::kMaxTerms>, 4> rest{}, rest_terms{};
   const std::array<std::size_t, 4> rest_index = {0, 1, 2, 3};
@@ -426,4 +442,89 @@ TEST_CASE("the joint regression forgets with its memory") {
       }
     }
   }
+}
+
+TEST_CASE("the joint regression's storage renormalises without changing the fit") {
+  // Memory 10 epochs: the stored scale passes 10¹⁰⁰ after about 2300 epochs and is brought back
+  // twice over 6000; the weights still sum to 1 / (1 − λ) and the slopes are exact to the
+  // offsets' ridge, as in the first case.
+  const Geometry g;
+  const std::array<double, Geometry::kSatellites> slope = {0.05, -0.08, 0.1, 0.06, -0.04};
+  gpsatt::JointRegression joint(2, 10.0);
+  std::array<std::array<double, gpsatt::JointRegression::kMaxTerms>, Geometry::kSatellites> terms{};
+  for (int t = 0; t < 6000; ++t) {
+    std::array<double, Geometry::kSatellites> m{};
+    for (std::size_t j = 0; j < Geometry::kSatellites; ++j) {
+      const double x =
+          std::sin(kTwoPi * t / (7.0 + static_cast<double>(j)) + 0.7 * static_cast<double>(j));
+      terms[j] = {x, 1.0, 0.0};
+      m[j] = slope[j] * x;
+    }
+    joint.add(g.prn, terms, g.residuals(m), g.index, g.ls);
+  }
+  CHECK(std::abs(joint.weight(7) * (1.0 - std::exp(-0.1)) - 1.0) < 1e-12);
+  std::array<std::array<double, gpsatt::JointRegression::kMaxTerms>, Geometry::kSatellites>
+      fitted{};
+  REQUIRE(joint.solve(g.prn, fitted));
+  for (std::size_t j = 0; j < Geometry::kSatellites; ++j)
+    CHECK(std::abs(fitted[j][0] / slope[j] - 1.0) < 1e-3);
+}
+
+TEST_CASE("the compensator's joint path: its estimate, the correction, and the leak put back") {
+  // The SnrCompensator on five satellites whose derivative and its rate the test sets after
+  // observe() (the C/N0 only start the passes), with multipath m_j = c_j x_j + d_j ẋ_j and LS
+  // residuals P m, no noise. After 1500 epochs: each satellite's estimate (model_cycles) is
+  // c_j x_j + d_j ẋ_j to 10⁻³ of the largest m (the offsets' ridge), the span is R1 and the
+  // correction is the estimate; the residual the per-satellite regressions learn from is m_j
+  // to the same 10⁻³, where the residual over its redundancy number alone is off by more than
+  // a tenth of it (the other satellites' leak, which the put-back removes).
+  const Geometry g;
+  gpsatt::SnrConfig config;
+  config.enabled = true;
+  gpsatt::SnrCompensator compensator(config);
+  gpsatt::GpsMeasurements gps;
+  gps.count = Geometry::kSatellites;
+  for (std::size_t j = 0; j < Geometry::kSatellites; ++j) {
+    auto& o = gps.observations[j];
+    o.prn = g.prn[j];
+    o.pass = 1;
+    o.line_of_sight = Eigen::Vector3d(0.6, 0.0, 0.8);
+    o.cn0_dbhz = {45.0, 45.0};
+  }
+  const std::array<double, Geometry::kSatellites> slope = {0.05, -0.08, 0.1, 0.06, -0.04},
+                                                  lead = {2.0, -1.0, 0.5, 3.0, -2.5},
+                                                  period = {610, 730, 890, 1070, 1300};
+  std::array<bool, gpsatt::kMaxTrackedSatellites> used{};
+  used.fill(true);
+  std::array<gpsatt::SnrObservation, gpsatt::kMaxTrackedSatellites> out{};
+  std::array<double, gpsatt::kMaxTrackedSatellites> residual{};
+  residual.fill(std::numeric_limits<double>::quiet_NaN());
+  std::array<double, Geometry::kSatellites> m{};
+  double largest = 0.0;
+  for (int t = 0; t < 1500; ++t) {
+    compensator.observe(t, gps, out);
+    for (std::size_t j = 0; j < Geometry::kSatellites; ++j) {
+      const double w = kTwoPi / period[j];
+      out[j].rate_valid = true;
+      out[j].rate = std::sin(w * t + static_cast<double>(j));
+      out[j].acceleration = w * std::cos(w * t + static_cast<double>(j));
+      m[j] = slope[j] * out[j].rate + lead[j] * out[j].acceleration;
+      largest = std::max(largest, std::abs(m[j]));
+    }
+    compensator.correct(gps, used, out);
+    const auto r = g.residuals(m);
+    std::copy(r.begin(), r.end(), residual.begin());
+    compensator.learn(gps, residual, g.ls, out);
+  }
+  double plain_worst = 0.0;
+  for (std::size_t j = 0; j < Geometry::kSatellites; ++j) {
+    INFO("satellite " << j);
+    REQUIRE(out[j].modelled);
+    CHECK(std::abs(out[j].model_cycles - m[j]) < 1e-3 * largest);
+    CHECK(out[j].region == gpsatt::SnrRegion::r1);
+    CHECK(out[j].correction_cycles == out[j].model_cycles);
+    CHECK(std::abs(out[j].residual_cycles - m[j]) < 1e-3 * largest);
+    plain_worst = std::max(plain_worst, std::abs(residual[j] / (1.0 - g.ls.coupling(j, j)) - m[j]));
+  }
+  CHECK(plain_worst > 0.1 * largest);
 }
