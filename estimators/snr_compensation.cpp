@@ -323,19 +323,17 @@ SnrRegion SnrClassifier::classify(const RegressionFit& fit) const {
   return std::abs(fit.offset) > offset_threshold_cycles ? SnrRegion::r2 : SnrRegion::r1;
 }
 
-SnrCompensator::SnrCompensator(const SnrConfig& config)
-    : config_(config), joint_(joint_terms(config), config.joint_memory_samples) {
+SnrCompensator::SnrCompensator(const SnrConfig& config) : config_(config) {
+  if (config.scaling == SnrScaling::automatic && config.regression == SnrRegression::joint)
+    joint_.emplace(config.lead && config.derivative == SnrDerivative::kalman ? 3 : 2,
+                   config.joint_memory_samples);
   satellites_.reserve(33);
   for (int prn = 0; prn < 33; ++prn) satellites_.emplace_back(config);
 }
 
-int SnrCompensator::joint_terms(const SnrConfig& c) {
-  return c.lead && c.derivative == SnrDerivative::kalman ? 3 : 2;
-}
-
 std::array<double, JointRegression::kMaxTerms> SnrCompensator::terms(
     const SnrObservation& r) const {
-  if (joint_.terms() == 3) return {r.rate, r.acceleration, 1.0};
+  if (joint_->terms() == 3) return {r.rate, r.acceleration, 1.0};
   return {r.rate, 1.0, 0.0};
 }
 
@@ -359,7 +357,7 @@ void SnrCompensator::observe(double t_s, const GpsMeasurements& gps,
       sat.regression.reset();
       sat.raw_regression.reset();
       sat.predictor_regression.reset();
-      joint_.clear(o.prn);
+      if (joint_) joint_->clear(o.prn);
       sat.smoothed = false;
     }
     const double a1 = amplitude_from_cn0(o.cn0_dbhz[0]), a2 = amplitude_from_cn0(o.cn0_dbhz[1]);
@@ -397,8 +395,7 @@ int SnrCompensator::correct(const GpsMeasurements& gps,
                             const std::array<bool, kMaxTrackedSatellites>& used,
                             std::array<SnrObservation, kMaxTrackedSatellites>& out) const {
   constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
-  const bool joint =
-      config_.scaling == SnrScaling::automatic && config_.regression == SnrRegression::joint;
+  const bool joint = joint_.has_value();
   // The joint regression's coefficients, once for the satellites it holds enough pairs of.
   std::array<int, JointRegression::kMaxSolved> slots{};
   std::array<std::size_t, JointRegression::kMaxSolved> index{};
@@ -409,13 +406,13 @@ int SnrCompensator::correct(const GpsMeasurements& gps,
     for (int j = 0; j < gps.count && solved < slots.size(); ++j) {
       const auto jj = static_cast<std::size_t>(j);
       const int prn = gps.observations[jj].prn;
-      if (!out[jj].rate_valid || !used[jj] || joint_.weight(prn) < config_.classifier.min_samples)
+      if (!out[jj].rate_valid || !used[jj] || joint_->weight(prn) < config_.classifier.min_samples)
         continue;
       slots[solved] = prn;
       index[solved] = jj;
       ++solved;
     }
-    if (!joint_.solve(std::span(slots.data(), solved), std::span(coefficients.data(), solved)))
+    if (!joint_->solve(std::span(slots.data(), solved), std::span(coefficients.data(), solved)))
       solved = 0;
   }
   int corrected = 0;
@@ -442,10 +439,9 @@ int SnrCompensator::correct(const GpsMeasurements& gps,
       const auto t = terms(r);
       r.modelled = true;
       r.model_cycles = 0.0;
-      for (int i = 0; i + 1 < joint_.terms(); ++i)
+      for (int i = 0; i + 1 < joint_->terms(); ++i)
         r.model_cycles += c[static_cast<std::size_t>(i)] * t[static_cast<std::size_t>(i)];
       r.correction_slope = c[0];
-      r.correction_lead = joint_.terms() == 3 ? c[1] : 0.0;
     }
     if (r.region != SnrRegion::r1 && r.region != SnrRegion::r2) continue;
     if (joint) {
@@ -469,6 +465,7 @@ void SnrCompensator::learn(const GpsMeasurements& gps,
                            const SnrLsGeometry& geometry,
                            std::array<SnrObservation, kMaxTrackedSatellites>& out) {
   if (!learns()) return;
+  const bool joint = joint_.has_value();
   std::array<int, kMaxTrackedSatellites> slots{};
   std::array<std::size_t, kMaxTrackedSatellites> index{};
   std::array<std::array<double, JointRegression::kMaxTerms>, kMaxTrackedSatellites> rows_terms{};
@@ -491,29 +488,30 @@ void SnrCompensator::learn(const GpsMeasurements& gps,
     double leaked = 0.0;
     for (int k = 0; k < gps.count; ++k) {
       const auto kk = static_cast<std::size_t>(k);
-      if (k != j && !std::isnan(residual_cycles[kk]) && out[kk].model_cycles != 0.0)
+      if (k != j && !std::isnan(residual_cycles[kk]))
         leaked += coupling(jj, kk) * out[kk].model_cycles;
     }
     const double residual = (residual_cycles[jj] + leaked) / redundancy;
     r.residual_cycles = residual;
     if (!r.rate_valid) continue;
     Satellite& sat = satellites_[static_cast<std::size_t>(gps.observations[jj].prn)];
-    const auto row = terms(r);
     // A non-finite pair would spoil the joint normal equations of every satellite until this
     // one's next pass: it is left out (and so are its per-satellite pairs).
-    if (!std::isfinite(residual) ||
-        !std::all_of(row.begin(), row.end(), [](double v) { return std::isfinite(v); }))
-      continue;
-    slots[rows] = gps.observations[jj].prn;
-    index[rows] = jj;
-    raw[rows] = residual_cycles[jj];
-    rows_terms[rows] = row;
-    ++rows;
+    if (!std::isfinite(residual)) continue;
+    if (joint) {
+      const auto row = terms(r);
+      if (!std::all_of(row.begin(), row.end(), [](double v) { return std::isfinite(v); })) continue;
+      slots[rows] = gps.observations[jj].prn;
+      index[rows] = jj;
+      raw[rows] = residual_cycles[jj];
+      rows_terms[rows] = row;
+      ++rows;
+    }
     sat.raw_regression.push(r.k_rate, residual, r.k_rate_noise_variance);
-    sat.predictor_regression.push(r.rate, residual);
+    // The correction's own slope, which the joint regression replaces.
+    if (!joint) sat.predictor_regression.push(r.rate, residual);
     // The regions: with the joint regression, from the residual against its multipath
     // estimate (which has the derivative's lag taken out), from the first epoch it has one.
-    const bool joint = config_.regression == SnrRegression::joint;
     if (joint && !r.modelled) continue;
     const double x = joint ? r.model_cycles : r.rate;
     const double t_s = sat.last_t_s;
@@ -529,9 +527,9 @@ void SnrCompensator::learn(const GpsMeasurements& gps,
     sat.smooth_t_s = t_s;
     sat.regression.push(sat.smooth_x, sat.smooth_y);
   }
-  if (config_.regression == SnrRegression::joint && rows > 0) {
-    joint_.add(std::span(slots.data(), rows), std::span(rows_terms.data(), rows),
-               std::span(raw.data(), rows), std::span(index.data(), rows), geometry);
+  if (rows > 0) {
+    joint_->add(std::span(slots.data(), rows), std::span(rows_terms.data(), rows),
+                std::span(raw.data(), rows), std::span(index.data(), rows), geometry);
   }
 }
 

@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -309,7 +310,6 @@ struct SnrObservation {
   // (per_satellite) that of the raw residuals on the raw derivative, the least-squares
   // predictor from the noisy derivative, its attenuation included.
   double correction_slope = 0.0;
-  double correction_lead = 0.0;  // the joint regression's coefficient of the acceleration
   // The joint regression's multipath estimate from this epoch's derivative, whatever the
   // region (0: none): what the LS solution absorbed of it is put back into the residuals that
   // the per-satellite regressions learn from (learn()).
@@ -372,10 +372,9 @@ class SnrCompensator {
   };
   // The joint regression's terms for an observation (the last, 1, for its offset).
   std::array<double, JointRegression::kMaxTerms> terms(const SnrObservation& r) const;
-  static int joint_terms(const SnrConfig& config);
   SnrConfig config_;
-  std::vector<Satellite> satellites_;  // by PRN
-  JointRegression joint_;
+  std::vector<Satellite> satellites_;     // by PRN
+  std::optional<JointRegression> joint_;  // automatic scaling with regression: joint only
 };
 
 }  // namespace gpsatt

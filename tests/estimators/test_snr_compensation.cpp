@@ -253,37 +253,45 @@ namespace {
 // Five satellites of a single-axis solution with the line bias: H's rows (h_j, 1), h_j the
 // phase's partial in cycles per rad (a 1 m baseline, 5.26 cycles per rad, times the sine of
 // each line of sight's angle to it).
-struct Geometry {
-  static constexpr int kSatellites = 5;
-  std::array<int, kSatellites> prn = {3, 7, 12, 21, 30};
-  std::array<std::size_t, kSatellites> index = {0, 1, 2, 3, 4};
+template <std::size_t N>
+struct SkyGeometry {
+  static constexpr int kSatellites = static_cast<int>(N);
+  std::array<int, N> prn{};
+  std::array<std::size_t, N> index{};
   gpsatt::SnrLsGeometry ls;
   // P = I − H (HᵀH)⁻¹ Hᵀ formed here from H itself (Eigen), not from the code's coupling.
   Eigen::Matrix<double, kSatellites, kSatellites> projection;
-  explicit Geometry(bool with_bias = true) {
-    const std::array<double, kSatellites> angle = {-1.1, -0.35, 0.2, 0.8, 1.3};
+  SkyGeometry(const std::array<double, N>& angle, const std::array<int, N>& prns, bool with_bias)
+      : prn(prns) {
     ls.with_bias = with_bias;
     ls.n11 = with_bias ? kSatellites : 1.0;
     Eigen::Matrix<double, kSatellites, Eigen::Dynamic> h(kSatellites, with_bias ? 2 : 1);
-    for (int j = 0; j < kSatellites; ++j) {
-      const double hj = 5.26 * std::sin(angle[static_cast<std::size_t>(j)]);
-      ls.h[static_cast<std::size_t>(j)] = hj;
+    for (std::size_t j = 0; j < N; ++j) {
+      index[j] = j;
+      const double hj = 5.26 * std::sin(angle[j]);
+      ls.h[j] = hj;
       ls.n00 += hj * hj;
       if (with_bias) ls.n01 += hj;
-      h(j, 0) = hj;
-      if (with_bias) h(j, 1) = 1.0;
+      h(static_cast<Eigen::Index>(j), 0) = hj;
+      if (with_bias) h(static_cast<Eigen::Index>(j), 1) = 1.0;
     }
     const Eigen::MatrixXd n = h.transpose() * h;
     projection = Eigen::Matrix<double, kSatellites, kSatellites>::Identity() -
                  h * n.inverse() * h.transpose();
   }
   // The LS residuals of errors e: P e.
-  std::array<double, kSatellites> residuals(const std::array<double, kSatellites>& e) const {
+  std::array<double, N> residuals(const std::array<double, N>& e) const {
     const Eigen::Map<const Eigen::Matrix<double, kSatellites, 1>> in(e.data());
-    std::array<double, kSatellites> r{};
+    std::array<double, N> r{};
     Eigen::Map<Eigen::Matrix<double, kSatellites, 1>>(r.data()) = projection * in;
     return r;
   }
+};
+
+constexpr std::array<double, 5> kAngles = {-1.1, -0.35, 0.2, 0.8, 1.3};
+struct Geometry : SkyGeometry<5> {
+  explicit Geometry(bool with_bias = true)
+      : SkyGeometry<5>(kAngles, {3, 7, 12, 21, 30}, with_bias) {}
 };
 
 }  // namespace
@@ -345,33 +353,21 @@ TEST_CASE("the joint regression recovers each satellite's slope from the LS resi
   // (e^−10) the four left give their slopes again.
   joint.clear(12);
   CHECK(joint.weight(12) == 0.0);
-  const std::array<int, 4> others = {3, 7, 21, 30};
   const std::array<std::size_t, 4> at = {0, 1, 3, 4};
-  gpsatt::SnrLsGeometry four;
-  four.with_bias = with_bias;
-  four.n11 = with_bias ? 4.0 : 1.0;
-  for (std::size_t i = 0; i < 4; ++i) {
-    four.h[i] = g.ls.h[at[i]];
-    four.n00 += four.h[i] * four.h[i];
-    if (with_bias) four.n01 += four.h[i];
-  }
+  const SkyGeometry<4> four({kAngles[0], kAngles[1], kAngles[3], kAngles[4]}, {3, 7, 21, 30},
+                            with_bias);
   std::array<std::array<double, gpsatt::JointRegression::kMaxTerms>, 4> rest{}, rest_terms{};
-  const std::array<std::size_t, 4> rest_index = {0, 1, 2, 3};
   for (int t = 3000; t < 6000; ++t) {
-    std::array<double, 4> m{}, r{};
+    std::array<double, 4> m{};
     for (std::size_t i = 0; i < 4; ++i) {
       const std::size_t j = at[i];
       const double x = std::sin(kTwoPi * t / period[j] + phase[j]);
       rest_terms[i] = {x, 1.0, 0.0};
       m[i] = slope[j] * x + offset[j];
     }
-    for (std::size_t i = 0; i < 4; ++i) {
-      r[i] = m[i];
-      for (std::size_t k = 0; k < 4; ++k) r[i] -= four.coupling(i, k) * m[k];
-    }
-    joint.add(others, rest_terms, r, rest_index, four);
+    joint.add(four.prn, rest_terms, four.residuals(m), four.index, four.ls);
   }
-  REQUIRE(joint.solve(others, rest));
+  REQUIRE(joint.solve(four.prn, rest));
   for (std::size_t i = 0; i < 4; ++i) CHECK(std::abs(rest[i][0] / slope[at[i]] - 1.0) < 1e-3);
 }
 
