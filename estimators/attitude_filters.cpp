@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace gpsatt {
 namespace {
@@ -26,10 +27,49 @@ const char* to_string(FilterType t) {
 }
 
 AttitudeFilter::AttitudeFilter(const AttitudeFilterConfig& config, double sample_time_s)
-    : config_(config), sample_time_s_(sample_time_s) {}
+    : config_(config), sample_time_s_(sample_time_s) {
+  try {
+    switch (config_.type) {
+      case FilterType::simple_kinematic:
+        build<1>();
+        break;
+      case FilterType::multipath_kinematic:
+      case FilterType::simple_dynamical:
+        build<2>();
+        break;
+      case FilterType::multipath_dynamical:
+        build<3>();
+        break;
+    }
+  } catch (const RiccatiError& e) {
+    throw RiccatiError("estimator '" + config_.name + "' (" + to_string(config_.type) +
+                       ", steady_state) has no steady-state gain for its parameters (" +
+                       describe_parameters(config_) + "): " + e.what());
+  }
+}
+
+std::string describe_parameters(const AttitudeFilterConfig& c) {
+  constexpr double kToDeg = 180.0 / 3.14159265358979323846;
+  char text[256];
+  if (is_dynamical(c.type)) {
+    std::snprintf(text, sizeof text, "process noise %.6g N m, inertia %.6g kg m2",
+                  c.process_noise_std_nm, c.inertia_kgm2);
+  } else {
+    std::snprintf(text, sizeof text, "process noise %.6g deg", c.process_noise_std_rad * kToDeg);
+  }
+  std::string s = text;
+  std::snprintf(text, sizeof text, ", measurement noise %.6g deg",
+                c.measurement_noise_std_rad * kToDeg);
+  s += text;
+  if (is_multipath(c.type)) {
+    std::snprintf(text, sizeof text, ", a_mp %.9g, b_mp %.6g deg", c.a_mp, c.b_mp_rad * kToDeg);
+    s += text;
+  }
+  return s;
+}
 
 template <int N>
-void AttitudeFilter::initialise(double y) {
+void AttitudeFilter::build() {
   using KF = LinearKalmanFilter<N>;
   const double T = sample_time_s_;
   const double r = config_.measurement_noise_std_rad * config_.measurement_noise_std_rad;
@@ -72,7 +112,6 @@ void AttitudeFilter::initialise(double y) {
     p0(1, 1) = 1e-6;
     p0(2, 2) = mp_var;
   }
-  x0(0) = y;
   filter_.template emplace<KF>(m, x0, p0, config_.steady_state);
 }
 
@@ -81,6 +120,9 @@ void AttitudeFilter::step_filter(LinearKalmanFilter<N>& f, bool have, double y, 
   f.predict(torque_nm);
   estimate_.updated = false;
   estimate_.rejected = false;
+  // No measurement, no innovation: the outputs leave its columns empty.
+  estimate_.innovation_rad = 0.0;
+  estimate_.innovation_std_rad = 0.0;
   if (have) {
     estimate_.updated = f.update(y, config_.gate_sigma);
     estimate_.rejected = !estimate_.updated;
@@ -99,18 +141,16 @@ void AttitudeFilter::step_filter(LinearKalmanFilter<N>& f, bool have, double y, 
 const FilterEstimate& AttitudeFilter::step(bool have, double y, double torque_nm) {
   if (!started_) {
     if (!have) return estimate_;
-    switch (config_.type) {
-      case FilterType::simple_kinematic:
-        initialise<1>(y);
-        break;
-      case FilterType::multipath_kinematic:
-      case FilterType::simple_dynamical:
-        initialise<2>(y);
-        break;
-      case FilterType::multipath_dynamical:
-        initialise<3>(y);
-        break;
-    }
+    std::visit(
+        [&](auto& f) {
+          if constexpr (!std::is_same_v<std::decay_t<decltype(f)>, std::monostate>) {
+            auto x0 = f.state();
+            x0.setZero();
+            x0(0) = y;
+            f.set_state(x0);
+          }
+        },
+        filter_);
     started_ = true;
     estimate_.valid = true;
     estimate_.theta_rad = y;

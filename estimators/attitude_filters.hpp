@@ -64,8 +64,13 @@ struct FilterEstimate {
   bool rejected = false;  // it failed the gate
 };
 
+// The parameters that set a filter's gain, for messages: "process noise 1e-07 deg, ...".
+std::string describe_parameters(const AttitudeFilterConfig& c);
+
 class AttitudeFilter {
  public:
+  // Builds the model; with steady_state, solves the Riccati equation once, or throws
+  // RiccatiError naming the filter and its parameters.
   AttitudeFilter(const AttitudeFilterConfig& config, double sample_time_s);
 
   // One epoch: propagate over the last interval with the torque commanded for it (not at the
@@ -80,7 +85,7 @@ class AttitudeFilter {
   template <int N>
   void step_filter(LinearKalmanFilter<N>& f, bool have, double y, double torque_nm);
   template <int N>
-  void initialise(double y);
+  void build();
 
   AttitudeFilterConfig config_;
   double sample_time_s_;

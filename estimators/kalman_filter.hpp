@@ -2,12 +2,15 @@
 //   x(k+1) = F x(k) + G u(k) + w(k), w ~ N(0, Q);   y(k) = H x(k) + v(k), v ~ N(0, R).
 // The update is in Joseph form, (I − K H) P (I − K H)ᵀ + K R Kᵀ, and P is symmetrised after
 // every step, so it stays symmetric positive definite whatever the rounding. Optionally the
-// gain is the steady-state one, from the discrete algebraic Riccati equation (solved by
-// iterating the Riccati recursion to convergence). Innovations and their variance are kept.
+// gain is the steady-state one, from the discrete algebraic Riccati equation (solved by the
+// doubling algorithm of estimators/riccati.hpp, checked, or RiccatiError). Innovations and their
+// variance are kept.
 #pragma once
 
 #include <Eigen/Dense>
 #include <cmath>
+
+#include "estimators/riccati.hpp"
 
 namespace gpsatt {
 
@@ -29,12 +32,15 @@ class LinearKalmanFilter {
   LinearKalmanFilter(const Model& model, const Vector& x0, const Matrix& P0, bool steady_state)
       : model_(model), x_(x0), P_(P0), steady_state_(steady_state) {
     if (steady_state_) {
-      steady_prior_ = riccati_prior(model_);
-      const double s = (model_.H * steady_prior_ * model_.H.transpose())(0, 0) + model_.R;
-      steady_gain_ = steady_prior_ * model_.H.transpose() / s;
-      steady_innovation_variance_ = s;
+      const RiccatiSolution<N> dare = solve_filter_dare<N>(model_.F, model_.H, model_.Q, model_.R);
+      steady_prior_ = dare.P;
+      steady_gain_ = dare.K;
+      steady_innovation_variance_ = dare.innovation_variance;
     }
   }
+
+  // The state, set at the first measurement (the covariance stays the configured P0).
+  void set_state(const Vector& x) { x_ = x; }
 
   void predict(double u) {
     x_ = model_.F * x_ + model_.G * u;
@@ -68,21 +74,7 @@ class LinearKalmanFilter {
   double innovation_variance() const { return innovation_variance_; }
   const Vector& steady_state_gain() const { return steady_gain_; }
 
-  // The prior covariance P⁻ of the stationary filter: P = F (P − P Hᵀ (H P Hᵀ + R)⁻¹ H P) Fᵀ + Q,
-  // iterated from Q to convergence.
-  static Matrix riccati_prior(const Model& m) {
-    Matrix P = m.Q + Matrix::Identity() * 1e-12;
-    for (int i = 0; i < 200000; ++i) {
-      const double s = (m.H * P * m.H.transpose())(0, 0) + m.R;
-      const Matrix posterior = P - P * m.H.transpose() * m.H * P / s;
-      Matrix next = m.F * posterior * m.F.transpose() + m.Q;
-      next = 0.5 * (next + next.transpose()).eval();
-      const double change = (next - P).norm();
-      P = next;
-      if (change <= 1e-15 * P.norm()) break;
-    }
-    return P;
-  }
+  const Matrix& steady_state_prior() const { return steady_prior_; }
 
  private:
   Model model_;

@@ -258,6 +258,13 @@ void read_estimators(MapReader& top, Scenario& s) {
     c.steady_state = item.flag("steady_state", false);
     c.gate_sigma = item.number("gate_sigma", 0.0, Bounds::non_negative());
     c.paper_sigma_deg = item.number("paper_sigma_deg", 0.0, Bounds::non_negative());
+    if (c.steady_state) {  // the gain is solved once: a failure is the scenario's, found here
+      try {
+        const AttitudeFilter probe(c, s.sample_time_s);
+      } catch (const RiccatiError& e) {
+        item.fail("steady_state", e.what());
+      }
+    }
     item.finish();
     s.estimators.push_back(c);
   }

@@ -21,6 +21,7 @@ target_compile_definitions(test_models PRIVATE
 add_executable(test_estimators
   estimators/test_attitude_feedback.cpp
   estimators/test_attitude_filters.cpp
+  estimators/test_riccati.cpp
   estimators/test_gps_attitude.cpp
   estimators/test_identification.cpp
   estimators/test_multipath_table.cpp

@@ -9,6 +9,7 @@
 
 using gpsatt::AttitudeFilter;
 using gpsatt::AttitudeFilterConfig;
+using gpsatt::FilterEstimate;
 using gpsatt::FilterType;
 
 TEST_CASE("the simple kinematic steady-state gain solves the scalar Riccati equation") {
@@ -114,4 +115,26 @@ TEST_CASE("a gate rejects an innovation far outside its covariance") {
   CHECK(e.rejected);
   CHECK_FALSE(e.updated);
   CHECK(std::abs(e.theta_rad) < 1e-9);
+}
+
+TEST_CASE("an epoch without a measurement has no innovation, every type") {
+  // Before, the last innovation was repeated into epochs without a measurement; now it is
+  // zero with zero σ, which the time series writes as empty fields.
+  for (FilterType type : {FilterType::simple_kinematic, FilterType::multipath_kinematic,
+                          FilterType::simple_dynamical, FilterType::multipath_dynamical}) {
+    AttitudeFilterConfig c;
+    c.type = type;
+    AttitudeFilter f(c, 1.0);
+    f.step(true, 0.0, 0.0);
+    const FilterEstimate& measured = f.step(true, 1e-3, 0.0);
+    INFO("type " << gpsatt::to_string(type));
+    CHECK(measured.innovation_rad == Approx(1e-3));
+    CHECK(measured.innovation_std_rad > 0.0);
+    const FilterEstimate& gap = f.step(false, 0.0, 0.0);
+    CHECK(gap.valid);
+    CHECK_FALSE(gap.updated);
+    CHECK(gap.innovation_rad == 0.0);
+    CHECK(gap.innovation_std_rad == 0.0);
+    CHECK(f.step(true, 1e-3, 0.0).innovation_std_rad > 0.0);
+  }
 }

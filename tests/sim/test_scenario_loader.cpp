@@ -222,3 +222,20 @@ TEST_CASE("a control character is refused with its place, before the YAML parser
                Catch::Matchers::Contains("--set") && Catch::Matchers::Contains("0x02"));
   }
 }
+
+TEST_CASE("a steady-state filter without a Riccati solution is bad input, found at load") {
+  // 1e-170 deg of process noise squares to zero in double: the gain would be 0, the closed
+  // loop on the unit circle. The error names the key's place, the filter and its parameters.
+  const std::string m = error_of(
+      "name: x\nduration_s: 10\nraw_attitude: {source: statistical}\nestimators:\n"
+      "  - {name: kf, type: simple_kinematic, steady_state: true,\n"
+      "     process_noise_std_deg: 1e-170}\n");
+  CHECK_THAT(m, Contains("s.yaml:5:") && Contains("steady_state") &&
+                    Contains("estimator 'kf' (simple_kinematic, steady_state)") &&
+                    Contains("process noise 1e-170 deg") && Contains("did not converge") &&
+                    Contains("closed-loop spectral radius 1 "));
+  // The same filter time-varying loads: its covariance recursion needs no solution.
+  CHECK(error_of("name: x\nduration_s: 10\nraw_attitude: {source: statistical}\nestimators:\n"
+                 "  - {name: kf, type: simple_kinematic, process_noise_std_deg: 1e-170}\n") ==
+        "no error");
+}
