@@ -36,8 +36,45 @@ struct FirstOrderWhiteFit {
   FirstOrderFit coloured;
   double white_std = 0.0;
 };
-FirstOrderWhiteFit fit_first_order_plus_white_psd(const PowerSpectrum& psd, double sample_time_s);
+// Two misfits: `relative`, least squares on (S_model − S) / S_model, linear in the powers for
+// a given a; `log`, least squares on log S_model − log S, as fit_first_order_psd does.
+enum class PsdMisfit { relative, log };
+FirstOrderWhiteFit fit_first_order_plus_white_psd(const PowerSpectrum& psd, double sample_time_s,
+                                                  PsdMisfit misfit = PsdMisfit::relative);
+
+// The same model fitted in the time domain by exact maximum likelihood: x(k+1) = a x(k) + b e(k),
+// y(k) = x(k) + w v(k) (an ARMA(1,1) process), its Gaussian likelihood from a scalar Kalman
+// filter started at the stationary variance, the series' mean removed, the scale concentrated
+// out, (a, w²/b²) by nested golden-section searches about `start` (a PSD fit). `with_white`
+// false fits w = 0, the AR(1) maximum likelihood. log_likelihood is the maximised one.
+struct FirstOrderWhiteMlFit {
+  FirstOrderWhiteFit fit;
+  double log_likelihood = 0.0;
+};
+FirstOrderWhiteMlFit fit_first_order_plus_white_ml(std::span<const double> x,
+                                                   const FirstOrderWhiteFit& start,
+                                                   bool with_white = true);
 FirstOrderFit fit_ar1(std::span<const double> x);
+
+// Every fit of both models to one error series, and the model the data support: first order
+// plus a white floor where BIC on the exact likelihood favours it (2 Δlog L > log n, one
+// parameter more), first order alone otherwise; `top` is that model as fitted by `estimator`
+// (for first order alone the PSD estimators give the log-misfit fit).
+enum class GeneratorEstimator { ml, psd_relative, psd_log };
+struct GeneratorIdentification {
+  PowerSpectrum psd;
+  FirstOrderFit psd_log_first_order;
+  FirstOrderFit ar1_lag_one;
+  FirstOrderWhiteFit psd_relative_white;
+  FirstOrderWhiteFit psd_log_white;
+  FirstOrderWhiteMlFit ml_white;
+  FirstOrderWhiteMlFit ml_first_order;
+  double bic_difference = 0.0;  // BIC(first order) − BIC(with white): > 0 favours the white floor
+  bool white = false;
+  FirstOrderWhiteFit top;
+};
+GeneratorIdentification identify_generator(std::span<const double> x, double sample_time_s,
+                                           int welch_segment, GeneratorEstimator estimator);
 // The same process with its frequencies scaled by `factor`: a' = a^factor, σ kept.
 FirstOrderFit rescale_frequency(const FirstOrderFit& fit, double factor);
 

@@ -68,10 +68,22 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
                        "output.timeseries_every > 1?)");
     }
   }
-  const PowerSpectrum psd = welch_psd(error, T, options.segment_length);
-  const FirstOrderFit fit = fit_first_order_psd(psd, T);
-  const FirstOrderFit ar1 = fit_ar1(error);
-  const FirstOrderWhiteFit with_white = fit_first_order_plus_white_psd(psd, T);
+  const GeneratorIdentification id =
+      identify_generator(error, T, options.segment_length,
+                         options.estimator == "ml"             ? GeneratorEstimator::ml
+                         : options.estimator == "psd_relative" ? GeneratorEstimator::psd_relative
+                                                               : GeneratorEstimator::psd_log);
+  const PowerSpectrum& psd = id.psd;
+  const FirstOrderWhiteFit& top = id.top;
+  const bool white = id.white;
+  const double bic_difference = id.bic_difference;
+  const FirstOrderWhiteMlFit& ml_white = id.ml_white;
+  const FirstOrderWhiteMlFit& ml_plain = id.ml_first_order;
+  const FirstOrderWhiteFit& psd_relative_white = id.psd_relative_white;
+  const FirstOrderWhiteFit& psd_log_white = id.psd_log_white;
+  const FirstOrderFit& psd_log = id.psd_log_first_order;
+  const FirstOrderFit& ar1 = id.ar1_lag_one;
+  const FirstOrderFit fit = top.coloured;
   const FirstOrderFit scaled = rescale_frequency(fit, options.rescale_factor);
   const int per_segment = static_cast<int>(options.stationarity_segment_s / T);
   const StationarityCheck stat =
@@ -81,27 +93,49 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
   psd_csv << "frequency_hz,psd_rad2_per_hz,fitted_rad2_per_hz\n";
   for (std::size_t k = 0; k < psd.frequency_hz.size(); ++k) {
     psd_csv << format_double(psd.frequency_hz[k]) << ',' << format_double(psd.density[k]) << ','
-            << format_double(first_order_psd(fit.a, fit.b, psd.frequency_hz[k], T)) << '\n';
+            << format_double(first_order_psd(fit.a, fit.b, psd.frequency_hz[k], T) +
+                             2.0 * T * top.white_std * top.white_std)
+            << '\n';
   }
+  const auto deg = [](double rad) { return format_double(rad / kDeg); };
+  const auto white_fit = [&](const FirstOrderWhiteFit& f) {
+    return "{a_mp: " + format_double(f.coloured.a) + ", b_mp_deg: " + deg(f.coloured.b) +
+           ", sigma_deg: " + deg(f.coloured.sigma) + ", white_noise_std_deg: " + deg(f.white_std) +
+           "}";
+  };
+  const auto plain_fit = [&](const FirstOrderFit& f) {
+    return "{a_mp: " + format_double(f.a) + ", b_mp_deg: " + deg(f.b) +
+           ", sigma_deg: " + deg(f.sigma) + "}";
+  };
   std::ostringstream yaml;
   yaml << "# Identified by gpsatt identify from " << csv.string() << " (column " << options.column
        << " against the truth).\n"
-       << "# The multipath generator x(k+1) = a_mp x(k) + b_mp e(k), fitted to the Welch PSD; use "
-          "it\n"
-       << "# in an estimator or the statistical raw attitude: {a_mp: ..., b_mp_deg: ...}.\n"
+       << "# The generator x(k+1) = a_mp x(k) + b_mp e(k), with a white floor where the data "
+          "support one\n"
+       << "# (model, chosen by BIC on the exact likelihood), as fitted by the estimator named. "
+          "In an\n"
+       << "# estimator: {a_mp: ..., b_mp_deg: ..., measurement_noise_std_deg: "
+          "white_noise_std_deg}.\n"
+       << "model: " << (white ? "first_order_plus_white" : "first_order") << "\n"
+       << "estimator: " << options.estimator << "\n"
        << "a_mp: " << format_double(fit.a) << "\n"
-       << "b_mp_deg: " << format_double(fit.b / kDeg) << "\n"
-       << "sigma_deg: " << format_double(fit.sigma / kDeg) << "\n"
-       << "with_white_floor: {a_mp: " << format_double(with_white.coloured.a)
-       << ", b_mp_deg: " << format_double(with_white.coloured.b / kDeg)
-       << ", sigma_deg: " << format_double(with_white.coloured.sigma / kDeg)
-       << ", white_noise_std_deg: " << format_double(with_white.white_std / kDeg) << "}\n"
-       << "ar1_fit: {a_mp: " << format_double(ar1.a)
-       << ", b_mp_deg: " << format_double(ar1.b / kDeg)
-       << ", sigma_deg: " << format_double(ar1.sigma / kDeg) << "}\n"
+       << "b_mp_deg: " << deg(fit.b) << "\n"
+       << "sigma_deg: " << deg(fit.sigma) << "\n"
+       << "white_noise_std_deg: " << deg(top.white_std) << "\n"
+       << "selection: {criterion: bic, log_likelihood_first_order: "
+       << format_double(ml_plain.log_likelihood)
+       << ", log_likelihood_first_order_plus_white: " << format_double(ml_white.log_likelihood)
+       << ", bic_difference: " << format_double(bic_difference) << "}\n"
        << "rescaled: {factor: " << format_double(options.rescale_factor)
-       << ", a_mp: " << format_double(scaled.a) << ", b_mp_deg: " << format_double(scaled.b / kDeg)
-       << "}\n"
+       << ", a_mp: " << format_double(scaled.a) << ", b_mp_deg: " << deg(scaled.b)
+       << ", white_noise_std_deg: " << deg(top.white_std) << "}\n"
+       << "alternatives:\n"
+       << "  ml_white: " << white_fit(ml_white.fit) << "\n"
+       << "  psd_relative_white: " << white_fit(psd_relative_white) << "\n"
+       << "  psd_log_white: " << white_fit(psd_log_white) << "\n"
+       << "  ml_first_order: " << plain_fit(ml_plain.fit.coloured) << "\n"
+       << "  psd_log_first_order: " << plain_fit(psd_log) << "\n"
+       << "  ar1_lag_one: " << plain_fit(ar1) << "\n"
        << "samples: " << error.size() << "\ninvalid_epochs_held: " << gaps << "\n"
        << "sample_time_s: " << format_double(T) << "\nwelch_segment: " << options.segment_length
        << "\nwelch_segments: " << psd.segments << "\n"
@@ -117,21 +151,33 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
   psd_file.publish();
   yaml_file.publish();
 
-  char text[512];
-  std::snprintf(
-      text, sizeof text,
-      "identified %s error (%zu samples at %g s, %d held):\n"
-      "  PSD fit    a_mp %.5f  b_mp %.5f deg  sigma %.4f deg\n"
-      "  PSD fit with a white floor: a_mp %.5f  b_mp %.5f deg  sigma %.4f deg  white %.4f deg\n"
-      "  AR(1) fit  a_mp %.5f  b_mp %.5f deg  sigma %.4f deg\n"
-      "  rescaled x%g: a_mp %.5f  b_mp %.5f deg\n"
-      "  stationarity: %zu segments of %g s, largest octave-band spread %.2f dB\n"
-      "wrote %s/: identified.yaml psd.csv\n",
-      options.column.c_str(), error.size(), T, gaps, fit.a, fit.b / kDeg, fit.sigma / kDeg,
-      with_white.coloured.a, with_white.coloured.b / kDeg, with_white.coloured.sigma / kDeg,
-      with_white.white_std / kDeg, ar1.a, ar1.b / kDeg, ar1.sigma / kDeg, options.rescale_factor,
-      scaled.a, scaled.b / kDeg, stat.segments.size(), options.stationarity_segment_s,
-      stat.max_band_spread_db, dir.string().c_str());
+  char text[1400];
+  const auto line = [](const char* what, const FirstOrderWhiteFit& f) {
+    char l[200];
+    std::snprintf(l, sizeof l, "  %-26s a_mp %.5f  b_mp %.5f deg  sigma %.4f deg  white %.4f deg\n",
+                  what, f.coloured.a, f.coloured.b / kDeg, f.coloured.sigma / kDeg,
+                  f.white_std / kDeg);
+    return std::string(l);
+  };
+  const std::string lines =
+      line("ML, white floor", ml_white.fit) +
+      line("PSD relative, white floor", psd_relative_white) +
+      line("PSD log, white floor", psd_log_white) + line("ML, first order", ml_plain.fit) +
+      line("PSD log, first order", {psd_log, 0.0}) + line("AR(1) lag-one", {ar1, 0.0});
+  std::snprintf(text, sizeof text,
+                "identified %s error (%zu samples at %g s, %d held):\n"
+                "  model: %s (BIC difference %.1f; > 0 favours the white floor), estimator %s:\n"
+                "    a_mp %.5f  b_mp %.5f deg  sigma %.4f deg  white %.4f deg\n"
+                "%s"
+                "  rescaled x%g: a_mp %.5f  b_mp %.5f deg\n"
+                "  stationarity: %zu segments of %g s, largest octave-band spread %.2f dB\n"
+                "wrote %s/: identified.yaml psd.csv\n",
+                options.column.c_str(), error.size(), T, gaps,
+                white ? "first order plus a white floor" : "first order", bic_difference,
+                options.estimator.c_str(), fit.a, fit.b / kDeg, fit.sigma / kDeg,
+                top.white_std / kDeg, lines.c_str(), options.rescale_factor, scaled.a,
+                scaled.b / kDeg, stat.segments.size(), options.stationarity_segment_s,
+                stat.max_band_spread_db, dir.string().c_str());
   return text;
 }
 

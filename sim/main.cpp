@@ -77,6 +77,11 @@ int main(int argc, char** argv) {
                    "Frequency factor for the rescaled model (the paper: 14)")
       ->check(CLI::PositiveNumber);
   identify
+      ->add_option("--estimator", identify_options.estimator,
+                   "The fit written at the top level: ml, psd_relative or psd_log")
+      ->check(CLI::IsMember({"ml", "psd_relative", "psd_log"}))
+      ->capture_default_str();
+  identify
       ->add_option("--stationarity-s", identify_options.stationarity_segment_s,
                    "Segment length of the stationarity check, s")
       ->check(CLI::PositiveNumber);

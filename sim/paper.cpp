@@ -233,7 +233,7 @@ Table phase_table(const std::filesystem::path& out, const std::string& span) {
   const auto ground = read_json(out / "ground" / "summary.json");
   const auto leo = read_json(out / "leo" / "summary.json");
   const YAML::Node id = YAML::LoadFile((out / "leo" / "identified.yaml").string());
-  const YAML::Node w = id["with_white_floor"];
+  const YAML::Node& w = id;  // the top level: the model the data support
   const double a = w["a_mp"].as<double>(), b = w["b_mp_deg"].as<double>();
   Table t;
   t.title = "Differential carrier phase and the LS attitude (the paper's Figs. 2, 10, 11, 12)";

@@ -1,4 +1,5 @@
 // Identification against generated first-order streams with known parameters.
+#include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -84,4 +85,74 @@ TEST_CASE("coloured plus white: the fit with a white floor recovers the split") 
   CHECK(std::abs(fit.coloured.a - 0.98) < 0.002);
   CHECK(std::abs(fit.coloured.b / (0.0345 * kDeg) - 1.0) < 0.06);
   CHECK(std::abs(fit.white_std / (0.10 * kDeg) - 1.0) < 0.02);
+}
+
+TEST_CASE("coloured plus white: the three estimators of the split, and the model chosen") {
+  // The statistical raw attitude's split (a 0.98, b 0.0345 deg, white 0.10 deg), 24 h at 1 s.
+  // Bands from the scatter of 20 seeds × 24 h of that source measured with these estimators
+  // (sd of 1 − a: 3.7–4.4 %, of b: 0.8–0.9 %, of white: 0.4 %): 1 − a within 15 %, b within
+  // 4 % and white within 2 % are each about 4σ.
+  auto x = first_order(0.98, 0.0345 * kDeg, 86400, 5);
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> e(0.0, 0.10 * kDeg);
+  for (double& v : x) v += e(rng);
+  for (const auto estimator :
+       {gpsatt::GeneratorEstimator::ml, gpsatt::GeneratorEstimator::psd_relative,
+        gpsatt::GeneratorEstimator::psd_log}) {
+    const auto id = gpsatt::identify_generator(x, 1.0, 4096, estimator);
+    INFO("estimator " << static_cast<int>(estimator) << ": a " << id.top.coloured.a << ", b "
+                      << id.top.coloured.b / kDeg << " deg, white " << id.top.white_std / kDeg
+                      << " deg, BIC difference " << id.bic_difference);
+    // A white floor of 0.10 deg beside 0.17 deg of coloured noise is overwhelming evidence.
+    CHECK(id.white);
+    CHECK(id.bic_difference > 1000.0);
+    CHECK(std::abs((1 - id.top.coloured.a) / 0.02 - 1.0) < 0.15);
+    CHECK(std::abs(id.top.coloured.b / (0.0345 * kDeg) - 1.0) < 0.04);
+    CHECK(std::abs(id.top.white_std / (0.10 * kDeg) - 1.0) < 0.02);
+  }
+  // The fit without a white floor is badly wrong on such data (1 − a ten times too large):
+  // why the model is chosen rather than assumed.
+  const auto id = gpsatt::identify_generator(x, 1.0, 4096, gpsatt::GeneratorEstimator::ml);
+  CHECK(1 - id.psd_log_first_order.a > 0.2);
+}
+
+TEST_CASE("first order alone: BIC keeps the white floor out, the ML fit is the AR(1) one") {
+  // No white noise: the likelihood with a floor is at most a little higher (a floor near
+  // zero), short of BIC's log n = 11.4 penalty. The ML first-order fit maximises the exact
+  // AR(1) likelihood, whose a equals the lag-one autocorrelation to O(1/n).
+  const auto x = first_order(0.98, 0.044 * kDeg, 86400, 11);
+  const auto id = gpsatt::identify_generator(x, 1.0, 4096, gpsatt::GeneratorEstimator::ml);
+  INFO("BIC difference " << id.bic_difference << ", white " << id.ml_white.fit.white_std / kDeg);
+  CHECK_FALSE(id.white);
+  CHECK(id.top.white_std == 0.0);
+  CHECK(std::abs(id.top.coloured.a - id.ar1_lag_one.a) < 2e-4);
+  CHECK(std::abs(id.top.coloured.b / (0.044 * kDeg) - 1.0) < 0.02);
+}
+
+TEST_CASE("the ML fit's likelihood is the dense Gaussian density of the series") {
+  // The filter's prediction-error decomposition against the density formed directly, at the
+  // fitted a, b, w on 16 samples (the mean removed): Σ_ij = σ² a^|i−j| + w² δ_ij, σ² =
+  // b² / (1 − a²), log L = −½ (log det Σ + yᵀ Σ⁻¹ y + n log 2π).
+  std::vector<double> x = {0.3,   -0.1, 0.25, 0.4,   -0.2, 0.05, 0.1,   0.3,
+                           -0.35, 0.2,  0.15, -0.05, 0.0,  0.45, -0.25, 0.1};
+  double mean = 0.0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(x.size());
+  gpsatt::FirstOrderWhiteFit start{{0.5, 0.2, 0.0}, 0.1};
+  const auto fit = gpsatt::fit_first_order_plus_white_ml(x, start);
+  const auto n = static_cast<Eigen::Index>(x.size());
+  const double a = fit.fit.coloured.a, b = fit.fit.coloured.b, w = fit.fit.white_std;
+  Eigen::MatrixXd S(n, n);
+  Eigen::VectorXd y(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    y(i) = x[static_cast<std::size_t>(i)] - mean;
+    for (Eigen::Index j = 0; j < n; ++j)
+      S(i, j) = b * b / (1 - a * a) * std::pow(a, std::abs(static_cast<double>(i - j))) +
+                (i == j ? w * w : 0.0);
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(S);
+  const double log_det = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+  const double dense = -0.5 * (log_det + y.dot(llt.solve(y)) +
+                               static_cast<double>(n) * std::log(2.0 * std::numbers::pi));
+  CHECK(fit.log_likelihood == Approx(dense).epsilon(1e-10));
 }

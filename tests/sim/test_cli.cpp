@@ -2,10 +2,12 @@
 
 #include <array>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,6 +29,13 @@ double metric_of(const std::string& summary_json, const std::string& metric,
 }
 
 const char* const kGood = "name: cli\nseed: 5\nduration_s: 100\n";
+
+// A top-level `key: number` line of a YAML file written by gpsatt (NaN when absent).
+double yaml_number(const std::string& yaml, const std::string& key) {
+  const std::regex line("^" + key + ": ([-+0-9.eE]+)$", std::regex::multiline);
+  std::smatch m;
+  return std::regex_search(yaml, m, line) ? std::stod(m[1]) : std::nan("");
+}
 
 }  // namespace
 
@@ -220,24 +229,72 @@ TEST_CASE("the version and help options") {
   CHECK_THAT(h.out, Contains("--set") && Contains("--seed") && Contains("--out"));
 }
 
-TEST_CASE("identify fits a run's raw attitude error and writes identified.yaml") {
+TEST_CASE("identify recovers the statistical source's generator at its top level") {
+  // 24 h of the statistical raw attitude of paper_kinematic.yaml (a 0.98, b 0.0345 deg, white
+  // 0.10 deg). The bound: a within 2 %, b within 5 %. Tighter bands from the scatter of
+  // 20 seeds × 24 h with the default estimator (sd of 1 − a 4.4 %, of b 0.85 %, of white 0.4 %):
+  // 1 − a within 15 %, b within 4 %, white within 2 %. Before, the top level was the fit
+  // without a white floor: a 0.366, b 0.117 deg.
   Sandbox box;
   const auto file = box.write(
       "id.yaml",
-      "name: id\nseed: 3\nduration_s: 20000\n"
-      "raw_attitude: {source: statistical, a_mp: 0.98, b_mp_deg: 0.044, white_noise_std_deg: 0}\n");
+      "name: id\nseed: 1\nduration_s: 86400\n"
+      "raw_attitude: {source: statistical, a_mp: 0.98, b_mp_deg: 0.0345, white_noise_std_deg: "
+      "0.10}\n");
   REQUIRE(box.gpsatt("run " + file.string() + " --out " + box.path("r").string()).exit_code == 0);
   const Result r = box.gpsatt("identify " + box.path("r").string());
   CHECK(r.exit_code == 0);
-  CHECK_THAT(r.out, Contains("PSD fit") && Contains("AR(1) fit"));
+  CHECK_THAT(r.out, Contains("model: first order plus a white floor") &&
+                        Contains("estimator psd_relative"));
   const std::string yaml = slurp(box.path("r") / "identified.yaml");
-  CHECK_THAT(yaml, Contains("a_mp: 0.9") && Contains("b_mp_deg: 0.04"));
+  INFO(yaml);
+  CHECK_THAT(yaml,
+             Contains("model: first_order_plus_white\n") && Contains("estimator: psd_relative\n"));
+  const double a = yaml_number(yaml, "a_mp"), b = yaml_number(yaml, "b_mp_deg"),
+               w = yaml_number(yaml, "white_noise_std_deg");
+  CHECK(std::abs(a / 0.98 - 1.0) < 0.02);
+  CHECK(std::abs(b / 0.0345 - 1.0) < 0.05);
+  CHECK(std::abs((1.0 - a) / 0.02 - 1.0) < 0.15);
+  CHECK(std::abs(b / 0.0345 - 1.0) < 0.04);
+  CHECK(std::abs(w / 0.10 - 1.0) < 0.02);
+  CHECK(yaml_number(yaml, "samples") == 86401);
+  // Every alternative is written beneath, the three estimators of the white-floor model first.
+  for (const char* alternative :
+       {"  ml_white: {", "  psd_relative_white: {", "  psd_log_white: {", "  ml_first_order: {",
+        "  psd_log_first_order: {", "  ar1_lag_one: {"})
+    CHECK_THAT(yaml, Contains(alternative));
+  // --estimator ml: the same model by maximum likelihood, within the same bands.
+  const Result ml = box.gpsatt("identify " + box.path("r").string() + " --estimator ml");
+  CHECK(ml.exit_code == 0);
+  const std::string ml_yaml = slurp(box.path("r") / "identified.yaml");
+  CHECK_THAT(ml_yaml, Contains("estimator: ml\n"));
+  CHECK(std::abs((1.0 - yaml_number(ml_yaml, "a_mp")) / 0.02 - 1.0) < 0.15);
+  CHECK(std::abs(yaml_number(ml_yaml, "b_mp_deg") / 0.0345 - 1.0) < 0.04);
+  // --rescale 14: the top level's a to the 14th power, its σ kept (a' = a^14, b' = σ √(1 − a'²)).
+  REQUIRE(box.gpsatt("identify " + box.path("r").string() + " --rescale 14").exit_code == 0);
+  const std::string scaled = slurp(box.path("r") / "identified.yaml");
+  const std::regex rescaled(
+      "rescaled: \\{factor: 14, a_mp: ([0-9.eE+-]+), b_mp_deg: ([0-9.eE+-]+),");
+  std::smatch m;
+  REQUIRE(std::regex_search(scaled, m, rescaled));
+  const double a1 = yaml_number(scaled, "a_mp"), sigma = yaml_number(scaled, "sigma_deg");
+  CHECK(std::stod(m[1]) == Approx(std::pow(a1, 14)).epsilon(1e-5));
+  CHECK(std::stod(m[2]) == Approx(sigma * std::sqrt(1 - std::pow(a1, 28))).epsilon(1e-5));
+  // --segment and --stationarity-s reach the output.
+  REQUIRE(
+      box.gpsatt("identify " + box.path("r").string() + " --segment 2048 --stationarity-s 43200")
+          .exit_code == 0);
+  const std::string segmented = slurp(box.path("r") / "identified.yaml");
+  CHECK(yaml_number(segmented, "welch_segment") == 2048);
+  CHECK(yaml_number(segmented, "welch_segments") == 83);  // ⌊(86401 − 2048) / 1024⌋ + 1
+  CHECK_THAT(segmented, Contains("stationarity: {segment_s: 43200, segments: 2,"));
   CHECK(fs::exists(box.path("r") / "psd.csv"));
-  // Bad input: no such folder, no such column.
+  // Bad input: no such folder, no such column, no such estimator.
   CHECK(box.gpsatt("identify " + box.path("nothing").string()).exit_code == 2);
   const Result bad = box.gpsatt("identify " + box.path("r").string() + " --column nope_theta_deg");
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.err, Contains("timeseries.csv:1:") && Contains("nope_theta_deg"));
+  CHECK(box.gpsatt("identify " + box.path("r").string() + " --estimator psd").exit_code == 2);
 }
 
 TEST_CASE("report draws the run's figures as PNG files") {
