@@ -29,3 +29,7 @@ sweep:
     keys: [estimators.0.process_noise_std_nm, estimators.1.process_noise_std_nm]
     values: [[1.828e-5, 1.828e-5], [1e-8, 1e-8]]
     labels: [paper, best_each]
+  - name: gain
+    keys: [estimators.0.steady_state, estimators.1.steady_state]
+    values: [[false, false], [true, true]]
+    labels: [time_varying, steady_state]

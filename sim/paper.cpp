@@ -548,15 +548,18 @@ Table snr_table(const std::filesystem::path& out, const std::string& span) {
 Table inertia_table(const std::filesystem::path& out, std::int64_t runs) {
   const CsvTable sweep = read_csv_table(out / "inertia" / "sweep.csv");
   const int c_err = sweep.column("inertia_error_percent"), c_tune = sweep.column("tuning"),
-            c_r = sweep.column("ratio_dynamical"), c_lo = sweep.column("ratio_dynamical.ci95_low"),
+            c_gain = sweep.column("gain"), c_r = sweep.column("ratio_dynamical"),
+            c_lo = sweep.column("ratio_dynamical.ci95_low"),
             c_hi = sweep.column("ratio_dynamical.ci95_high");
   struct Point {
     double gain, low, high;
   };
-  auto point = [&](double error, const std::string& tuning) -> std::optional<Point> {
+  auto point = [&](double error, const std::string& tuning,
+                   const std::string& gain = "time_varying") -> std::optional<Point> {
     for (const auto& row : sweep.rows) {
       if (std::abs(std::stod(row[static_cast<std::size_t>(c_err)]) - error) < 1e-9 &&
-          row[static_cast<std::size_t>(c_tune)] == tuning) {
+          row[static_cast<std::size_t>(c_tune)] == tuning &&
+          (c_gain < 0 || row[static_cast<std::size_t>(c_gain)] == gain)) {
         const auto at = [&](int c) { return std::stod(row[static_cast<std::size_t>(c)]); };
         return Point{100.0 * (1.0 - at(c_r)), 100.0 * (1.0 - at(c_hi)), 100.0 * (1.0 - at(c_lo))};
       }
@@ -569,7 +572,16 @@ Table inertia_table(const std::filesystem::path& out, std::int64_t runs) {
               ": both filters' assumed inertia from −50 % to +50 % of the truth's, under the "
               "paper's tuning (one torque process noise, set at +10 %) and best-each (each "
               "filter's best against the truth at +10 %), held over the sweep; the paper claims "
-              "the gain \"unchanged or greater\" as the mismatch grows.";
+              "the gain \"unchanged or greater\" as the mismatch grows. The claim rows use the "
+              "time-varying Kalman gain; the steady-state rows (one gain from the Riccati "
+              "equation, as flight software runs it, from the first epoch) are ours alone. "
+              "They are start-up transients: the disturbance sinusoid starts at zero phase, so "
+              "its integral leaves the filters' torque model a constant rate offset (d/(J Ω), "
+              "0.009 deg/s), which the time-varying filter learns within minutes from its wide "
+              "initial rate variance and the steady gain only over its own time constant: "
+              "about an hour under the paper's tuning (errors to 1.7 deg; after two hours both "
+              "gains give the same estimates), many hours under best-each (1e-8 N m; drifts of "
+              "tens of degrees).";
   const auto paper10 = point(10.0, "paper");
   const auto best10 = point(10.0, "best_each");
   for (const char* tuning : {"paper", "best_each"}) {
@@ -613,7 +625,22 @@ Table inertia_table(const std::filesystem::path& out, std::int64_t runs) {
       t.entries.push_back(e);
     }
   }
-  t.figures = {{"The ratio multipath/simple against the inertia error (both tunings)",
+  // The same gains with the steady-state Kalman gain: what a flight implementation sees.
+  for (const char* tuning : {"paper", "best_each"}) {
+    for (const double error : {-50.0, -20.0, 0.0, 10.0, 20.0, 50.0}) {
+      const auto p = point(error, tuning, "steady_state");
+      if (!p) continue;
+      Entry e = ours_only("gain, J' error " + std::string(error > 0 ? "+" : "") + fixed(error, 0) +
+                              " %, " + (std::string(tuning) == "paper" ? "paper" : "best-each") +
+                              " tuning, steady-state gain",
+                          "%", 1);
+      e.ours = p->gain;
+      e.ci_low = p->low;
+      e.ci_high = p->high;
+      t.entries.push_back(e);
+    }
+  }
+  t.figures = {{"The ratio multipath/simple against the inertia error (both tunings, both gains)",
                 "inertia/sweep_ratio_dynamical.png"},
                {"The simple filter's error", "inertia/sweep_simple_kf.png"},
                {"The multipath filter's error", "inertia/sweep_multipath_kf.png"}};

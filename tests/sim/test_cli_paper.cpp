@@ -138,7 +138,7 @@ TEST_CASE("gpsatt paper, reduced: every table entry finite, every figure a PNG")
         dynamical["ratio_multipath_over_simple"]["dynamical"]["ratio"].get<double>());
   CHECK(entry(4, "facility: share of time in R1") ==
         100.0 * json("snr_facility/summary.json")["snr"]["regions"]["R1"]["share"].get<double>());
-  {  // the +10 % gain under the paper's tuning, from sweep.csv's ratio
+  {  // the +10 % gain under the paper's tuning, time-varying gain, from sweep.csv's ratio
     std::ifstream sweep(out / "inertia" / "sweep.csv");
     std::string line, header;
     std::getline(sweep, header);
@@ -151,7 +151,8 @@ TEST_CASE("gpsatt paper, reduced: every table entry finite, every figure a PNG")
       std::vector<std::string> f;
       std::stringstream row(line);
       for (std::string x; std::getline(row, x, ',');) f.push_back(x);
-      if (f[1] == "10" && f[2] == "paper") ratio = std::stod(f[column]);
+      // Columns: point, inertia_error_percent, tuning, gain (time_varying, steady_state).
+      if (f[1] == "10" && f[2] == "paper" && f[3] == "time_varying") ratio = std::stod(f[column]);
     }
     REQUIRE(ratio > 0.0);
     CHECK(entry(5, "gain, J' error +10 %, paper") == Approx(100.0 * (1.0 - ratio)).epsilon(1e-12));
