@@ -197,6 +197,8 @@ int main(int argc, char** argv) {
   paper->add_option("--duration-s", paper_options.duration_s,
                     "Every run this long, the table surveyed for one day: a quick look (default: "
                     "the scenarios' own, 24 h)");
+  paper->add_option("--seed", paper_options.seed,
+                    "Every scenario's seed (the campaigns' master seed), overriding its own");
   paper->add_option("--scenarios", paper_options.scenarios,
                     "The project's scenarios folder (default: the source tree's)");
   paper->add_flag("--quiet,-q", paper_options.quiet, "Print nothing but errors and the tables");

@@ -229,7 +229,8 @@ void prepare_folder(const std::filesystem::path& out) {
 
 // ---- The tables ------------------------------------------------------------------------------
 
-Table phase_table(const std::filesystem::path& out, const std::string& span) {
+Table phase_table(const std::filesystem::path& out, const std::string& span,
+                  const std::string& seed) {
   const auto ground = read_json(out / "ground" / "summary.json");
   const auto leo = read_json(out / "leo" / "summary.json");
   const YAML::Node id = YAML::LoadFile((out / "leo" / "identified.yaml").string());
@@ -240,7 +241,8 @@ Table phase_table(const std::filesystem::path& out, const std::string& span) {
   t.setting =
       "ground_facility.yaml (the baseline at rest among the facility's reflectors, " + span +
       ") and leo_filters.yaml (the closed loop in orbit, the physical GPS chain, " + span +
-      "), seed 1; the "
+      "), seed " + seed +
+      "; the "
       "generator identified from the LEO LS error (gpsatt identify, first order plus a white "
       "floor).";
   Entry phase = paper_figure("differential-phase error, ground facility, 1σ", "10.8", "deg", 2);
@@ -297,7 +299,8 @@ Table phase_table(const std::filesystem::path& out, const std::string& span) {
   return t;
 }
 
-Table lut_table(const std::filesystem::path& out, const std::string& span) {
+Table lut_table(const std::filesystem::path& out, const std::string& span,
+                const std::string& seed) {
   const auto s = read_json(out / "lut" / "summary.json");
   const auto& grid = s["grid"];
   const int prn = grid["prn"].get<int>();
@@ -307,8 +310,8 @@ Table lut_table(const std::filesystem::path& out, const std::string& span) {
               std::to_string(s["survey_days"].get<int>()) +
               (s["survey_days"].get<int>() == 1 ? " day" : " days") +
               " at the known attitude, applied on an independent day (its own seed" +
-              (span == "24 h" ? std::string() : ", its first " + span) +
-              "), seed 1; "
+              (span == "24 h" ? std::string() : ", its first " + span) + "), seed " + seed +
+              "; "
               "the grid study for PRN " +
               std::to_string(prn) +
               ", the satellite with the most samples (the paper's: its SV 4).";
@@ -383,7 +386,7 @@ Table lut_table(const std::filesystem::path& out, const std::string& span) {
 }
 
 Table filter_table(const std::filesystem::path& out, bool dynamical, std::int64_t runs,
-                   const std::string& span) {
+                   const std::string& span, const std::string& seed) {
   const std::string variant = dynamical ? "dynamical" : "kinematic";
   const auto s = read_json(out / variant / "summary.json");
   const auto leo = read_json(out / "leo" / "summary.json");
@@ -396,7 +399,9 @@ Table filter_table(const std::filesystem::path& out, bool dynamical, std::int64_
               " "
               "a run, the mean with its 95 % interval; one process noise for both filters, set so "
               "the simple filter meets the paper (the \"paper\" protocol). Then the filters of "
-              "leo_filters.yaml on the physical GPS chain's LS attitude (seed 1): the same "
+              "leo_filters.yaml on the physical GPS chain's LS attitude (seed " +
+              seed +
+              "): the same "
               "process noise, the generator identified from the chain.";
   Entry raw = paper_figure("raw measurements, 1σ", "0.20", "deg", 4);
   from_campaign(raw, s, "raw.sigma_deg");
@@ -488,7 +493,8 @@ Table filter_table(const std::filesystem::path& out, bool dynamical, std::int64_
   return t;
 }
 
-Table snr_table(const std::filesystem::path& out, const std::string& span) {
+Table snr_table(const std::filesystem::path& out, const std::string& span,
+                const std::string& seed) {
   const auto one = read_json(out / "snr_single" / "summary.json");
   const auto fac = read_json(out / "snr_facility" / "summary.json");
   Table t;
@@ -496,8 +502,8 @@ Table snr_table(const std::filesystem::path& out, const std::string& span) {
   t.setting =
       "snr_single_reflector.yaml (one dominant reflector) and snr_facility.yaml (the facility's "
       "reflectors), " +
-      span +
-      ", seed 1: the causal Kalman derivative of the differential amplitude, "
+      span + ", seed " + seed +
+      ": the causal Kalman derivative of the differential amplitude, "
       "the automatic R1/R2/R3 regions per satellite, the correction's slopes from the joint "
       "regression of all satellites' LS residuals (one reflector) or per satellite (the "
       "facility), compensation before the LS attitude; "
@@ -750,8 +756,9 @@ std::string markdown(const std::vector<Table>& tables, const PaperOptions& o, do
     << "Pasetti & Giulicchi, *Experimental results on three multipath compensation techniques "
        "for GPS-based attitude determination*, against gpsatt "
     << GPSATT_VERSION << ": `gpsatt paper --runs " << o.runs
-    << (o.duration_s > 0 ? " --duration-s " + format_double(o.duration_s) : std::string()) << "`, "
-    << fixed(wall_s, 0) << " s wall time.\n\n"
+    << (o.duration_s > 0 ? " --duration-s " + format_double(o.duration_s) : std::string())
+    << (o.seed.empty() ? std::string() : " --seed " + o.seed) << "`, " << fixed(wall_s, 0)
+    << " s wall time.\n\n"
     << "Each table gives the paper's figure, ours and the difference: ours minus the paper's "
        "figure, or, for a range, how far outside it ours lies. Ours **agrees** where it (for a "
        "campaign, its 95 % interval of the mean) reaches the interval the paper's figure stands "
@@ -836,6 +843,7 @@ std::string reproduce_paper(const PaperOptions& o) {
                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::string> overrides;
   if (o.duration_s > 0) overrides.push_back("duration_s=" + format_double(o.duration_s));
+  if (!o.seed.empty()) overrides.push_back("seed=" + o.seed);
   const fs::path& sc = o.scenarios;
   const fs::path& out = o.out;
 
@@ -849,6 +857,7 @@ std::string reproduce_paper(const PaperOptions& o) {
            l.overrides = {"lut.survey_days=1"};
            l.apply_duration_s = o.duration_s;
          }
+         if (!o.seed.empty()) l.overrides.push_back("seed=" + o.seed);
          l.out_dir = out / "lut";
          lut_study(l);
          report_run(out / "lut");
@@ -909,11 +918,12 @@ std::string reproduce_paper(const PaperOptions& o) {
 
   const std::string span =
       o.duration_s > 0 ? format_double(o.duration_s / 3600.0) + " h" : std::string("24 h");
-  const std::vector<Table> tables = {phase_table(out, span),
-                                     lut_table(out, span),
-                                     filter_table(out, false, o.runs, span),
-                                     filter_table(out, true, o.runs, span),
-                                     snr_table(out, span),
+  const std::string seed = o.seed.empty() ? "1" : o.seed;
+  const std::vector<Table> tables = {phase_table(out, span, seed),
+                                     lut_table(out, span, seed),
+                                     filter_table(out, false, o.runs, span, seed),
+                                     filter_table(out, true, o.runs, span, seed),
+                                     snr_table(out, span, seed),
                                      inertia_table(out, o.runs)};
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -29,6 +29,7 @@ struct PaperOptions {
   std::int64_t runs = 20;           // per campaign and per sweep point
   int threads = 0;                  // 0: one per core
   double duration_s = 0.0;          // > 0: every run this long (and a 1-day table survey)
+  std::string seed;                 // non-empty: every scenario's seed (as --set seed=N)
   bool quiet = false;               // no progress lines on stderr
 };
 
