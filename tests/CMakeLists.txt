@@ -14,9 +14,8 @@ add_executable(test_models
   models/test_reference_and_controller.cpp
   models/test_sincos_cycles.cpp)
 target_link_libraries(test_models PRIVATE gpsatt_test_main gpsatt_models gpsatt_warnings)
-# Shared reference data beside the checkout (CI has it; a user's fresh clone may not).
-target_compile_definitions(test_models PRIVATE
-  GPSATT_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+# Reference data shipped with the tests (tests/data/README.md says where it comes from).
+target_compile_definitions(test_models PRIVATE GPSATT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 
 add_executable(test_estimators
   estimators/test_attitude_feedback.cpp
@@ -34,7 +33,9 @@ add_executable(test_sim
   sim/test_estimators_loop.cpp
   sim/test_gps_chain.cpp
   sim/test_lut_file.cpp
+  sim/test_lut_loop.cpp
   sim/test_scenario_loader.cpp
+  sim/test_scenarios.cpp
   sim/test_snr_loop.cpp
   sim/test_statistics.cpp)
 target_link_libraries(test_sim PRIVATE gpsatt_test_main gpsatt_sim gpsatt_warnings)
@@ -47,19 +48,27 @@ target_compile_definitions(test_cli PRIVATE GPSATT_EXE="$<TARGET_FILE:gpsatt>"
                                             GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli gpsatt)
 
-# A test that needs the shared data and finds it absent says "skipped:" and is counted skipped.
 # --warn NoTests: a test whose name CTest cannot pass back to Catch (a ';' in it) matches no test
-# case and fails, instead of passing without running.
+# case and fails, instead of passing without running. Every test has a time limit: a hang fails
+# (the slowest, the look-up-table study under the sanitizers, takes about 140 s).
+set(GPSATT_TEST_TIMEOUT 600)
 foreach(t test_models test_estimators test_sim test_cli)
   catch_discover_tests(${t} TEST_PREFIX "${t}: " EXTRA_ARGS --warn NoTests
-                       PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: ")
+                       PROPERTIES TIMEOUT ${GPSATT_TEST_TIMEOUT})
 endforeach()
+
+# The slow label (scripts/test --full; not in CI's default run): gpsatt paper at full length,
+# 20 runs a campaign, every headline figure of the README against its band. Tagged [.slow] in
+# Catch, so the discovered tests above leave it out.
+add_test(NAME paper_full_length COMMAND test_cli "[.slow]")
+set_tests_properties(paper_full_length PROPERTIES LABELS slow TIMEOUT 3600)
 
 # The campaign over 2 MPI ranks gives the bytes of the threaded one.
 if(GPSATT_MPI)
   add_test(NAME mc_mpi_two_ranks_matches_threads
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/sim/mc_mpi.sh $<TARGET_FILE:gpsatt>
                    ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mc_mpi_two_ranks_matches_threads PROPERTIES TIMEOUT ${GPSATT_TEST_TIMEOUT})
 endif()
 
 # libFuzzer targets (clang's -fsanitize=fuzzer, in the sanitizer build only): one program per
@@ -83,12 +92,14 @@ if(GPSATT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     add_test(NAME fuzz_${target}
              COMMAND bash ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzz.sh $<TARGET_FILE:fuzz_${target}>
                      ${target} ${fuzz_runs_${target}} ${fuzz_seeds_${target}})
+    set_tests_properties(fuzz_${target} PROPERTIES TIMEOUT ${GPSATT_TEST_TIMEOUT})
   endforeach()
 endif()
 
 add_test(NAME estimators_include_no_truth_model
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckEstimatorIncludes.cmake)
+set_tests_properties(estimators_include_no_truth_model PROPERTIES TIMEOUT 60)
 
 # Benchmarks need Google Benchmark (libbenchmark-dev, installed by scripts/setup); a plain
 # build without it skips them.
@@ -98,7 +109,7 @@ if(GPSATT_BUILD_BENCHMARKS)
     add_executable(gpsatt_bench bench/bench_closed_loop.cpp)
     target_link_libraries(gpsatt_bench PRIVATE gpsatt_sim benchmark::benchmark)
     target_compile_definitions(gpsatt_bench PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                    GPSATT_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+                                                    GPSATT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
   else()
     message(STATUS "Google Benchmark not found: gpsatt_bench is not built")
   endif()

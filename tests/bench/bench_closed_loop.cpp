@@ -60,17 +60,17 @@ void BM_Day_CvodeBdfDeviation(benchmark::State& s) { run_paper_day(s, "bdf", "de
 
 // The GPS chain alone, one epoch: the receiver model (constellation, visibility, multipath
 // from three reflectors at two antennas, noise) and the receiver software (fixes, LS).
-// With the 31-satellite YUMA almanac of the shared data where present, else the built-in 24.
+// With the real 31-satellite YUMA almanac shipped with the tests.
 // The GPS-chain benchmarks' scenario: LEO, three reflectors (the spacecraft's panel and boom
 // and one more plane).
 gpsatt::Scenario bench_gps_scenario() {
-  const std::string yuma = std::string(GPSATT_SHARED_DATA) + "/yuma_2020-01-01.alm";
-  const bool real = std::ifstream(yuma).good();
+  const std::string yuma = std::string(GPSATT_TEST_DATA) + "/yuma_2020-01-01.alm";
+  if (!std::ifstream(yuma).good()) throw std::runtime_error(yuma + " is missing");
   const std::string text =
       std::string(
           "name: bench\nseed: 1\nduration_s: 10\ngps:\n  start: {date: "
           "\"2020-01-01T00:00:00\"}\n") +
-      (real ? "  constellation: {source: yuma, file: " + yuma + "}\n" : "") +
+      "  constellation: {source: yuma, file: " + yuma + "}\n" +
       "multipath:\n  - {type: preset, name: leo_spacecraft}\n"
       "  - {type: plane, frame: body, center_m: [-1.5, 0, -0.2], normal: [0, 0, 1], "
       "axis_u: [1, 0, 0], half_u_m: 0.5, half_v_m: 0.5, coefficient: 0.2}\n";

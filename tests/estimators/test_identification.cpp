@@ -50,6 +50,9 @@ TEST_CASE("24 h at 1 s of a first-order stream: the fits recover a_mp and b_mp w
   INFO("AR(1) fit a " << ar1.a << ", b " << ar1.b / kDeg << " deg");
   CHECK(std::abs(ar1.a / a - 1.0) < 0.02);
   CHECK(std::abs(ar1.b / b - 1.0) < 0.02);
+  // "a within 2 %" lets 1 − a, the bandwidth, range from 0.0004 to 0.04; the lag-one estimate
+  // of a has sd √((1 − a²)/n) = 6.8e-4 here, 3.4 % of 1 − a: within 15 % is 4.4 sd.
+  CHECK(std::abs((1 - ar1.a) / (1 - a) - 1.0) < 0.15);
 }
 
 TEST_CASE("rescaling the frequency by 14 keeps σ and takes a to a^14") {
@@ -82,7 +85,7 @@ TEST_CASE("coloured plus white: the fit with a white floor recovers the split") 
   const auto fit = gpsatt::fit_first_order_plus_white_psd(gpsatt::welch_psd(x, 1.0, 4096), 1.0);
   INFO("a " << fit.coloured.a << ", b " << fit.coloured.b / kDeg << " deg, white "
             << fit.white_std / kDeg << " deg");
-  CHECK(std::abs(fit.coloured.a - 0.98) < 0.002);
+  CHECK(std::abs((1 - fit.coloured.a) / 0.02 - 1.0) < 0.10);  // 1 − a, the bandwidth, to 10 %
   CHECK(std::abs(fit.coloured.b / (0.0345 * kDeg) - 1.0) < 0.06);
   CHECK(std::abs(fit.white_std / (0.10 * kDeg) - 1.0) < 0.02);
 }

@@ -16,13 +16,8 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-const std::string kYuma = std::string(GPSATT_SHARED_DATA) + "/yuma_2020-01-01.alm";
-
-bool have_shared_data() {
-  if (std::filesystem::exists(kYuma)) return true;
-  WARN("skipped: " << kYuma << " is absent (the project's shared data sits beside CI's clone)");
-  return false;
-}
+// A real almanac, shipped with the tests (tests/data/README.md: its provenance).
+const std::string kYuma = std::string(GPSATT_TEST_DATA) + "/yuma_2020-01-01.alm";
 
 // IS-GPS-200 Table 20-IV evaluated a second way: Kepler by bisection, the true anomaly by the
 // half-angle formula, and the position by three rotations (Eigen's AngleAxis).
@@ -50,8 +45,7 @@ Eigen::Vector3d independent_position(const gpsatt::AlmanacEntry& e, double tk) {
 
 }  // namespace
 
-TEST_CASE("the YUMA almanac of the shared data reads as 31 satellites") {
-  if (!have_shared_data()) return;
+TEST_CASE("the real YUMA almanac reads as 31 satellites") {
   const auto almanac = gpsatt::read_yuma_almanac(kYuma);
   REQUIRE(almanac.satellites.size() == 31);
   CHECK(almanac.satellites.front().prn == 1);
@@ -61,7 +55,6 @@ TEST_CASE("the YUMA almanac of the shared data reads as 31 satellites") {
 }
 
 TEST_CASE("satellite positions agree with an independent IS-GPS-200 evaluation to 1 m") {
-  if (!have_shared_data()) return;
   auto almanac = gpsatt::read_yuma_almanac(kYuma);
   gpsatt::resolve_almanac_weeks(almanac, 2086);
   REQUIRE(almanac.satellites.front().week == 2086);
@@ -89,7 +82,6 @@ TEST_CASE("satellite positions agree with an independent IS-GPS-200 evaluation t
 }
 
 TEST_CASE("a SEM almanac with the same elements gives the same positions") {
-  if (!have_shared_data()) return;
   const auto yuma = gpsatt::read_yuma_almanac(kYuma);
   std::string sem = std::to_string(yuma.satellites.size()) + " CURRENT.ALM\n38 503808\n\n";
   char line[512];

@@ -4,7 +4,8 @@
 # Reduced (the default): 3 h runs, 3 runs a campaign, a 1-day table survey, as the suite runs
 # it; full: the paper's own lengths, 20 runs a campaign, as the slow label runs it.
 #
-#   tests/reference/paper_bands.sh [N] [OUT] [reduced|full]   (needs build/release/gpsatt)
+#   tests/reference/paper_bands.sh [N] [OUT] [reduced|full]
+# GPSATT: the binary (default build/release/gpsatt); a finished seed in OUT is not rerun.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 n=${1:-20}

@@ -6,9 +6,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
+
+#include "../temp_dir.hpp"
 
 namespace gpsatt::test {
 
@@ -29,15 +30,7 @@ inline std::string slurp(const fs::path& p) {
 
 class Sandbox {
  public:
-  Sandbox() {
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("gpsatt-cli-" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  ~Sandbox() {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
+  Sandbox() : temp_("gpsatt-cli"), dir_(temp_.path()) {}
   fs::path write(const std::string& name, const std::string& text) const {
     std::ofstream(dir_ / name) << text;
     return dir_ / name;
@@ -63,6 +56,7 @@ class Sandbox {
             slurp(dir_ / "stderr")};
   }
 
+  TempDir temp_;
   fs::path dir_;
 };
 

@@ -297,6 +297,47 @@ TEST_CASE("identify recovers the statistical source's generator at its top level
   CHECK(box.gpsatt("identify " + box.path("r").string() + " --estimator psd").exit_code == 2);
 }
 
+TEST_CASE("tune: the paper protocol's process noise, written and then replayed by a run") {
+  // One hour of paper_kinematic.yaml. The paper protocol bisects one process noise until the
+  // simple filter meets its paper figure (0.16 deg): tuned.yaml's σ is that figure to the
+  // bisection's resolution, and a run with the tuned value reproduces both filters' σ as
+  // tuned.yaml states them (the same seed, the same run: equal to rounding).
+  Sandbox box;
+  const std::string scenario = std::string(GPSATT_SOURCE_DIR) + "/scenarios/paper_kinematic.yaml";
+  const Result t =
+      box.gpsatt("tune " + scenario + " --protocol paper --set duration_s=3600 --out " +
+                 box.path("t").string());
+  REQUIRE(t.exit_code == 0);
+  CHECK_THAT(t.out, Contains("tuning protocol 'paper' on 'paper_kinematic' (seed 1, 3600 s)"));
+  const std::string tuned = slurp(box.path("t") / "tuned.yaml");
+  INFO(tuned);
+  const std::regex row(
+      "- \\{name: (\\w+), process_noise_std_deg: ([0-9.eE+-]+), sigma_deg: ([0-9.eE+-]+)\\}");
+  std::vector<std::array<std::string, 3>> rows;
+  for (auto m = std::sregex_iterator(tuned.begin(), tuned.end(), row); m != std::sregex_iterator();
+       ++m)
+    rows.push_back({(*m)[1], (*m)[2], (*m)[3]});
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0][0] == "simple_kf");
+  CHECK(rows[1][0] == "multipath_kf");
+  CHECK(std::stod(rows[0][2]) == Approx(0.16).epsilon(1e-9));
+  CHECK(rows[0][1] == rows[1][1]);  // one process noise for both
+  const Result r = box.gpsatt("run " + scenario + " --set duration_s=3600 --set " +
+                              "estimators.0.process_noise_std_deg=" + rows[0][1] + " --set " +
+                              "estimators.1.process_noise_std_deg=" + rows[1][1] +
+                              " --quiet --out " + box.path("r").string());
+  REQUIRE(r.exit_code == 0);
+  const std::string summary = slurp(box.path("r") / "summary.json");
+  CHECK(metric_of(summary, "simple_kf", "sigma_deg") ==
+        Approx(std::stod(rows[0][2])).epsilon(1e-12));
+  CHECK(metric_of(summary, "multipath_kf", "sigma_deg") ==
+        Approx(std::stod(rows[1][2])).epsilon(1e-12));
+  // Bad input: an unknown protocol.
+  CHECK(box.gpsatt("tune " + scenario + " --protocol nope --out " + box.path("n").string())
+            .exit_code == 2);
+  CHECK_FALSE(fs::exists(box.path("n")));
+}
+
 TEST_CASE("report draws the run's figures as PNG files") {
   Sandbox box;
   const auto file = box.write("rep.yaml",
@@ -391,8 +432,10 @@ TEST_CASE("lut: a table file with an error is named by file and line, exit 2, no
 TEST_CASE("lut build writes a table that a run reads back and compensates with") {
   // One survey day at 2 deg cells (short enough for a test), applied on day 2: the table
   // file reads back, and the run's summary carries phase and phase_lut with phase_lut lower
-  // (the study's figure is 10.9 → 5.6 deg at 2 deg from four days; from one day the table
-  // must still take a fifth off).
+  // (the study's figure is 10.9 → 5.6 deg at 2 deg from four days). The ratios after/before
+  // are held to bands from 6 seeds of these very commands (`--seed 1..6`): phase_lut/phase
+  // 0.5430, sd 0.0006; with the SNR compensation on top, the multipath left 0.3267, sd 0.0011;
+  // each band about ±5 sd.
   Sandbox box;
   const std::string scenario = std::string(GPSATT_SOURCE_DIR) + "/scenarios/lut_ground.yaml";
   const Result b =
@@ -412,11 +455,11 @@ TEST_CASE("lut build writes a table that a run reads back and compensates with")
   const double before = metric_of(summary, "phase", "sigma_deg");
   const double after = metric_of(summary, "phase_lut", "sigma_deg");
   INFO("before " << before << ", after " << after);
-  CHECK(after < 0.8 * before);
+  CHECK(std::abs(after / before - 0.5430) < 0.0032);
   // The resolved scenario of the apply run names the table and replays the run.
   CHECK_THAT(slurp(box.path("apply") / "scenario.yaml"), Contains("lut_2deg.csv"));
   // With the SNR compensation on top (estimated from the residuals the table leaves): both
-  // corrections are applied, and the multipath left is below what was there (measured 0.37×).
+  // corrections are applied, and the multipath left is a third of what was there.
   const Result both =
       box.gpsatt("lut apply " + (box.path("tables") / "lut_2deg.csv").string() + " " + scenario +
                  " --day 2 --set lut.survey_days=1 --set duration_s=21600 --set "
@@ -429,7 +472,7 @@ TEST_CASE("lut build writes a table that a run reads back and compensates with")
   const double mp_before = metric_of(with_snr, "multipath_phase", "rms_deg");
   const double mp_after = metric_of(with_snr, "multipath_phase_snr", "rms_deg");
   INFO("multipath " << mp_before << " -> " << mp_after);
-  CHECK(mp_after < 0.8 * mp_before);
+  CHECK(std::abs(mp_after / mp_before - 0.3267) < 0.0055);
 }
 
 TEST_CASE("lut build from a recorded survey run gives the table of the simulated survey") {

@@ -8,6 +8,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,35 @@ bool valid_png(const fs::path& p, std::string* why) {
   return true;
 }
 
+// One entry of paper.json's tables held against a band: mean ± 4 sd of the entry over seeds
+// (an exact figure, sd 0, to 1e-6 relative), and, where every seed gave the same verdict,
+// that verdict.
+struct Band {
+  std::size_t table;
+  const char* quantity;  // the entry's quantity, or its start
+  double mean;
+  double sd;
+  const char* verdict;  // "" where the seeds disagree (or the paper gives nothing)
+};
+
+const nlohmann::json& paper_entry(const nlohmann::json& paper, std::size_t table,
+                                  const std::string& starts) {
+  for (const auto& e : paper["tables"][table]["entries"])
+    if (e["quantity"].get<std::string>().rfind(starts, 0) == 0) return e;
+  throw std::runtime_error("no entry '" + starts + "' in table " + std::to_string(table));
+}
+
+void check_bands(const nlohmann::json& paper, const std::vector<Band>& bands) {
+  for (const Band& b : bands) {
+    const auto& e = paper_entry(paper, b.table, b.quantity);
+    const double ours = e["ours"].get<double>();
+    const double half_width = b.sd > 0.0 ? 4.0 * b.sd : 1e-6 * std::abs(b.mean);
+    INFO("table " << b.table << ", " << b.quantity << ": " << ours << " against " << b.mean << " ± "
+                  << half_width << ", verdict " << e["verdict"]);
+    CHECK(std::abs(ours - b.mean) <= half_width);
+    if (*b.verdict != '\0') CHECK(e["verdict"].get<std::string>() == b.verdict);
+  }
+}
 }  // namespace
 
 TEST_CASE("gpsatt paper, reduced: every table entry finite, every figure a PNG") {
@@ -160,6 +190,41 @@ TEST_CASE("gpsatt paper, reduced: every table entry finite, every figure a PNG")
   CHECK(kinematic["runs"] == 3);
   CHECK(ground["duration_s"].get<double>() == 10800.0);
 
+  // The headline figures and their verdicts. Bands: each entry's mean ± 4 sd over 20 seeds of
+  // this very reduced run (tests/reference/paper_bands.sh 20, whose output gives the numbers
+  // below: mean, sd). A verdict is asserted where all 20 seeds gave it. At 3 h some verdicts
+  // are not the 24 h ones (the inertia claim holds at −20 and −50 % here); the slow label
+  // checks those at full length.
+  check_bands(paper, {
+                         {0, "differential-phase error, ground facility", 10.987, 0.0209, "close"},
+                         {0, "… of which receiver noise", 4.73268, 0.0153, "agrees"},
+                         {0, "… of which multipath", 9.88098, 0.0, ""},  // geometry alone
+                         {0, "raw attitude error", 0.211384, 0.000632, "close"},
+                         {1, "differential-phase error before", 11.3109, 0.0119, "close"},
+                         {1, "… after, 1 × 1 deg cells", 5.52658, 0.0135, "differs"},
+                         {1, "… reduction", 51.1394, 0.106, "differs"},
+                         {2, "raw measurements", 0.19909, 0.00348, "agrees"},
+                         {2, "simple KF", 0.154036, 0.00399, "agrees"},
+                         {2, "multipath KF", 0.107774, 0.00385, ""},
+                         {2, "multipath / simple", 0.699562, 0.0123, ""},
+                         {2, "GPS chain: simple KF", 0.177699, 0.00073, "differs"},
+                         {2, "GPS chain: multipath KF", 0.102191, 0.00145, ""},
+                         {3, "simple KF", 0.112861, 0.00633, ""},
+                         {3, "multipath KF", 0.0753739, 0.0057, ""},
+                         {3, "multipath / simple", 0.667567, 0.0285, "agrees"},
+                         {3, "GPS chain: simple KF", 0.118771, 0.00126, "agrees"},
+                         {3, "GPS chain: multipath KF", 0.0780993, 0.00158, ""},
+                         {4, "one reflector: fitted k", 1.06196, 0.0243, "agrees"},
+                         {4, "one reflector: multipath removed", 62.9719, 0.612, "agrees"},
+                         {4, "facility: share of time in R1", 12.1137, 0.603, "differs"},
+                         {4, "facility: multipath removed overall", 7.53252, 0.612, "differs"},
+                         {5, "gain, J' error -50 %, paper tuning", 30.5163, 2.04, "agrees"},
+                         {5, "gain, J' error +10 %, paper tuning", 33.2433, 2.85, "agrees"},
+                         {5, "gain, J' error +50 %, paper tuning", 33.0226, 3.12, "agrees"},
+                         {5, "gain, J' error +10 %, best-each tuning", 4.76672, 3.53, ""},
+                         {5, "gain, J' error +10 %, best-each tuning, steady", -97.198, 0.532, ""},
+                     });
+
   // A folder with other files is refused before any work; a run too short for the
   // identification too.
   fs::create_directories(box.path("other"));
@@ -189,4 +254,51 @@ TEST_CASE("gpsatt paper, reduced: every table entry finite, every figure a PNG")
     CHECK_FALSE(fs::exists(out / gone));
   CHECK(slurp(out / "mine.txt") == "kept");
   CHECK(fs::exists(out / ".gpsatt-paper"));
+}
+
+TEST_CASE("gpsatt paper at full length: the README's headline figures in their bands", "[.slow]") {
+  // The slow label (scripts/test --full, about a minute on two cores): gpsatt paper --runs 20
+  // at the scenarios' own 24 h. Bands: mean ± 4 sd over 10 seeds of this very command
+  // (tests/reference/paper_bands.sh 10 DIR full); verdicts where all 10 seeds agree. The
+  // README's headline comes from --runs 200, whose narrower intervals make the −20 % inertia
+  // claim fail; at 20 runs it holds.
+  Sandbox box;
+  const fs::path out = box.path("paper");
+  const auto r = box.gpsatt("paper --out " + out.string() + " --runs 20 --threads 2 -q");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json paper = nlohmann::json::parse(slurp(out / "paper.json"));
+  check_bands(paper,
+              {
+                  {0, "differential-phase error, ground facility", 10.8882, 0.00572, "close"},
+                  {0, "… of which receiver noise", 4.72646, 0.00446, "agrees"},
+                  {0, "… of which multipath", 9.80244, 0.0, ""},
+                  {0, "raw attitude error", 0.205118, 0.000301, ""},
+                  {0, "identified generator: 1 − a_mp", 0.0122091, 0.000192, "differs"},
+                  {0, "identified generator b_mp", 0.0366041, 0.000389, "differs"},
+                  {1, "differential-phase error before", 10.8973, 0.0069, "close"},
+                  {1, "… after, 1 × 1 deg cells", 5.35915, 0.00458, "differs"},
+                  {1, "… reduction", 50.8214, 0.0437, "differs"},
+                  {2, "raw measurements", 0.200277, 0.000598, "agrees"},
+                  {2, "simple KF", 0.155653, 0.000723, "agrees"},
+                  {2, "multipath KF", 0.109925, 0.000724, "close"},
+                  {2, "multipath / simple", 0.706212, 0.0025, "close"},
+                  {2, "GPS chain: simple KF", 0.171089, 0.000258, "close"},
+                  {2, "GPS chain: multipath KF", 0.094911, 0.000224, ""},
+                  {3, "simple KF", 0.112802, 0.00117, ""},
+                  {3, "multipath KF", 0.0728713, 0.00127, "differs"},
+                  {3, "multipath / simple", 0.646, 0.00819, ""},
+                  {3, "the multipath KF's gain, dynamical minus", 6.02124, 0.684, "differs"},
+                  {3, "GPS chain: simple KF", 0.101373, 0.000397, "differs"},
+                  {3, "GPS chain: multipath KF", 0.060016, 0.00035, "differs"},
+                  {4, "one reflector: fitted k", 1.07152, 0.0, "agrees"},
+                  {4, "one reflector: multipath removed", 60.9941, 0.141, "agrees"},
+                  {4, "facility: share of time in R1", 15.0995, 0.167, "differs"},
+                  {4, "facility: multipath removed overall", 8.04349, 0.092, "differs"},
+                  {5, "gain, J' error -50 %, paper tuning", 31.3689, 0.57, "differs"},
+                  {5, "gain, J' error -20 %, paper tuning", 34.1774, 0.721, "agrees"},
+                  {5, "gain, J' error +20 %, paper tuning", 35.6507, 0.844, "agrees"},
+                  {5, "gain, J' error +50 %, paper tuning", 36.152, 0.899, "agrees"},
+                  {5, "gain, J' error +10 %, best-each tuning", 6.58696, 1.07, "differs"},
+              });
 }

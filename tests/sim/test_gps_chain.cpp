@@ -1,4 +1,5 @@
 // The GPS chain end to end: truth → receiver model → record → receiver software.
+#include <array>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -7,6 +8,7 @@
 #include <random>
 #include <string>
 
+#include "../temp_dir.hpp"
 #include "run_summary.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/run.hpp"
@@ -90,14 +92,14 @@ TEST_CASE("visibility scheduling changes no output but rounding, on both platfor
       values.push_back(e.gps_solution.theta_rad);
     }
   };
-  const std::string yuma = std::string(GPSATT_SOURCE_DIR) + "/../shared/data/yuma_2020-01-01.alm";
-  const bool real = fs::exists(yuma);
-  if (!real) WARN("the real almanac is absent: the built-in constellation is used");
+  // The real 31-satellite almanac shipped with the tests.
+  const std::string yuma = std::string(GPSATT_SOURCE_DIR) + "/tests/data/yuma_2020-01-01.alm";
+  REQUIRE(fs::exists(yuma));
   for (const char* platform : {"{type: leo}", "{type: ground}"}) {
     std::vector<std::string> o = {
         "duration_s=7200", std::string("gps.platform=") + platform,
         "controller.reference={type: sinusoid, amplitude_deg: 30, frequency_hz: 0.0005}"};
-    if (real) o.push_back("gps.constellation={source: yuma, file: " + yuma + "}");
+    o.push_back("gps.constellation={source: yuma, file: " + yuma + "}");
     auto loaded = gpsatt::load_scenario_file(
         std::string(GPSATT_SOURCE_DIR) + "/scenarios/leo_closed_loop.yaml", o);
     Record on, off;
@@ -178,18 +180,89 @@ TEST_CASE("ambiguity success per epoch at 3 mm with multipath, five or more sate
 }
 
 TEST_CASE("a prior window that misses the truth refuses rather than fixing wrong") {
-  // The table at 20 deg, the search centred on 0 ± 15 deg: the true minimum is outside.
-  const auto s = summary_of_file(
-      kScenarios + "ground_facility.yaml",
-      {"duration_s=3600", "output.timeseries=false", "output.observations=false",
-       "controller.reference.value_deg=20", "receiver.software.line_bias.survey_attitude_deg=20",
-       "receiver.software.ambiguity.search_half_width_deg=15"});
-  CHECK(s["gps"]["wrong_fixes"].get<int>() == 0);
+  // The table at 20 deg, the search centred on 0 ± 15 deg: the true minimum is outside, so the
+  // best minimum inside the window is not the best of the whole circle and the search refuses.
+  // Refusing means: a cold search at every epoch (3601), each ending `ambiguity_unresolved`, no
+  // observation fixed, no solution (measured, seed 1: exactly that). The same hour with the
+  // window centred on the truth (20 ± 15 deg) fixes at the first epoch and keeps every tracked
+  // satellite fixed (measured: 1 cold search, 24,852 fixed observations = all tracked, every
+  // epoch valid, the first hour `surveying` the line bias as the scenario says, none wrong).
+  const std::vector<std::string> base = {"duration_s=3600",
+                                         "output.timeseries=false",
+                                         "output.observations=false",
+                                         "controller.reference.value_deg=20",
+                                         "receiver.software.line_bias.survey_attitude_deg=20",
+                                         "receiver.software.ambiguity.search_half_width_deg=15"};
+  const auto s = summary_of_file(kScenarios + "ground_facility.yaml", base);
+  const auto& g = s["gps"];
+  INFO(g.dump());
+  CHECK(g["epochs"].get<int>() == 3601);
+  CHECK(g["status_epochs"]["ambiguity_unresolved"].get<int>() == 3601);
+  CHECK(g["cold_searches"].get<int>() == 3601);
+  CHECK(g["fixed_observations"].get<int>() == 0);
+  CHECK(g["valid_epochs"].get<int>() == 0);
+  CHECK(g["wrong_fixes"].get<int>() == 0);
+  CHECK(g["tracked_mean"].get<double>() > 6.0);  // satellites were there to fix (6.9)
+
+  auto centred = base;
+  centred.push_back("receiver.software.ambiguity.search_center_deg=20");
+  const auto h = summary_of_file(kScenarios + "ground_facility.yaml", centred)["gps"];
+  INFO(h.dump());
+  CHECK(h["status_epochs"]["ambiguity_unresolved"].get<int>() == 0);
+  CHECK(h["cold_searches"].get<int>() == 1);
+  CHECK(h["valid_epochs"].get<int>() == 3601);
+  CHECK(h["fixed_observations"].get<double>() ==
+        Approx(h["tracked_mean"].get<double>() * 3601).epsilon(1e-12));
+  CHECK(h["fixed_observations"].get<int>() > 20000);
+  CHECK(h["wrong_fixes"].get<int>() == 0);
 }
 
-TEST_CASE("cycle slips are caught: fixes stay right and the attitude is not degraded") {
-  // One slip per thousand satellite-epochs, for every solution form: no wrong fix may remain,
-  // and the raw error may grow by at most 5 % (a slipped satellite is left out for an epoch).
+TEST_CASE("cycle slips are injected and caught: fixes stay right and the attitude is unchanged") {
+  // One slip per thousand satellite-epochs (receiver.cycle_slip_probability), an hour of the
+  // LEO scenario, for every solution form. summary.json counts no slips, so an observer counts
+  // them from the truth: a satellite whose true integer changed since the previous epoch of the
+  // same pass slipped (a draw per tracked satellite and epoch; at a pass's first epoch the slip
+  // cannot be seen). Expected: p × the satellite-epochs that follow one of the same pass
+  // (~24,500: 24.5 slips), within 4.5 binomial σ. Caught: at the slip's epoch the software's
+  // integer moved by the same cycle, or the satellite was left unfixed; the software compares
+  // each fixed residual at the last attitude with the others' median before solving and fixes
+  // the satellite again from the attitude in the same epoch, so the corrected phases are the
+  // clean run's to rounding and the raw σ is too (measured identical to 1e-15 in all four
+  // forms).
+  struct Slips final : gpsatt::EpochObserver {
+    struct Last {
+      std::uint32_t pass = 0;
+      std::int64_t truth = 0, software = 0;
+      bool tracked = false, fixed = false;
+    };
+    std::array<Last, 33> last{};
+    std::int64_t eligible = 0, injected = 0, refixed = 0, unfixed = 0, missed = 0;
+    void on_epoch(const gpsatt::EpochRecord& e) override {
+      std::array<Last, 33> now{};
+      for (int j = 0; j < e.gps_truth.count; ++j) {
+        const auto jj = static_cast<std::size_t>(j);
+        const auto& tr = e.gps_truth.observations[jj];
+        const auto& o = e.measurements.gps.observations[jj];
+        const auto prn = static_cast<std::size_t>(tr.prn);
+        now[prn] = {o.pass, tr.integer, e.gps_solution.integer[jj], true, e.gps_solution.fixed[jj]};
+        const Last& l = last[prn];
+        if (!l.tracked || l.pass != o.pass) continue;
+        ++eligible;
+        const std::int64_t slip = tr.integer - l.truth;
+        if (slip == 0) continue;
+        ++injected;
+        if (!e.gps_solution.fixed[jj]) {
+          ++unfixed;
+        } else if (l.fixed && e.gps_solution.integer[jj] - l.software == slip) {
+          ++refixed;
+        } else if (l.fixed) {
+          ++missed;
+        }
+      }
+      last = now;
+    }
+  };
+  constexpr double p = 0.001;
   for (const std::vector<std::string>& form :
        {std::vector<std::string>{},
         {"receiver.software.estimate_line_bias=true"},
@@ -198,16 +271,30 @@ TEST_CASE("cycle slips are caught: fixes stay right and the attitude is not degr
     auto clean = form;
     clean.insert(clean.end(), {"duration_s=3600", "output.timeseries=false"});
     auto slipping = clean;
-    slipping.push_back("receiver.cycle_slip_probability=0.001");
+    slipping.push_back("receiver.cycle_slip_probability=" + std::to_string(p));
     const auto a = summary_of_file(kScenarios + "leo_closed_loop.yaml", clean);
     const auto s = summary_of_file(kScenarios + "leo_closed_loop.yaml", slipping);
+    Slips slips;
+    gpsatt::run_closed_loop(
+        gpsatt::load_scenario_file(kScenarios + "leo_closed_loop.yaml", slipping).scenario, 0,
+        slips);
     const double sigma_clean = a["metrics"]["raw"]["sigma_deg"].get<double>();
     const double sigma_slips = s["metrics"]["raw"]["sigma_deg"].get<double>();
+    const double expected = p * static_cast<double>(slips.eligible);
     INFO((form.empty() ? "single_axis" : form.back())
-         << ": wrong fixes " << s["gps"]["wrong_fixes"] << " of " << s["gps"]["fixed_observations"]
-         << ", raw σ " << sigma_clean << " → " << sigma_slips);
+         << ": " << slips.injected << " slips injected (expected " << expected << ") of "
+         << slips.eligible << " satellite-epochs, " << slips.refixed << " fixed again at once, "
+         << slips.unfixed << " left unfixed, " << slips.missed << " missed; wrong fixes "
+         << s["gps"]["wrong_fixes"] << " of " << s["gps"]["fixed_observations"] << ", raw σ "
+         << sigma_clean << " → " << sigma_slips);
+    CHECK(slips.eligible > 20000);
+    CHECK(slips.injected > 0);
+    CHECK(std::abs(static_cast<double>(slips.injected) - expected) <
+          4.5 * std::sqrt(expected * (1 - p)));
+    CHECK(slips.missed == 0);
+    CHECK(slips.refixed + slips.unfixed == slips.injected);
     CHECK(s["gps"]["wrong_fixes"].get<int>() == 0);
-    CHECK(sigma_slips < 1.05 * sigma_clean);
+    CHECK(std::abs(sigma_slips / sigma_clean - 1.0) < 1e-12);
   }
 }
 
@@ -228,31 +315,47 @@ TEST_CASE("on the ground, nothing below the local horizon is tracked") {
   CHECK(lowest.lowest >= 0.0);
 }
 
-TEST_CASE("ground facility: differential-phase error 8–14 deg, of which noise 4–6 deg") {
-  // Six hours of the 24 h scenario (the paper: 10.8 deg in total).
+TEST_CASE(
+    "ground facility: differential-phase error 11.19 deg over 6 h, of which receiver noise the "
+    "closed form 4.73 deg") {
+  // Six hours of the 24 h scenario, seed 1 (24 h: 10.89 deg; the paper: 10.8 deg).
   const auto s =
       summary_of_file(kScenarios + "ground_facility.yaml",
                       {"duration_s=21600", "output.timeseries=false", "output.observations=false"});
   const double total = s["metrics"]["phase"]["sigma_deg"].get<double>();
   const double noise = s["truth"]["phase_noise"]["sigma_deg"].get<double>();
-  INFO("total " << total << " deg, noise " << noise << " deg");
-  CHECK(total > 8.0);
-  CHECK(total < 14.0);
-  CHECK(noise > 4.0);
-  CHECK(noise < 6.0);
+  const auto n = s["truth"]["phase_noise"]["samples"].get<double>();
+  // The receiver noise: 2.5 mm of differential phase, 2.5e-3 / λ_L1 × 360 deg with λ_L1 =
+  // c / 1575.42 MHz = 0.1903 m: 4.7295 deg. Its sample σ over n white samples has the standard
+  // error σ / √(2n) (n = 150,150 here: 0.0086 deg); 4.5 of them allowed (measured over 20
+  // seeds × 6 h: mean 4.7312, sd 0.0116).
+  const double lambda = 299792458.0 / 1575.42e6;
+  const double closed_form = 2.5e-3 / lambda * 360.0;
+  // The total: ±4σ about the mean of 20 seeds × 6 h (`gpsatt run scenarios/ground_facility.yaml
+  // --seed N --set duration_s=21600`, N = 1 … 20): 11.189 deg, sd 0.0142 (seed 1: 11.181). The
+  // multipath is the facility's geometry, the same every seed: only the noise varies.
+  INFO("total " << total << " deg, noise " << noise << " deg (closed form " << closed_form << ", "
+                << n << " samples)");
+  CHECK(closed_form == Approx(4.7295).epsilon(1e-4));
+  CHECK(n > 100000);
+  CHECK(std::abs(noise - closed_form) < 4.5 * closed_form / std::sqrt(2 * n));
+  CHECK(std::abs(total - 11.189) < 4 * 0.0142);
   CHECK(s["gps"]["wrong_fixes"].get<int>() == 0);
   CHECK(s["metrics"]["phase"]["per_prn"].size() > 10);
 }
 
 TEST_CASE("LEO: the raw LS attitude error is the paper's 0.20 deg") {
-  // Six hours of the 24 h scenario; the 24 h figure (0.205 deg) is in the README. Over six
-  // hours the estimate of σ spreads by about 0.005 deg between seeds, inside ±0.03.
+  // Six hours of the 24 h scenario, seed 1 (24 h: 0.205 deg; the paper: 0.20 deg). Band: ±4σ
+  // about the mean of 20 seeds × 6 h (`gpsatt run scenarios/leo_closed_loop.yaml --seed N --set
+  // duration_s=21600`, N = 1 … 20): 0.20887 deg, sd 0.00056 (seed 1: 0.20825); the multipath
+  // (the spacecraft's panel and boom, turning with the orbit) is the same every seed.
   const auto s = summary_of_file(kScenarios + "leo_closed_loop.yaml",
                                  {"duration_s=21600", "output.timeseries=false"});
   const double raw = s["metrics"]["raw"]["sigma_deg"].get<double>();
   INFO("raw " << raw << " deg");
-  CHECK(std::abs(raw - 0.20) < 0.03);
-  CHECK(s["gps"]["availability"].get<double>() > 0.999);
+  CHECK(std::abs(raw - 0.20887) < 4 * 0.00056);
+  CHECK(std::abs(raw - 0.20) < 0.01);
+  CHECK(s["gps"]["availability"].get<double>() > 0.999);  // measured ≥ 0.99995 on 20 seeds
 }
 
 TEST_CASE("too few satellites leave the attitude flagged invalid, never a crash") {
@@ -262,9 +365,7 @@ TEST_CASE("too few satellites leave the attitude flagged invalid, never a crash"
 }
 
 TEST_CASE("a bad almanac in a scenario is bad input with its file and line") {
-  const fs::path dir =
-      fs::temp_directory_path() / ("gpsatt-alm-" + std::to_string(std::random_device{}()));
-  fs::create_directories(dir);
+  const gpsatt::test::TempDir dir("gpsatt-alm");
   std::ofstream(dir / "bad.alm")
       << "******** Week 38 almanac for PRN-01 ********\nID: 01\nHealth: x\n";
   const std::string yaml = "name: t\nduration_s: 10\ngps:\n  constellation: {source: yuma, file: " +
@@ -283,5 +384,4 @@ TEST_CASE("a bad almanac in a scenario is bad input with its file and line") {
   } catch (const gpsatt::InputError& e) {
     CHECK_THAT(std::string(e.what()), Contains("s.yaml:4:") && Contains("no such file"));
   }
-  fs::remove_all(dir);
 }

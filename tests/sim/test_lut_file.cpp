@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../temp_dir.hpp"
 #include "sim/lut_file.hpp"
 #include "sim/yaml_reader.hpp"
 
@@ -14,10 +15,10 @@ TEST_CASE("a table file reads back the table it was written from") {
   t.set(179, 89, 1e-17, 10);
   t.set(10, 60, std::nan(""), 3);  // too few samples: empty, says so
   t.provenance = {"a test"};
-  const auto path = std::filesystem::temp_directory_path() / "gpsatt-test-table.csv";
+  const gpsatt::test::TempDir dir;
+  const auto path = dir / "table.csv";
   std::ofstream(path) << gpsatt::format_table(t, 10);
   const gpsatt::MultipathTable r = gpsatt::read_table(path.string());
-  std::filesystem::remove(path);
   CHECK(r.cell_deg() == 2.0);
   CHECK(r.filled_cells() == 3);
   CHECK(r.value(3, 50) == t.value(3, 50));
@@ -32,7 +33,8 @@ TEST_CASE("a table file reads back the table it was written from") {
 }
 
 TEST_CASE("a table file's header cannot be overridden or moved") {
-  const auto path = std::filesystem::temp_directory_path() / "gpsatt-test-table-bad.csv";
+  const gpsatt::test::TempDir dir;
+  const auto path = dir / "bad.csv";
   const std::string head = "# format: 1\n# cell_deg: 4\n";
   const std::string columns = "azimuth_lo_deg,elevation_lo_deg,samples,value_cycles\n";
   const auto message = [&](const std::string& text) {
@@ -52,5 +54,4 @@ TEST_CASE("a table file's header cannot be overridden or moved") {
   CHECK_THAT(message(head + columns + "0,2,5,0.6\n"), Contains(":4:") && Contains("[-0.5, 0.5]"));
   CHECK_THAT(message(head + columns + "0,2,0,0.1\n"), Contains(":4:") && Contains("samples"));
   CHECK_THAT(message("# format: 1\n# cell_deg: 7\n" + columns), Contains("divides 180"));
-  std::filesystem::remove(path);
 }
