@@ -35,7 +35,7 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
   // Truth side.
   const SingleAxisPlant plant{scenario.inertia_kgm2, scenario.disturbances.sinusoids};
   const auto propagator = make_propagator(scenario.integrator, plant, T);
-  HeldDisturbances held_disturbances(scenario.disturbances, streams, scenario.sample_time_s);
+  HeldDisturbances held_disturbances(scenario.disturbances, streams, scenario.sample_time_s());
   AttitudeSensor attitude_sensor(scenario.feedback.sensor, streams);
   SingleAxisState truth = scenario.initial_state;
 
@@ -47,7 +47,7 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
   }
 
   // Software under test.
-  AttitudeFeedback feedback(scenario.feedback.rate_source, scenario.sample_time_s);
+  AttitudeFeedback feedback(scenario.feedback.rate_source, scenario.sample_time_s());
   std::optional<GpsAttitudeSolver> gps_software;
   if (scenario.gps.enabled) gps_software.emplace(scenario.gps.software);
   std::optional<RawAttitudeSensor> raw_attitude_sensor;
@@ -56,7 +56,7 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
   }
   std::vector<AttitudeFilter> filters;
   for (const AttitudeFilterConfig& c : scenario.estimators)
-    filters.emplace_back(c, scenario.sample_time_s);
+    filters.emplace_back(c, scenario.sample_time_s());
   double previous_torque_nm = 0.0;  // commanded over the last interval: the filters know it
   double previous_feedback_theta = 0.0;
 
@@ -120,7 +120,7 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
           epoch.feedback.omega_rad_s = e.omega_rad_s;
         } else if (scenario.feedback.rate_source == RateSource::finite_difference) {
           epoch.feedback.omega_rad_s =
-              k > 0 ? (e.theta_rad - previous_feedback_theta) / scenario.sample_time_s : 0.0;
+              k > 0 ? (e.theta_rad - previous_feedback_theta) / scenario.sample_time_s() : 0.0;
         }
       }
       previous_feedback_theta = epoch.feedback.theta_rad;

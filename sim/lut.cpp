@@ -242,9 +242,10 @@ void add_recorded_run(LutBuilder& builder, const std::filesystem::path& run, dou
                      ": the run was not made with the attitude known "
                      "(receiver.software.attitude_known: true): its residuals are not a survey's");
   }
-  if (std::abs(recorded.sample_time_s - interval_s) > 1e-12) {
-    throw InputError(resolved.string() + ": sample time " + format_double(recorded.sample_time_s) +
-                     " s, not the build scenario's " + format_double(interval_s) + " s");
+  if (std::abs(recorded.sample_time_s() - interval_s) > 1e-12) {
+    throw InputError(resolved.string() + ": sample time " +
+                     format_double(recorded.sample_time_s()) + " s, not the build scenario's " +
+                     format_double(interval_s) + " s");
   }
   CsvReader csv(file);
   const std::size_t c_t = csv.column("t_s"), c_prn = csv.column("prn"),
@@ -292,15 +293,15 @@ BuiltTables build_tables(const LutCommandOptions& o, const LoadedScenario& base,
       load(o, {"duration_s=" + format_double(b.lut.survey_days * kDaySeconds),
                "seed=" + std::to_string(b.seed), "output.observations=false"});
   require_survey_scenario(survey.scenario, o.scenario_path);
-  LutBuilder builder(survey.scenario.lut.fir, survey.scenario.sample_time_s);
+  LutBuilder builder(survey.scenario.lut.fir, survey.scenario.sample_time_s());
   if (o.from_runs.empty()) {
-    PassSplitter passes(builder, survey.scenario.sample_time_s);
+    PassSplitter passes(builder, survey.scenario.sample_time_s());
     SurveyCollector collector(passes);
     run_closed_loop(survey.scenario, survey.scenario.run_index, collector);
     passes.finish();
   } else {
     for (const auto& run : o.from_runs) {
-      add_recorded_run(builder, run, survey.scenario.sample_time_s);
+      add_recorded_run(builder, run, survey.scenario.sample_time_s());
     }
   }
   if (builder.samples().empty()) {
@@ -420,7 +421,7 @@ std::string lut_study(const LutCommandOptions& o) {
   write_tables(built, b.lut.min_samples, folder.path());
 
   const int block =
-      std::max(1, static_cast<int>(std::lround(b.lut.budget_average_s / b.sample_time_s)));
+      std::max(1, static_cast<int>(std::lround(b.lut.budget_average_s / b.sample_time_s())));
   const auto run_day = [&](const std::string& table, const std::string& lookup, bool iterate) {
     const LoadedScenario day =
         load(o, apply_day_overrides(b, b.lut.apply_day, table, lookup, iterate, day_length(o)));

@@ -472,8 +472,8 @@ nlohmann::ordered_json make_summary(const Scenario& s, const LoopResult& loop,
   summary["scenario"] = s.name;
   summary["seed"] = s.seed;
   summary["run_index"] = s.run_index;
-  summary["duration_s"] = s.duration_s;
-  summary["sample_time_s"] = s.sample_time_s;
+  summary["duration_s"] = s.duration_s();
+  summary["sample_time_s"] = s.sample_time_s();
   summary["epochs"] = loop.epochs;
   summary["metrics_skip_initial_s"] = s.metrics_skip_initial_s;
   summary["integrator"] = {{"method", method_name(s.integrator.method)},

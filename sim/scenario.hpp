@@ -91,9 +91,8 @@ struct Scenario {
   std::string name;
   std::uint64_t seed = 0;
   std::uint64_t run_index = 0;  // in its campaign; with the seed, the streams' key
-  double duration_s = 0.0;
+  // Times are kept once, in whole nanoseconds; seconds are derived (correctly rounded).
   TimeNs duration_ns = 0;
-  double sample_time_s = 1.0;
   TimeNs sample_time_ns = kNanosecondsPerSecond;
   double metrics_skip_initial_s = 0.0;
 
@@ -111,6 +110,8 @@ struct Scenario {
   LutStudyConfig lut;
 
   std::int64_t epochs() const { return duration_ns / sample_time_ns; }
+  double duration_s() const { return to_seconds(duration_ns); }
+  double sample_time_s() const { return to_seconds(sample_time_ns); }
 };
 
 }  // namespace gpsatt

@@ -260,7 +260,7 @@ void read_estimators(MapReader& top, Scenario& s) {
     c.paper_sigma_deg = item.number("paper_sigma_deg", 0.0, Bounds::non_negative());
     if (c.steady_state) {  // the gain is solved once: a failure is the scenario's, found here
       try {
-        const AttitudeFilter probe(c, s.sample_time_s);
+        const AttitudeFilter probe(c, s.sample_time_s());
       } catch (const RiccatiError& e) {
         item.fail("steady_state", e.what());
       }
@@ -337,14 +337,14 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   s.run_index = static_cast<std::uint64_t>(top.integer("run_index", 0, Bounds::non_negative()));
   // The grid of `gpsatt sweep` (read there); a single run is the scenario as written.
   top.skip("sweep");
-  s.duration_s = top.required_number("duration_s", Bounds::positive());
-  s.sample_time_s = top.number("sample_time_s", 1.0, Bounds::positive());
-  s.duration_ns = whole_nanoseconds(top, "duration_s", s.duration_s);
-  s.sample_time_ns = whole_nanoseconds(top, "sample_time_s", s.sample_time_s);
+  const double duration_s = top.required_number("duration_s", Bounds::positive());
+  const double sample_time_s = top.number("sample_time_s", 1.0, Bounds::positive());
+  s.duration_ns = whole_nanoseconds(top, "duration_s", duration_s);
+  s.sample_time_ns = whole_nanoseconds(top, "sample_time_s", sample_time_s);
   if (s.sample_time_ns == 0) top.fail("sample_time_s", "must be at least 1 ns");
   if (s.duration_ns % s.sample_time_ns != 0) {
     top.fail("duration_s", "must be a whole number of samples (sample_time_s = " +
-                               format_double(s.sample_time_s) + ")");
+                               format_double(sample_time_s) + ")");
   }
 
   {
@@ -369,7 +369,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   s.disturbances = read_disturbances(top);
   s.integrator = read_integrator(top.map("integrator"));
   read_gps_sections(top, s.gps);
-  s.gps.software.snr.interval_s = s.sample_time_s;
+  s.gps.software.snr.interval_s = s.sample_time_s();
   read_estimators(top, s);
   if (feedback_source != "truth") {
     std::string names;
@@ -385,7 +385,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   {
     MapReader r = top.map("metrics");
     s.metrics_skip_initial_s =
-        r.number("skip_initial_s", 0.0, Bounds{0.0, s.duration_s, false, true});
+        r.number("skip_initial_s", 0.0, Bounds{0.0, s.duration_s(), false, true});
     r.finish();
   }
   {
@@ -402,7 +402,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
       l.fir.cutoff_hz = f.number("cutoff_hz", 0.01, Bounds::positive());
       l.fir.order = static_cast<int>(f.integer("order", 600, Bounds::closed(2, 100000)));
       if (l.fir.order % 2 != 0) f.fail("order", "must be even (a symmetric, zero-phase kernel)");
-      if (l.fir.cutoff_hz * s.sample_time_s >= 0.5) {
+      if (l.fir.cutoff_hz * s.sample_time_s() >= 0.5) {
         f.fail("cutoff_hz", "must lie below the Nyquist frequency of the sample time");
       }
       const std::string w =

@@ -162,13 +162,13 @@ std::string tune_scenario(const LoadedScenario& loaded, TuningProtocol protocol,
   std::ostringstream table, yaml;
   char line[256];
   std::snprintf(line, sizeof line, "tuning protocol '%s' on '%s' (seed %llu, %g s):\n", name,
-                s.name.c_str(), static_cast<unsigned long long>(s.seed), s.duration_s);
+                s.name.c_str(), static_cast<unsigned long long>(s.seed), s.duration_s());
   table << line;
   std::snprintf(line, sizeof line, "  %-16s %-20s %14s %12s %10s %14s\n", "estimator", "type",
                 "process noise", "sigma_deg", "paper", "innovation LL");
   table << line;
   yaml << "# Tuned by gpsatt tune --protocol " << name << " on " << s.name << " (seed " << s.seed
-       << ", " << s.duration_s << " s).\nestimators:\n";
+       << ", " << s.duration_s() << " s).\nestimators:\n";
   for (std::size_t i = 0; i < n; ++i) {
     const auto& c = s.estimators[i];
     const bool dyn = is_dynamical(c.type);

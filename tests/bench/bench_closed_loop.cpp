@@ -44,7 +44,7 @@ void run_paper_day(benchmark::State& state, const std::string& method,
                                        static_cast<double>(result.epochs - 1);
   }
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(
-      scenario.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+      scenario.duration_s() * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 const char* const filter_names[] = {"simple_kinematic", "multipath_kinematic", "simple_dynamical",
@@ -191,7 +191,7 @@ void run_leo_day(benchmark::State& state, const std::string& method) {
   NullObserver observer;
   for (auto _ : state) benchmark::DoNotOptimize(gpsatt::run_closed_loop(scenario, 0, observer));
   state.counters["sim_s_per_wall_s"] = benchmark::Counter(
-      scenario.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+      scenario.duration_s() * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 void BM_LeoDay_ArkodeErk(benchmark::State& s) { run_leo_day(s, "erk"); }
 void BM_LeoDay_CvodeAdams(benchmark::State& s) { run_leo_day(s, "adams"); }

@@ -54,7 +54,7 @@ TEST_CASE("step_response.yaml: the sampled loop's closed-form step, its overshoo
   REQUIRE(s.reference.kind == gpsatt::ReferenceParams::Kind::step);
   REQUIRE(s.disturbances.sinusoids.empty());
   REQUIRE(s.feedback.sensor.noise_std_rad == 0.0);
-  const double T = s.sample_time_s;
+  const double T = s.sample_time_s();
   const SampledLoop loop(s.inertia_kgm2, s.controller.kp_nm_per_rad, s.controller.kd_nms_per_rad,
                          T);
   const double l1 = loop.l1(), l2 = loop.l2();
@@ -122,7 +122,7 @@ TEST_CASE("paper_closed_loop.yaml: the pointing error is the loop's closed-form 
   const auto loaded = gpsatt::load_scenario_file(kScenarios + "paper_closed_loop.yaml", {});
   const gpsatt::Scenario& sc = loaded.scenario;
   REQUIRE(sc.disturbances.sinusoids.size() == 1);
-  const double T = sc.sample_time_s, J = sc.inertia_kgm2, kp = sc.controller.kp_nm_per_rad;
+  const double T = sc.sample_time_s(), J = sc.inertia_kgm2, kp = sc.controller.kp_nm_per_rad;
   const SampledLoop m(J, kp, sc.controller.kd_nms_per_rad, T);
   const double sn = sc.feedback.sensor.noise_std_rad;
   double p11 = 0, p12 = 0, p22 = 0;
