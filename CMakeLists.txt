@@ -79,10 +79,11 @@ add_library(gpsatt_estimators STATIC
 target_link_libraries(gpsatt_estimators PUBLIC gpsatt_record Eigen3::Eigen
                       PRIVATE gpsatt_warnings ${FFTW3_LIBRARY})
 target_include_directories(gpsatt_estimators PRIVATE ${FFTW3_INCLUDE_DIR})
-add_custom_target(gpsatt_check_estimator_includes
-  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckEstimatorIncludes.cmake
-  COMMENT "Checking that estimators/ includes no truth model")
-add_dependencies(gpsatt_estimators gpsatt_check_estimator_includes)
+add_custom_target(gpsatt_check_layer_includes
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayerIncludes.cmake
+  COMMENT "Checking that no include crosses a layer (estimators/, models/, the record)")
+add_dependencies(gpsatt_estimators gpsatt_check_layer_includes)
+add_dependencies(gpsatt_models gpsatt_check_layer_includes)
 
 # --- Engine and application --------------------------------------------------------------------
 add_library(gpsatt_sim STATIC

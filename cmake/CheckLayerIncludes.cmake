@@ -1,0 +1,33 @@
+# Fails when an include runs across the layers the build keeps apart:
+#  - estimators/ (the software under test) sees the truth only through
+#    models/measurement_record.hpp, as a real receiver sees only its record, and nothing of sim/;
+#  - models/ (the truth) includes nothing of estimators/ or sim/;
+#  - models/measurement_record.hpp, the boundary itself, includes nothing of the project's.
+# Run with -DROOT=<a source tree>; the tests also run it on a tree that breaks each rule.
+set(violations "")
+function(check_folder folder forbidden allowed)
+  file(GLOB_RECURSE sources "${ROOT}/${folder}/*.hpp" "${ROOT}/${folder}/*.cpp")
+  foreach(source IN LISTS sources)
+    file(STRINGS "${source}" lines REGEX "^[ \t]*#[ \t]*include")
+    foreach(line IN LISTS lines)
+      if(line MATCHES "[\"<](${forbidden})/" AND NOT (allowed AND line MATCHES "${allowed}"))
+        file(RELATIVE_PATH rel "${ROOT}" "${source}")
+        set(violations "${violations}\n  ${rel}: ${line}" PARENT_SCOPE)
+      endif()
+    endforeach()
+  endforeach()
+endfunction()
+check_folder(estimators "models|sim" "[\"<]models/measurement_record\\.hpp[\">]")
+check_folder(models "estimators|sim" "")
+if(EXISTS "${ROOT}/models/measurement_record.hpp")
+  file(STRINGS "${ROOT}/models/measurement_record.hpp" lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"")
+  foreach(line IN LISTS lines)
+    set(violations "${violations}\n  models/measurement_record.hpp: ${line}")
+  endforeach()
+endif()
+if(violations)
+  message(FATAL_ERROR "an include crosses a layer (estimators/ may include only "
+                      "models/measurement_record.hpp from the truth side and nothing of sim/; "
+                      "models/ nothing of estimators/ or sim/; the record nothing of the "
+                      "project's):${violations}")
+endif()
