@@ -89,6 +89,7 @@ add_dependencies(gpsatt_models gpsatt_check_layer_includes)
 add_library(gpsatt_sim STATIC
   sim/campaign.cpp
   sim/closed_loop.cpp
+  sim/filter_scores.cpp
   sim/csv_table.cpp
   sim/dispersion.cpp
   sim/identify.cpp

@@ -17,6 +17,7 @@
 #include "estimators/snr_compensation.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/csv_table.hpp"
+#include "sim/filter_scores.hpp"
 #include "sim/lut_file.hpp"
 #include "sim/output_files.hpp"
 #include "sim/scenario_loader.hpp"
@@ -415,24 +416,12 @@ std::string report_run(const std::filesystem::path& dir, bool process_noise_swee
         for (auto& c : s.estimators) {
           c.process_noise() *= fraction;
         }
-        struct Errors final : EpochObserver {
-          std::vector<RunningStatistics> e;
-          void on_epoch(const EpochRecord& r) override {
-            const double truth = judged_attitude_rad(r);
-            for (int j = 0; j < r.estimator_count; ++j) {
-              if (r.estimates[static_cast<std::size_t>(j)].valid) {
-                e[static_cast<std::size_t>(j)].add(
-                    (r.estimates[static_cast<std::size_t>(j)].theta_rad - truth) / kDeg);
-              }
-            }
-          }
-        } errors;
-        errors.e.resize(s.estimators.size());
         s.duration_ns = std::min<TimeNs>(
             s.duration_ns, 21600LL * kNanosecondsPerSecond / s.sample_time_ns * s.sample_time_ns);
-        run_closed_loop(s, s.run_index, errors);
+        FilterScores scores(s);  // as summary.json scores the run
+        run_closed_loop(s, s.run_index, scores);
         out << format_double(fraction);
-        for (const auto& e : errors.e) out << ' ' << format_double(e.sigma());
+        for (const auto& e : scores.scores()) out << ' ' << format_double(e.error_deg.sigma());
         out << '\n';
       }
     }

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "sim/closed_loop.hpp"
+#include "sim/filter_scores.hpp"
 #include "sim/output_files.hpp"
 #include "sim/statistics.hpp"
 
@@ -23,19 +24,16 @@ class RunRecorder final : public EpochObserver {
  public:
   RunRecorder(const Scenario& scenario, std::optional<OutputFile>& timeseries,
               std::optional<OutputFile>& observations)
-      : timeseries_(timeseries),
+      : filter_scores(scenario),
+        timeseries_(timeseries),
         observations_(observations),
         every_(scenario.output.timeseries_every),
-        skip_until_ns_(static_cast<TimeNs>(scenario.metrics_skip_initial_s * 1e9)),
+        skip_until_ns_(metrics_start_ns(scenario)),
         gps_(scenario.gps.enabled),
         lut_(scenario.gps.enabled && scenario.gps.software.lut.table != nullptr),
         snr_(scenario.gps.enabled && scenario.gps.software.snr.enabled),
         directions_(lut_ || (scenario.gps.enabled && scenario.gps.software.attitude_known)),
         statistical_raw_(scenario.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
-    estimator_errors_deg.resize(scenario.estimators.size());
-    estimator_nis.resize(scenario.estimators.size());
-    estimator_log_likelihood.assign(scenario.estimators.size(), 0.0);
-    estimator_rejected.assign(scenario.estimators.size(), 0);
     if (timeseries_) {
       timeseries_->write(
           "t_s,truth_theta_deg,truth_omega_dps,reference_theta_deg,feedback_theta_deg,"
@@ -86,23 +84,10 @@ class RunRecorder final : public EpochObserver {
     // follows its reference).
     const double attitude = judged_attitude_rad(e);
     if (statistical_raw_ && e.raw_valid) raw_error_deg.add((e.raw_theta_rad - attitude) * kToDeg);
-    for (int i = 0; i < e.estimator_count; ++i) {
-      const FilterEstimate& f = e.estimates[static_cast<std::size_t>(i)];
-      if (f.valid) {
-        estimator_errors_deg[static_cast<std::size_t>(i)].add(
-            std::remainder(f.theta_rad - attitude, 2 * std::numbers::pi) * kToDeg);
-      }
-      if (f.valid && f.updated && f.innovation_std_rad > 0.0) {
-        // Normalised innovation squared (≈ 1 for a consistent filter) and the log-likelihood.
-        const double s = f.innovation_std_rad * f.innovation_std_rad;
-        estimator_nis[static_cast<std::size_t>(i)].add(f.innovation_rad * f.innovation_rad / s);
-        estimator_log_likelihood[static_cast<std::size_t>(i)] -=
-            0.5 * (std::log(s) + f.innovation_rad * f.innovation_rad / s);
-      }
-      if (f.rejected) ++estimator_rejected[static_cast<std::size_t>(i)];
-    }
+    filter_scores.on_epoch(e);
   }
 
+  FilterScores filter_scores;  // the estimators' errors, NIS, likelihood, rejections
   RunningStatistics feedback_error_deg;
   RunningStatistics pointing_error_deg;
   RunningStatistics truth_theta_deg;
@@ -158,10 +143,6 @@ class RunRecorder final : public EpochObserver {
   std::int64_t epochs_with_five = 0;
   std::int64_t epochs_with_five_correct = 0;
   std::array<std::int64_t, 5> status_counts{};
-  std::vector<RunningStatistics> estimator_errors_deg;
-  std::vector<RunningStatistics> estimator_nis;
-  std::vector<double> estimator_log_likelihood;
-  std::vector<std::int64_t> estimator_rejected;
 
  private:
   void accumulate_gps(const EpochRecord& e) {
@@ -484,11 +465,12 @@ nlohmann::ordered_json make_summary(const Scenario& s, const LoopResult& loop,
     summary["metrics"]["raw"] = recorder.raw_error_deg.to_json("deg");
   }
   for (std::size_t i = 0; i < s.estimators.size(); ++i) {
-    nlohmann::ordered_json m = recorder.estimator_errors_deg[i].to_json("deg");
+    const FilterScores::Score& score = recorder.filter_scores[i];
+    nlohmann::ordered_json m = score.error_deg.to_json("deg");
     m["type"] = to_string(s.estimators[i].type);
-    m["nis_mean"] = recorder.estimator_nis[i].mean();
-    m["innovation_log_likelihood"] = recorder.estimator_log_likelihood[i];
-    m["rejected_measurements"] = recorder.estimator_rejected[i];
+    m["nis_mean"] = score.nis.mean();
+    m["innovation_log_likelihood"] = score.log_likelihood;
+    m["rejected_measurements"] = score.rejected;
     if (s.estimators[i].paper_sigma_deg > 0.0)
       m["paper_sigma_deg"] = s.estimators[i].paper_sigma_deg;
     summary["metrics"][s.estimators[i].name] = m;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sim/closed_loop.hpp"
+#include "sim/filter_scores.hpp"
 #include "sim/output_files.hpp"
 #include "sim/statistics.hpp"
 
@@ -14,32 +15,6 @@ namespace gpsatt {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-// Each filter's error statistics and innovation log-likelihood over one run.
-class Evaluation final : public EpochObserver {
- public:
-  explicit Evaluation(std::size_t filters, TimeNs skip_until)
-      : errors(filters), log_likelihood(filters, 0.0), skip_until_(skip_until) {}
-  void on_epoch(const EpochRecord& e) override {
-    if (e.t_ns < skip_until_) return;
-    const double attitude = judged_attitude_rad(e);
-    for (int i = 0; i < e.estimator_count; ++i) {
-      const FilterEstimate& f = e.estimates[static_cast<std::size_t>(i)];
-      if (!f.valid) continue;
-      errors[static_cast<std::size_t>(i)].add((f.theta_rad - attitude) / kDeg);
-      if (f.updated && f.innovation_std_rad > 0.0) {
-        const double s = f.innovation_std_rad * f.innovation_std_rad;
-        log_likelihood[static_cast<std::size_t>(i)] -=
-            0.5 * (std::log(s) + f.innovation_rad * f.innovation_rad / s);
-      }
-    }
-  }
-  std::vector<RunningStatistics> errors;
-  std::vector<double> log_likelihood;
-
- private:
-  TimeNs skip_until_;
-};
 
 // Golden-section search on ln q, one evaluation per step, so that several run side by side.
 class GoldenSearch {
@@ -89,9 +64,10 @@ Range search_range(const AttitudeFilterConfig& c) {
   return is_dynamical(c.type) ? Range{1e-8, 1e-1} : Range{1e-7 * kDeg, 1.0 * kDeg};
 }
 
-Evaluation evaluate(Scenario scenario, const std::vector<double>& q) {
+// One run with these process noises, scored as summary.json scores it.
+FilterScores evaluate(Scenario scenario, const std::vector<double>& q) {
   for (std::size_t i = 0; i < q.size(); ++i) scenario.estimators[i].process_noise() = q[i];
-  Evaluation e(q.size(), static_cast<TimeNs>(scenario.metrics_skip_initial_s * 1e9));
+  FilterScores e(scenario);
   run_closed_loop(scenario, scenario.run_index, e);
   return e;
 }
@@ -129,9 +105,9 @@ std::string tune_scenario(const LoadedScenario& loaded, TuningProtocol protocol,
         for (std::size_t i = 0; i < n; ++i) {
           if (is_dynamical(s.estimators[i].type) == dyn) q[i] = std::exp(mid);
         }
-        const Evaluation e = evaluate(s, q);
+        const FilterScores e = evaluate(s, q);
         // More process noise, less smoothing: the error grows with q.
-        (e.errors[static_cast<std::size_t>(driver)].sigma() <
+        (e[static_cast<std::size_t>(driver)].error_deg.sigma() <
                  s.estimators[static_cast<std::size_t>(driver)].paper_sigma_deg
              ? lo
              : hi) = mid;
@@ -146,15 +122,15 @@ std::string tune_scenario(const LoadedScenario& loaded, TuningProtocol protocol,
       searches.emplace_back(search_range(c).lo, search_range(c).hi);
     for (int step = 0; step < kSteps; ++step) {
       for (std::size_t i = 0; i < n; ++i) q[i] = searches[i].candidate();
-      const Evaluation e = evaluate(s, q);
+      const FilterScores e = evaluate(s, q);
       for (std::size_t i = 0; i < n; ++i) {
-        searches[i].report(protocol == TuningProtocol::best_each ? e.errors[i].sigma()
-                                                                 : -e.log_likelihood[i]);
+        searches[i].report(protocol == TuningProtocol::best_each ? e[i].error_deg.sigma()
+                                                                 : -e[i].log_likelihood);
       }
     }
     for (std::size_t i = 0; i < n; ++i) q[i] = searches[i].best();
   }
-  const Evaluation final_run = evaluate(s, q);
+  const FilterScores final_run = evaluate(s, q);
 
   const char* name = protocol == TuningProtocol::paper       ? "paper"
                      : protocol == TuningProtocol::best_each ? "best_each"
@@ -175,13 +151,13 @@ std::string tune_scenario(const LoadedScenario& loaded, TuningProtocol protocol,
     const double shown = dyn ? q[i] : q[i] / kDeg;
     std::snprintf(
         line, sizeof line, "  %-16s %-20s %11.4g %-2s %12.4f %10s %14.1f\n", c.name.c_str(),
-        to_string(c.type), shown, dyn ? "Nm" : "deg", final_run.errors[i].sigma(),
+        to_string(c.type), shown, dyn ? "Nm" : "deg", final_run[i].error_deg.sigma(),
         c.paper_sigma_deg > 0.0 ? std::to_string(c.paper_sigma_deg).substr(0, 4).c_str() : "-",
-        final_run.log_likelihood[i]);
+        final_run[i].log_likelihood);
     table << line;
     yaml << "  - {name: " << c.name << ", "
          << (dyn ? "process_noise_std_nm: " : "process_noise_std_deg: ") << format_double(shown)
-         << ", sigma_deg: " << format_double(final_run.errors[i].sigma()) << "}\n";
+         << ", sigma_deg: " << format_double(final_run[i].error_deg.sigma()) << "}\n";
   }
   OutputFolder folder(out_dir);
   write_file_atomically(out_dir, "tuned.yaml", yaml.str());
