@@ -29,15 +29,32 @@ constexpr bool is_multipath(FilterType t) {
 }
 const char* to_string(FilterType t);
 
+// The defaults, in the units a scenario gives them, once: the scenario loader, the README's key
+// reference and the struct below all take them from here.
+struct AttitudeFilterDefaults {
+  static constexpr double process_noise_std_deg = 0.01;  // kinematic, per sample
+  static constexpr double process_noise_std_nm = 1e-3;   // dynamical
+  static constexpr double a_mp = 0.98;
+  static constexpr double b_mp_deg = 0.0345;
+  // simple: the whole raw error; multipath: its white part
+  static constexpr double measurement_noise_std_deg(FilterType t) {
+    return is_multipath(t) ? 0.10 : 0.20;
+  }
+};
+
 struct AttitudeFilterConfig {
+  static constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
   std::string name;
   FilterType type = FilterType::simple_kinematic;
-  double process_noise_std_rad = 1e-4;  // kinematic: random-walk step of θ per sample (1σ)
-  double process_noise_std_nm = 1e-3;   // dynamical: white torque held over each sample (1σ)
+  // kinematic: random-walk step of θ per sample (1σ)
+  double process_noise_std_rad = AttitudeFilterDefaults::process_noise_std_deg * kRadPerDeg;
+  // dynamical: white torque held over each sample (1σ)
+  double process_noise_std_nm = AttitudeFilterDefaults::process_noise_std_nm;
+  // simple: the whole raw error; multipath: its white part (the default is the simple one's)
   double measurement_noise_std_rad =
-      3.5e-3;  // simple: the whole raw error; multipath: its white part
-  double a_mp = 0.98;
-  double b_mp_rad = 0.044 * 3.14159265358979323846 / 180.0;
+      AttitudeFilterDefaults::measurement_noise_std_deg(FilterType::simple_kinematic) * kRadPerDeg;
+  double a_mp = AttitudeFilterDefaults::a_mp;
+  double b_mp_rad = AttitudeFilterDefaults::b_mp_deg * kRadPerDeg;
   double inertia_kgm2 = 200.0;   // the filter's (assumed) inertia
   bool steady_state = false;     // the Riccati steady-state gain instead of P(k)
   double gate_sigma = 0.0;       // reject innovations beyond gate·√S (0: no gate)

@@ -241,19 +241,24 @@ void read_estimators(MapReader& top, Scenario& s) {
     const bool multipath = is_multipath(c.type);
     const bool dynamical = is_dynamical(c.type);
     if (dynamical) {
-      c.process_noise_std_nm = item.number("process_noise_std_nm", 1e-3, Bounds::positive());
+      c.process_noise_std_nm = item.number(
+          "process_noise_std_nm", AttitudeFilterDefaults::process_noise_std_nm, Bounds::positive());
       const double error = item.number("inertia_error_percent", 0.0, Bounds::open(-100.0, 1000.0));
       c.inertia_kgm2 = s.inertia_kgm2 * (1.0 + error / 100.0);
     } else {
       c.process_noise_std_rad =
-          item.number("process_noise_std_deg", 0.01, Bounds::positive()) * kDeg;
+          item.number("process_noise_std_deg", AttitudeFilterDefaults::process_noise_std_deg,
+                      Bounds::positive()) *
+          kDeg;
     }
     c.measurement_noise_std_rad =
-        item.number("measurement_noise_std_deg", multipath ? 0.10 : 0.20, Bounds::positive()) *
+        item.number("measurement_noise_std_deg",
+                    AttitudeFilterDefaults::measurement_noise_std_deg(c.type), Bounds::positive()) *
         kDeg;
     if (multipath) {
-      c.a_mp = item.number("a_mp", 0.98, Bounds::open(-1.0, 1.0));
-      c.b_mp_rad = item.number("b_mp_deg", 0.0345, Bounds::positive()) * kDeg;
+      c.a_mp = item.number("a_mp", AttitudeFilterDefaults::a_mp, Bounds::open(-1.0, 1.0));
+      c.b_mp_rad =
+          item.number("b_mp_deg", AttitudeFilterDefaults::b_mp_deg, Bounds::positive()) * kDeg;
     }
     c.steady_state = item.flag("steady_state", false);
     c.gate_sigma = item.number("gate_sigma", 0.0, Bounds::non_negative());

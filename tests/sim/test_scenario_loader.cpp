@@ -239,3 +239,31 @@ TEST_CASE("a steady-state filter without a Riccati solution is bad input, found 
                  "  - {name: kf, type: simple_kinematic, process_noise_std_deg: 1e-170}\n") ==
         "no error");
 }
+
+TEST_CASE("an estimator's defaults are the filter's own, bit for bit, for every type") {
+  // One description of the defaults (AttitudeFilterDefaults): a scenario that gives no value
+  // gets exactly the struct's, so the library and the scenario language cannot disagree.
+  for (const char* type :
+       {"simple_kinematic", "multipath_kinematic", "simple_dynamical", "multipath_dynamical"}) {
+    const auto s = load_scenario_text(
+                       std::string("name: x\nduration_s: 10\nraw_attitude: {source: statistical}\n"
+                                   "estimators: [{name: k, type: ") +
+                           type + "}]\n",
+                       "s.yaml")
+                       .scenario;
+    REQUIRE(s.estimators.size() == 1);
+    const gpsatt::AttitudeFilterConfig& c = s.estimators[0];
+    const gpsatt::AttitudeFilterConfig own;
+    INFO(type);
+    CHECK(c.process_noise_std_rad == own.process_noise_std_rad);
+    CHECK(c.process_noise_std_nm == own.process_noise_std_nm);
+    CHECK(c.a_mp == own.a_mp);
+    CHECK(c.b_mp_rad == own.b_mp_rad);
+    CHECK(c.measurement_noise_std_rad ==
+          gpsatt::AttitudeFilterDefaults::measurement_noise_std_deg(c.type) *
+              gpsatt::AttitudeFilterConfig::kRadPerDeg);
+    CHECK(c.inertia_kgm2 == own.inertia_kgm2);
+    CHECK(c.steady_state == own.steady_state);
+    CHECK(c.gate_sigma == own.gate_sigma);
+  }
+}
