@@ -5,6 +5,7 @@
 // Later estimators (the Kalman filters) plug in here as other feedback sources.
 #pragma once
 
+#include "estimators/enum_names.hpp"
 #include "models/measurement_record.hpp"
 
 namespace gpsatt {
@@ -15,6 +16,9 @@ struct AttitudeEstimate {
 };
 
 enum class RateSource { sensor, finite_difference };
+// The scenario's names: the gyro is the rate sensor.
+inline constexpr std::array<EnumName<RateSource>, 2> kRateSourceNames = {
+    {{RateSource::sensor, "gyro"}, {RateSource::finite_difference, "finite_difference"}}};
 
 class AttitudeFeedback {
  public:

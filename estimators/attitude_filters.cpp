@@ -12,20 +12,6 @@ Eigen::Vector2d torque_input(double T, double J) { return {T * T / (2.0 * J), T 
 
 }  // namespace
 
-const char* to_string(FilterType t) {
-  switch (t) {
-    case FilterType::simple_kinematic:
-      return "simple_kinematic";
-    case FilterType::multipath_kinematic:
-      return "multipath_kinematic";
-    case FilterType::simple_dynamical:
-      return "simple_dynamical";
-    case FilterType::multipath_dynamical:
-      return "multipath_dynamical";
-  }
-  return "?";
-}
-
 AttitudeFilter::AttitudeFilter(const AttitudeFilterConfig& config, double sample_time_s)
     : config_(config), sample_time_s_(sample_time_s) {
   try {

@@ -10,6 +10,7 @@
 #include <string>
 #include <variant>
 
+#include "estimators/enum_names.hpp"
 #include "estimators/kalman_filter.hpp"
 
 namespace gpsatt {
@@ -27,7 +28,12 @@ constexpr bool is_dynamical(FilterType t) {
 constexpr bool is_multipath(FilterType t) {
   return t == FilterType::multipath_kinematic || t == FilterType::multipath_dynamical;
 }
-const char* to_string(FilterType t);
+inline constexpr std::array<EnumName<FilterType>, 4> kFilterTypeNames = {
+    {{FilterType::simple_kinematic, "simple_kinematic"},
+     {FilterType::multipath_kinematic, "multipath_kinematic"},
+     {FilterType::simple_dynamical, "simple_dynamical"},
+     {FilterType::multipath_dynamical, "multipath_dynamical"}}};
+constexpr const char* to_string(FilterType t) { return name_of(kFilterTypeNames, t); }
 
 // The defaults, in the units a scenario gives them, once: the scenario loader, the README's key
 // reference and the struct below all take them from here.

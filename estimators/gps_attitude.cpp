@@ -24,22 +24,6 @@ PhaseModel phase_model(const Eigen::Vector3d& s_reference, const Eigen::Vector3d
 
 }  // namespace
 
-const char* to_string(SolutionStatus status) {
-  switch (status) {
-    case SolutionStatus::ok:
-      return "ok";
-    case SolutionStatus::surveying:
-      return "surveying";
-    case SolutionStatus::too_few_satellites:
-      return "too_few_satellites";
-    case SolutionStatus::ambiguity_unresolved:
-      return "ambiguity_unresolved";
-    case SolutionStatus::singular_geometry:
-      return "singular_geometry";
-  }
-  return "?";
-}
-
 GpsAttitudeSolver::GpsAttitudeSolver(const GpsAttitudeConfig& config)
     : config_(config),
       baseline_length_(config.baseline_body.norm()),

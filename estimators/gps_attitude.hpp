@@ -27,6 +27,7 @@
 #include <optional>
 #include <vector>
 
+#include "estimators/enum_names.hpp"
 #include "estimators/multipath_table.hpp"
 #include "estimators/snr_compensation.hpp"
 #include "models/measurement_record.hpp"
@@ -47,6 +48,10 @@ struct AmbiguityConfig {
 };
 
 enum class LineBiasMode { none, known, self_survey };
+inline constexpr std::array<EnumName<LineBiasMode>, 3> kLineBiasModeNames = {
+    {{LineBiasMode::none, "none"},
+     {LineBiasMode::known, "known"},
+     {LineBiasMode::self_survey, "self_survey"}}};
 
 // Multipath bias compensation by the look-up table (single-axis solution only). Each fixed
 // satellite's correction is looked up at its direction in the antenna frame, computed from
@@ -98,7 +103,15 @@ enum class SolutionStatus {
   ambiguity_unresolved,
   singular_geometry
 };
-const char* to_string(SolutionStatus status);
+inline constexpr std::array<EnumName<SolutionStatus>, 5> kSolutionStatusNames = {
+    {{SolutionStatus::ok, "ok"},
+     {SolutionStatus::surveying, "surveying"},
+     {SolutionStatus::too_few_satellites, "too_few_satellites"},
+     {SolutionStatus::ambiguity_unresolved, "ambiguity_unresolved"},
+     {SolutionStatus::singular_geometry, "singular_geometry"}}};
+constexpr const char* to_string(SolutionStatus status) {
+  return name_of(kSolutionStatusNames, status);
+}
 
 struct GpsAttitudeSolution {
   bool valid = false;

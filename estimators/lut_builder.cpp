@@ -7,20 +7,6 @@
 
 namespace gpsatt {
 
-const char* to_string(FirWindow window) {
-  switch (window) {
-    case FirWindow::rectangular:
-      return "rectangular";
-    case FirWindow::hann:
-      return "hann";
-    case FirWindow::hamming:
-      return "hamming";
-    case FirWindow::blackman:
-      return "blackman";
-  }
-  return "?";
-}
-
 std::vector<double> fir_lowpass(const FirConfig& config, double interval_s) {
   if (config.order < 2 || config.order % 2 != 0) {
     throw std::invalid_argument("FIR order must be even and at least 2");

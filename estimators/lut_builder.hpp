@@ -14,12 +14,18 @@
 #include <string>
 #include <vector>
 
+#include "estimators/enum_names.hpp"
 #include "estimators/multipath_table.hpp"
 
 namespace gpsatt {
 
 enum class FirWindow { rectangular, hann, hamming, blackman };
-const char* to_string(FirWindow window);
+inline constexpr std::array<EnumName<FirWindow>, 4> kFirWindowNames = {
+    {{FirWindow::rectangular, "rectangular"},
+     {FirWindow::hann, "hann"},
+     {FirWindow::hamming, "hamming"},
+     {FirWindow::blackman, "blackman"}}};
+constexpr const char* to_string(FirWindow window) { return name_of(kFirWindowNames, window); }
 
 struct FirConfig {
   double cutoff_hz = 0.01;

@@ -14,9 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "estimators/enum_names.hpp"
+
 namespace gpsatt {
 
 enum class LutInterpolation { nearest, bilinear };
+inline constexpr std::array<EnumName<LutInterpolation>, 2> kLutInterpolationNames = {
+    {{LutInterpolation::nearest, "nearest"}, {LutInterpolation::bilinear, "bilinear"}}};
 
 struct LutLookup {
   bool found = false;  // false: the direction's cell (or all its neighbours) is empty

@@ -303,20 +303,6 @@ bool JointRegression::solve(std::span<const int> slots,
   return true;
 }
 
-const char* to_string(SnrRegion region) {
-  switch (region) {
-    case SnrRegion::none:
-      return "none";
-    case SnrRegion::r1:
-      return "R1";
-    case SnrRegion::r2:
-      return "R2";
-    case SnrRegion::r3:
-      return "R3";
-  }
-  return "?";
-}
-
 SnrRegion SnrClassifier::classify(const RegressionFit& fit) const {
   if (fit.samples < min_samples) return SnrRegion::none;
   if (std::abs(fit.correlation) < min_correlation) return SnrRegion::r3;

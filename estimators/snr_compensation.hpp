@@ -27,6 +27,7 @@
 #include <span>
 #include <vector>
 
+#include "estimators/enum_names.hpp"
 #include "models/measurement_record.hpp"
 
 namespace gpsatt {
@@ -157,7 +158,11 @@ enum class SnrRegion : std::uint8_t {
   r2,    // proportional plus offset: |r| ≥ min_correlation, |offset| above the threshold
   r3     // no relation
 };
-const char* to_string(SnrRegion region);
+inline constexpr std::array<EnumName<SnrRegion>, 4> kSnrRegionNames = {{{SnrRegion::none, "none"},
+                                                                        {SnrRegion::r1, "R1"},
+                                                                        {SnrRegion::r2, "R2"},
+                                                                        {SnrRegion::r3, "R3"}}};
+constexpr const char* to_string(SnrRegion region) { return name_of(kSnrRegionNames, region); }
 
 struct SnrClassifier {
   double min_correlation = 0.4;
@@ -167,8 +172,14 @@ struct SnrClassifier {
 };
 
 enum class SnrDerivative { kalman, window };
+inline constexpr std::array<EnumName<SnrDerivative>, 2> kSnrDerivativeNames = {
+    {{SnrDerivative::kalman, "kalman"}, {SnrDerivative::window, "window"}}};
 enum class SnrScaling { automatic, fixed };
+inline constexpr std::array<EnumName<SnrScaling>, 2> kSnrScalingNames = {
+    {{SnrScaling::automatic, "automatic"}, {SnrScaling::fixed, "fixed"}}};
 enum class SnrRegression { joint, per_satellite };
+inline constexpr std::array<EnumName<SnrRegression>, 2> kSnrRegressionNames = {
+    {{SnrRegression::joint, "joint"}, {SnrRegression::per_satellite, "per_satellite"}}};
 
 // The LS solution's geometry this epoch, for the joint regression: its residuals are P y with
 // P = I − H N⁻¹ Hᵀ, H's row j = (h_j, 1) with the line-bias unknown, (h_j) without, N = HᵀH.

@@ -267,12 +267,11 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     c.max_adop = s.number("max_adop", 20.0, Bounds::positive());
     {
       MapReader b = s.map("line_bias");
-      const std::string mode =
-          b.choice("mode", g.platform.kind == PlatformParams::Kind::ground ? "self_survey" : "none",
-                   {"none", "known", "self_survey"});
-      c.line_bias_mode = mode == "none"    ? LineBiasMode::none
-                         : mode == "known" ? LineBiasMode::known
-                                           : LineBiasMode::self_survey;
+      c.line_bias_mode =
+          b.enum_choice("mode",
+                        g.platform.kind == PlatformParams::Kind::ground ? LineBiasMode::self_survey
+                                                                        : LineBiasMode::none,
+                        kLineBiasModeNames);
       c.known_line_bias_cycles = b.number("known_mm", 0.0) * 1e-3 / kL1WavelengthM;
       c.survey_duration_s = b.number("survey_duration_s", 3600.0, Bounds::non_negative());
       c.survey_theta_rad = b.number("survey_attitude_deg", 0.0) * kDeg;
@@ -285,9 +284,8 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       if (l.has("file")) {
         t.table = std::make_shared<const MultipathTable>(read_table(l.required_path("file")));
       }
-      t.interpolation = l.choice("interpolation", "bilinear", {"nearest", "bilinear"}) == "nearest"
-                            ? LutInterpolation::nearest
-                            : LutInterpolation::bilinear;
+      t.interpolation =
+          l.enum_choice("interpolation", LutInterpolation::bilinear, kLutInterpolationNames);
       t.lookup_at_known_attitude = l.choice("lookup", "estimate", {"estimate", "known"}) == "known";
       t.iterate = l.flag("iterate", true);
       t.max_iterations = static_cast<int>(l.integer("max_iterations", 10, Bounds::closed(1, 100)));
@@ -302,13 +300,8 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       // Each key's default is SnrConfig's own (the offset threshold's in degrees here).
       SnrConfig& t = c.snr;
       t.enabled = m.flag("enabled", t.enabled);
-      t.scaling = m.choice("scaling", "automatic", {"automatic", "fixed"}) == "fixed"
-                      ? SnrScaling::fixed
-                      : SnrScaling::automatic;
-      {
-        const std::string d = m.choice("derivative", "kalman", {"kalman", "window"});
-        t.derivative = d == "window" ? SnrDerivative::window : SnrDerivative::kalman;
-      }
+      t.scaling = m.enum_choice("scaling", SnrScaling::automatic, kSnrScalingNames);
+      t.derivative = m.enum_choice("derivative", SnrDerivative::kalman, kSnrDerivativeNames);
       t.kalman_order =
           static_cast<int>(m.integer("kalman_order", t.kalman_order, Bounds::closed(2, 3)));
       t.jerk_psd = m.number("jerk_psd", t.jerk_psd, Bounds::positive());
@@ -328,9 +321,7 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       t.regression_samples = static_cast<int>(
           m.integer("regression_samples", t.regression_samples, Bounds::closed(10, 10000)));
       t.smoothing_s = m.number("smoothing_s", t.smoothing_s, Bounds::non_negative());
-      t.regression = m.choice("regression", "joint", {"joint", "per_satellite"}) == "per_satellite"
-                         ? SnrRegression::per_satellite
-                         : SnrRegression::joint;
+      t.regression = m.enum_choice("regression", SnrRegression::joint, kSnrRegressionNames);
       t.lead = m.flag("lead", t.lead);
       t.joint_memory_samples =
           m.number("joint_memory_samples", t.joint_memory_samples, Bounds::closed(10.0, 100000.0));

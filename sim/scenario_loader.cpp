@@ -150,8 +150,7 @@ FeedbackConfig read_feedback(MapReader& r, std::string& source) {
   // once the estimators are read).
   source = r.text("source", "truth");
   f.sensor.noise_std_rad = r.number("noise_std_deg", 0.1, Bounds::non_negative()) * kDeg;
-  const std::string rate = r.choice("rate_source", "gyro", {"gyro", "finite_difference"});
-  f.rate_source = rate == "gyro" ? RateSource::sensor : RateSource::finite_difference;
+  f.rate_source = r.enum_choice("rate_source", RateSource::sensor, kRateSourceNames);
   f.sensor.has_rate = f.rate_source == RateSource::sensor;
   f.sensor.rate_noise_std_rad_s =
       r.number("rate_noise_std_dps", 0.0, Bounds::non_negative()) * kDeg;
@@ -231,13 +230,7 @@ void read_estimators(MapReader& top, Scenario& s) {
       item.fail("name", "another estimator is named '" + c.name + "'");
     }
     names.push_back(c.name);
-    const std::string type = item.required_choice(
-        "type",
-        {"simple_kinematic", "multipath_kinematic", "simple_dynamical", "multipath_dynamical"});
-    c.type = type == "simple_kinematic"      ? FilterType::simple_kinematic
-             : type == "multipath_kinematic" ? FilterType::multipath_kinematic
-             : type == "simple_dynamical"    ? FilterType::simple_dynamical
-                                             : FilterType::multipath_dynamical;
+    c.type = item.required_enum("type", kFilterTypeNames);
     const bool multipath = is_multipath(c.type);
     const bool dynamical = is_dynamical(c.type);
     if (dynamical) {
@@ -410,12 +403,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
       if (l.fir.cutoff_hz * s.sample_time_s() >= 0.5) {
         f.fail("cutoff_hz", "must lie below the Nyquist frequency of the sample time");
       }
-      const std::string w =
-          f.choice("window", "hamming", {"rectangular", "hann", "hamming", "blackman"});
-      l.fir.window = w == "rectangular" ? FirWindow::rectangular
-                     : w == "hann"      ? FirWindow::hann
-                     : w == "hamming"   ? FirWindow::hamming
-                                        : FirWindow::blackman;
+      l.fir.window = f.enum_choice("window", FirWindow::hamming, kFirWindowNames);
       f.finish();
     }
     l.budget_average_s = r.number("budget_average_s", 4.0, Bounds::positive());

@@ -19,6 +19,8 @@
 #include <string_view>
 #include <vector>
 
+#include "estimators/enum_names.hpp"
+
 namespace gpsatt {
 
 // Bad input: the message is complete ("file:line:column: error: ..."); the program exits 2.
@@ -67,6 +69,20 @@ std::string format_double(double value);
 // The edit distance used to suggest the nearest valid key.
 std::size_t edit_distance(std::string_view a, std::string_view b);
 
+template <class E, std::size_t N>
+std::vector<std::string> names_of(const std::array<EnumName<E>, N>& names) {
+  std::vector<std::string> out;
+  for (const EnumName<E>& n : names) out.emplace_back(n.name);
+  return out;
+}
+// The value of a name already checked to be one of the table's.
+template <class E, std::size_t N>
+E value_named(const std::array<EnumName<E>, N>& names, std::string_view name) {
+  for (const EnumName<E>& n : names)
+    if (name == n.name) return n.value;
+  return names.front().value;
+}
+
 class MapReader {
  public:
   // `node` may be undefined or null (an absent optional section): it reads as an empty map.
@@ -82,6 +98,15 @@ class MapReader {
   std::string choice(std::string_view key, std::string_view fallback,
                      const std::vector<std::string>& options);
   std::string required_choice(std::string_view key, const std::vector<std::string>& options);
+  // The same among an enum's names (its table beside the enum), returned as the enum.
+  template <class E, std::size_t N>
+  E enum_choice(std::string_view key, E fallback, const std::array<EnumName<E>, N>& names) {
+    return value_named(names, choice(key, name_of(names, fallback), names_of(names)));
+  }
+  template <class E, std::size_t N>
+  E required_enum(std::string_view key, const std::array<EnumName<E>, N>& names) {
+    return value_named(names, required_choice(key, names_of(names)));
+  }
   std::optional<std::uint64_t> optional_unsigned(std::string_view key);
   // A list of three numbers, e.g. a position [x, y, z].
   std::array<double, 3> vector3(std::string_view key, std::array<double, 3> fallback);
