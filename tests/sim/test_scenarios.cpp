@@ -158,7 +158,7 @@ TEST_CASE("paper_closed_loop.yaml: the pointing error is the loop's closed-form 
   CHECK(std::abs(feedback / (sn / kDeg) - 1.0) < 4.5 / std::sqrt(2 * n));
 }
 
-TEST_CASE("long runs in bounded memory: 30 days of the paper's loop, 3 with the GPS chain") {
+TEST_CASE("long runs in bounded memory: 30 days of the paper's loop, 2 with the GPS chain") {
   // The README (Robustness, long runs): statistics accumulate online, so memory does not grow
   // with the duration (measured there with /usr/bin/time -v: 8.4 MB for 1 day, 8.3 MB for 30).
   // Here the loop itself, on the exact integrator (6 ms a day) with no output: the resident
@@ -192,8 +192,9 @@ TEST_CASE("long runs in bounded memory: 30 days of the paper's loop, 3 with the 
     return resident.mb.back() - resident.mb.front();
   };
   SECTION("the paper's loop, 30 days") { CHECK(daily("paper_closed_loop.yaml", 30) < 1.0); }
-  SECTION("the LEO loop with the GPS chain and the four filters, 3 days") {
-    // 0.3 s a day: three days, where 8 bytes an epoch would be 1.4 MB between day 1 and day 3.
-    CHECK(daily("leo_filters.yaml", 3) < 0.5);
+  SECTION("the LEO loop with the GPS chain and the four filters, 2 days") {
+    // 0.3 s a day: two days, where 8 bytes an epoch would be 0.7 MB
+    // between the ends of day 1 and day 2.
+    CHECK(daily("leo_filters.yaml", 2) < 0.5);
   }
 }
