@@ -233,16 +233,15 @@ void read_estimators(MapReader& top, Scenario& s) {
     c.type = item.required_enum("type", kFilterTypeNames);
     const bool multipath = is_multipath(c.type);
     const bool dynamical = is_dynamical(c.type);
+    const ProcessNoiseKey noise = process_noise_key(c.type);
+    c.process_noise() = item.number(noise.key,
+                                    dynamical ? AttitudeFilterDefaults::process_noise_std_nm
+                                              : AttitudeFilterDefaults::process_noise_std_deg,
+                                    Bounds::positive()) *
+                        noise.to_config;
     if (dynamical) {
-      c.process_noise_std_nm = item.number(
-          "process_noise_std_nm", AttitudeFilterDefaults::process_noise_std_nm, Bounds::positive());
       const double error = item.number("inertia_error_percent", 0.0, Bounds::open(-100.0, 1000.0));
       c.inertia_kgm2 = s.inertia_kgm2 * (1.0 + error / 100.0);
-    } else {
-      c.process_noise_std_rad =
-          item.number("process_noise_std_deg", AttitudeFilterDefaults::process_noise_std_deg,
-                      Bounds::positive()) *
-          kDeg;
     }
     c.measurement_noise_std_rad =
         item.number("measurement_noise_std_deg",

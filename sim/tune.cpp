@@ -147,16 +147,15 @@ std::string tune_scenario(const LoadedScenario& loaded, TuningProtocol protocol,
        << ", " << s.duration_s() << " s).\nestimators:\n";
   for (std::size_t i = 0; i < n; ++i) {
     const auto& c = s.estimators[i];
-    const bool dyn = is_dynamical(c.type);
-    const double shown = dyn ? q[i] : q[i] / kDeg;
+    const ProcessNoiseKey key = process_noise_key(c.type);
+    const double shown = q[i] / key.to_config;
     std::snprintf(
         line, sizeof line, "  %-16s %-20s %11.4g %-2s %12.4f %10s %14.1f\n", c.name.c_str(),
-        to_string(c.type), shown, dyn ? "Nm" : "deg", final_run[i].error_deg.sigma(),
+        to_string(c.type), shown, key.unit, final_run[i].error_deg.sigma(),
         c.paper_sigma_deg > 0.0 ? std::to_string(c.paper_sigma_deg).substr(0, 4).c_str() : "-",
         final_run[i].log_likelihood);
     table << line;
-    yaml << "  - {name: " << c.name << ", "
-         << (dyn ? "process_noise_std_nm: " : "process_noise_std_deg: ") << format_double(shown)
+    yaml << "  - {name: " << c.name << ", " << key.key << ": " << format_double(shown)
          << ", sigma_deg: " << format_double(final_run[i].error_deg.sigma()) << "}\n";
   }
   OutputFolder folder(out_dir);
