@@ -141,11 +141,6 @@ Dispersion read_dispersion(const YAML::Node& node, const std::string& path,
 
 }  // namespace
 
-bool is_dispersion_tag(const std::string& tag) {
-  return tag == "!normal" || tag == "!truncated_normal" || tag == "!uniform" ||
-         tag == "!log_uniform" || tag == "!choice";
-}
-
 std::string Dispersion::nominal() const {
   switch (kind) {
     case Kind::normal:

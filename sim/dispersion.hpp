@@ -42,9 +42,6 @@ struct Dispersion {
   std::string describe() const;  // "normal(mean 200, std 10)"
 };
 
-// Is this node's tag one of the distributions (!normal, !uniform, ...)?
-bool is_dispersion_tag(const std::string& tag);
-
 // Every dispersion in the document, in document order, validated (parameters present, finite
 // and consistent; unknown parameters named with the nearest valid one). Throws InputError
 // with the file, line and column.

@@ -6,8 +6,6 @@
 #include <filesystem>
 #include <sstream>
 
-#include "sim/dispersion.hpp"
-
 namespace gpsatt {
 namespace {
 
@@ -141,6 +139,11 @@ void MapReader::fail_here(const std::string& message) const {
   throw InputError(
       sources_->locate(path_, node_.IsDefined() ? node_.Mark() : YAML::Mark::null_mark()) +
       ": error: " + (path_.empty() ? "scenario" : path_) + ": " + message);
+}
+
+bool is_dispersion_tag(const std::string& tag) {
+  return tag == "!normal" || tag == "!truncated_normal" || tag == "!uniform" ||
+         tag == "!log_uniform" || tag == "!choice";
 }
 
 YAML::Node MapReader::scalar(std::string_view key) const {

@@ -66,6 +66,10 @@ struct Bounds {
 // Shortest text that reads back as the same double (std::to_chars round-trip form).
 std::string format_double(double value);
 
+// A tag that makes a scalar a distribution (!normal, !truncated_normal, !uniform, !log_uniform,
+// !choice): a campaign's dispersion, which a single run refuses (sim/dispersion.hpp).
+bool is_dispersion_tag(const std::string& tag);
+
 // The edit distance used to suggest the nearest valid key.
 std::size_t edit_distance(std::string_view a, std::string_view b);
 
