@@ -56,6 +56,8 @@ RiccatiSolution<N> solve_filter_dare(const Eigen::Matrix<double, N, N>& F,
                                      const Eigen::Matrix<double, N, N>& Q, double R,
                                      double tolerance = 1e-12) {
   using L = long double;
+  // The accuracy above needs x87 extended precision (64-bit mantissa) or better (quad).
+  static_assert(std::numeric_limits<L>::digits >= 64, "long double must be extended precision");
   using MatL = Eigen::Matrix<L, N, N>;
   using RowL = Eigen::Matrix<L, 1, N>;
   if (!(R > 0.0) || !std::isfinite(R) || !Q.allFinite() || !F.allFinite() || !H.allFinite()) {

@@ -68,6 +68,11 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
                        "output.timeseries_every > 1?)");
     }
   }
+  if (options.estimator != "ml" && options.estimator != "psd_relative" &&
+      options.estimator != "psd_log")
+    throw InputError(
+        "gpsatt identify: error: --estimator must be ml, psd_relative or psd_log, got '" +
+        options.estimator + "'");
   const GeneratorIdentification id =
       identify_generator(error, T, options.segment_length,
                          options.estimator == "ml"             ? GeneratorEstimator::ml
@@ -115,7 +120,8 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
        << "# (model, chosen by BIC on the exact likelihood), as fitted by the estimator named. "
           "In an\n"
        << "# estimator: {a_mp: ..., b_mp_deg: ..., measurement_noise_std_deg: "
-          "white_noise_std_deg}.\n"
+          "white_noise_std_deg}\n# (with model first_order the white part is 0: keep the "
+          "filter's own measurement noise).\n"
        << "model: " << (white ? "first_order_plus_white" : "first_order") << "\n"
        << "estimator: " << options.estimator << "\n"
        << "a_mp: " << format_double(fit.a) << "\n"

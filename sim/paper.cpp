@@ -238,13 +238,15 @@ Table phase_table(const std::filesystem::path& out, const std::string& span,
   const double a = w["a_mp"].as<double>(), b = w["b_mp_deg"].as<double>();
   Table t;
   t.title = "Differential carrier phase and the LS attitude (the paper's Figs. 2, 10, 11, 12)";
-  t.setting =
-      "ground_facility.yaml (the baseline at rest among the facility's reflectors, " + span +
-      ") and leo_filters.yaml (the closed loop in orbit, the physical GPS chain, " + span +
-      "), seed " + seed +
-      "; the "
-      "generator identified from the LEO LS error (gpsatt identify, first order plus a white "
-      "floor).";
+  t.setting = "ground_facility.yaml (the baseline at rest among the facility's reflectors, " +
+              span + ") and leo_filters.yaml (the closed loop in orbit, the physical GPS chain, " +
+              span + "), seed " + seed +
+              "; the "
+              "generator identified from the LEO LS error (gpsatt identify: " +
+              (id["model"].as<std::string>() == "first_order"
+                   ? std::string("first order, BIC refusing a white floor")
+                   : std::string("first order plus a white floor, by BIC")) +
+              ").";
   Entry phase = paper_figure("differential-phase error, ground facility, 1σ", "10.8", "deg", 2);
   phase.ours = number(ground, {"metrics", "phase", "sigma_deg"});
   phase.why =
@@ -829,6 +831,9 @@ std::string reproduce_paper(const PaperOptions& o) {
     throw InputError(
         "gpsatt paper: error: --duration-s must be at least 10800 (3 h: the "
         "generator's identification needs two Welch segments), or 0 for 24 h");
+  if (!o.seed.empty() &&
+      (o.seed.size() > 19 || o.seed.find_first_not_of("0123456789") != std::string::npos))
+    throw InputError("gpsatt paper: error: --seed must be a whole number, got '" + o.seed + "'");
   for (const char* f : {"ground_facility.yaml", "leo_filters.yaml", "lut_ground.yaml",
                         "paper_kinematic.yaml", "paper_dynamical.yaml", "snr_single_reflector.yaml",
                         "snr_facility.yaml", "inertia_mismatch.yaml"}) {

@@ -94,7 +94,10 @@ TEST_CASE("the doubling solver's prior covariance matches the 60-digit solution 
     for (int i = 0; i < 9; ++i) {
       const double expected = d.P[static_cast<std::size_t>(i)];
       INFO("s = " << d.noise << " N m, P(" << i / 3 << "," << i % 3 << ")");
-      CHECK(std::abs(s.P(i / 3, i % 3) - expected) <= 1e-8 * s.P.norm());
+      // Each entry against its own scale √(P_ii P_jj), so the tiny rate terms count too.
+      const double scale = std::sqrt(d.P[static_cast<std::size_t>(4 * (i / 3))] *
+                                     d.P[static_cast<std::size_t>(4 * (i % 3))]);
+      CHECK(std::abs(s.P(i / 3, i % 3) - expected) <= 1e-8 * scale);
     }
     CHECK(s.relative_residual < 1e-14);
     CHECK(s.closed_loop_radius < 1.0);

@@ -41,7 +41,7 @@ bool valid_png(const fs::path& p, std::string* why) {
 }
 
 // One entry of paper.json's tables held against a band: mean ± 4 sd of the entry over seeds
-// (an exact figure, sd 0, to 1e-6 relative), and, where every seed gave the same verdict,
+// (an exact figure, sd 0, to 1e-5 relative), and, where every seed gave the same verdict,
 // that verdict.
 struct Band {
   std::size_t table;
@@ -62,7 +62,8 @@ void check_bands(const nlohmann::json& paper, const std::vector<Band>& bands) {
   for (const Band& b : bands) {
     const auto& e = paper_entry(paper, b.table, b.quantity);
     const double ours = e["ours"].get<double>();
-    const double half_width = b.sd > 0.0 ? 4.0 * b.sd : 1e-6 * std::abs(b.mean);
+    // An exact figure (sd 0) to the 6 digits its mean is written with.
+    const double half_width = b.sd > 0.0 ? 4.0 * b.sd : 1e-5 * std::abs(b.mean);
     INFO("table " << b.table << ", " << b.quantity << ": " << ours << " against " << b.mean << " ± "
                   << half_width << ", verdict " << e["verdict"]);
     CHECK(std::abs(ours - b.mean) <= half_width);
@@ -235,6 +236,11 @@ TEST_CASE("gpsatt paper, reduced: every table entry finite, every figure a PNG")
   CHECK(slurp(other) == "mine");
   CHECK(box.gpsatt("paper --out " + box.path("short").string() + " --duration-s 600").exit_code ==
         2);
+  // A bad --seed is refused before the earlier reproduction is touched.
+  const auto bad_seed = box.gpsatt("paper --out " + out.string() + " --seed abc");
+  CHECK(bad_seed.exit_code == 2);
+  CHECK_THAT(bad_seed.err, Contains("--seed must be a whole number"));
+  CHECK(fs::exists(out / "paper.json"));
   CHECK_FALSE(fs::exists(box.path("short")));
 
   // An earlier reproduction is replaced: its study folders go, anything else stays. (Scenarios
@@ -257,7 +263,7 @@ TEST_CASE("gpsatt paper, reduced: every table entry finite, every figure a PNG")
 }
 
 TEST_CASE("gpsatt paper at full length: the README's headline figures in their bands", "[.slow]") {
-  // The slow label (scripts/test --full, about a minute on two cores): gpsatt paper --runs 20
+  // The slow label (scripts/test --full, 1–1.5 min on two cores): gpsatt paper --runs 20
   // at the scenarios' own 24 h. Bands: mean ± 4 sd over 10 seeds of this very command
   // (tests/reference/paper_bands.sh 10 DIR full); verdicts where all 10 seeds agree. The
   // README's headline comes from --runs 200, whose narrower intervals make the −20 % inertia

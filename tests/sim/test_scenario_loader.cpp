@@ -240,9 +240,10 @@ TEST_CASE("a steady-state filter without a Riccati solution is bad input, found 
         "no error");
 }
 
-TEST_CASE("an estimator's defaults are the filter's own, bit for bit, for every type") {
+TEST_CASE("an estimator's defaults are AttitudeFilterDefaults', bit for bit, for every type") {
   // One description of the defaults (AttitudeFilterDefaults): a scenario that gives no value
-  // gets exactly the struct's, so the library and the scenario language cannot disagree.
+  // gets exactly the struct's own defaults, but for the measurement noise, whose default
+  // depends on the type (the struct's is the simple filters' 0.20 deg).
   for (const char* type :
        {"simple_kinematic", "multipath_kinematic", "simple_dynamical", "multipath_dynamical"}) {
     const auto s = load_scenario_text(
