@@ -48,6 +48,8 @@ struct AttitudeFilterDefaults {
   }
 };
 
+inline constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+
 // The tunable process noise as a scenario (and tuned.yaml) gives it: the key, its unit, and
 // the factor from that unit to AttitudeFilterConfig's (rad per sample, or N m).
 struct ProcessNoiseKey {
@@ -56,13 +58,11 @@ struct ProcessNoiseKey {
   double to_config;
 };
 constexpr ProcessNoiseKey process_noise_key(FilterType t) {
-  return is_dynamical(t)
-             ? ProcessNoiseKey{"process_noise_std_nm", "Nm", 1.0}
-             : ProcessNoiseKey{"process_noise_std_deg", "deg", 3.14159265358979323846 / 180.0};
+  return is_dynamical(t) ? ProcessNoiseKey{"process_noise_std_nm", "Nm", 1.0}
+                         : ProcessNoiseKey{"process_noise_std_deg", "deg", kRadPerDeg};
 }
 
 struct AttitudeFilterConfig {
-  static constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
   std::string name;
   FilterType type = FilterType::simple_kinematic;
   // kinematic: random-walk step of θ per sample (1σ)

@@ -338,6 +338,13 @@ FirstOrderFit fit_ar1(std::span<const double> x) {
   return fit;
 }
 
+GeneratorEstimator generator_estimator_named(std::string_view name) {
+  for (const auto& n : kGeneratorEstimatorNames)
+    if (name == n.name) return n.value;
+  throw std::invalid_argument("the estimator must be ml, psd_relative or psd_log, got '" +
+                              std::string(name) + "'");
+}
+
 GeneratorIdentification identify_generator(std::span<const double> x, double T, int welch_segment,
                                            GeneratorEstimator estimator) {
   GeneratorIdentification g;

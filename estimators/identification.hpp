@@ -4,8 +4,12 @@
 // data reused in orbit, × 14), and the stationarity check of the paper's Fig. 11.
 #pragma once
 
+#include <array>
 #include <span>
+#include <string_view>
 #include <vector>
+
+#include "estimators/enum_names.hpp"
 
 namespace gpsatt {
 
@@ -61,6 +65,12 @@ FirstOrderFit fit_ar1(std::span<const double> x);
 // parameter more), first order alone otherwise; `top` is that model as fitted by `estimator`
 // (for first order alone the PSD estimators give the log-misfit fit).
 enum class GeneratorEstimator { ml, psd_relative, psd_log };
+inline constexpr std::array<EnumName<GeneratorEstimator>, 3> kGeneratorEstimatorNames = {
+    {{GeneratorEstimator::ml, "ml"},
+     {GeneratorEstimator::psd_relative, "psd_relative"},
+     {GeneratorEstimator::psd_log, "psd_log"}}};
+// The estimator of that name, or std::invalid_argument listing the names.
+GeneratorEstimator generator_estimator_named(std::string_view name);
 struct GeneratorIdentification {
   PowerSpectrum psd;
   FirstOrderFit psd_log_first_order;

@@ -68,27 +68,15 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
                        "output.timeseries_every > 1?)");
     }
   }
-  if (options.estimator != "ml" && options.estimator != "psd_relative" &&
-      options.estimator != "psd_log")
-    throw InputError(
-        "gpsatt identify: error: --estimator must be ml, psd_relative or psd_log, got '" +
-        options.estimator + "'");
+  GeneratorEstimator estimator{};
+  try {
+    estimator = generator_estimator_named(options.estimator);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("gpsatt identify: error: ") + e.what());
+  }
   const GeneratorIdentification id =
-      identify_generator(error, T, options.segment_length,
-                         options.estimator == "ml"             ? GeneratorEstimator::ml
-                         : options.estimator == "psd_relative" ? GeneratorEstimator::psd_relative
-                                                               : GeneratorEstimator::psd_log);
-  const PowerSpectrum& psd = id.psd;
-  const FirstOrderWhiteFit& top = id.top;
-  const bool white = id.white;
-  const double bic_difference = id.bic_difference;
-  const FirstOrderWhiteMlFit& ml_white = id.ml_white;
-  const FirstOrderWhiteMlFit& ml_plain = id.ml_first_order;
-  const FirstOrderWhiteFit& psd_relative_white = id.psd_relative_white;
-  const FirstOrderWhiteFit& psd_log_white = id.psd_log_white;
-  const FirstOrderFit& psd_log = id.psd_log_first_order;
-  const FirstOrderFit& ar1 = id.ar1_lag_one;
-  const FirstOrderFit fit = top.coloured;
+      identify_generator(error, T, options.segment_length, estimator);
+  const FirstOrderFit fit = id.top.coloured;
   const FirstOrderFit scaled = rescale_frequency(fit, options.rescale_factor);
   const int per_segment = static_cast<int>(options.stationarity_segment_s / T);
   const StationarityCheck stat =
@@ -96,10 +84,11 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
 
   std::ostringstream psd_csv;
   psd_csv << "frequency_hz,psd_rad2_per_hz,fitted_rad2_per_hz\n";
-  for (std::size_t k = 0; k < psd.frequency_hz.size(); ++k) {
-    psd_csv << format_double(psd.frequency_hz[k]) << ',' << format_double(psd.density[k]) << ','
-            << format_double(first_order_psd(fit.a, fit.b, psd.frequency_hz[k], T) +
-                             2.0 * T * top.white_std * top.white_std)
+  for (std::size_t k = 0; k < id.psd.frequency_hz.size(); ++k) {
+    psd_csv << format_double(id.psd.frequency_hz[k]) << ',' << format_double(id.psd.density[k])
+            << ','
+            << format_double(first_order_psd(fit.a, fit.b, id.psd.frequency_hz[k], T) +
+                             2.0 * T * id.top.white_std * id.top.white_std)
             << '\n';
   }
   const auto deg = [](double rad) { return format_double(rad / kDeg); };
@@ -122,29 +111,29 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
        << "# estimator: {a_mp: ..., b_mp_deg: ..., measurement_noise_std_deg: "
           "white_noise_std_deg}\n# (with model first_order the white part is 0: keep the "
           "filter's own measurement noise).\n"
-       << "model: " << (white ? "first_order_plus_white" : "first_order") << "\n"
+       << "model: " << (id.white ? "first_order_plus_white" : "first_order") << "\n"
        << "estimator: " << options.estimator << "\n"
        << "a_mp: " << format_double(fit.a) << "\n"
        << "b_mp_deg: " << deg(fit.b) << "\n"
        << "sigma_deg: " << deg(fit.sigma) << "\n"
-       << "white_noise_std_deg: " << deg(top.white_std) << "\n"
+       << "white_noise_std_deg: " << deg(id.top.white_std) << "\n"
        << "selection: {criterion: bic, log_likelihood_first_order: "
-       << format_double(ml_plain.log_likelihood)
-       << ", log_likelihood_first_order_plus_white: " << format_double(ml_white.log_likelihood)
-       << ", bic_difference: " << format_double(bic_difference) << "}\n"
+       << format_double(id.ml_first_order.log_likelihood)
+       << ", log_likelihood_first_order_plus_white: " << format_double(id.ml_white.log_likelihood)
+       << ", bic_difference: " << format_double(id.bic_difference) << "}\n"
        << "rescaled: {factor: " << format_double(options.rescale_factor)
        << ", a_mp: " << format_double(scaled.a) << ", b_mp_deg: " << deg(scaled.b)
-       << ", white_noise_std_deg: " << deg(top.white_std) << "}\n"
+       << ", white_noise_std_deg: " << deg(id.top.white_std) << "}\n"
        << "alternatives:\n"
-       << "  ml_white: " << white_fit(ml_white.fit) << "\n"
-       << "  psd_relative_white: " << white_fit(psd_relative_white) << "\n"
-       << "  psd_log_white: " << white_fit(psd_log_white) << "\n"
-       << "  ml_first_order: " << plain_fit(ml_plain.fit.coloured) << "\n"
-       << "  psd_log_first_order: " << plain_fit(psd_log) << "\n"
-       << "  ar1_lag_one: " << plain_fit(ar1) << "\n"
+       << "  ml_white: " << white_fit(id.ml_white.fit) << "\n"
+       << "  psd_relative_white: " << white_fit(id.psd_relative_white) << "\n"
+       << "  psd_log_white: " << white_fit(id.psd_log_white) << "\n"
+       << "  ml_first_order: " << plain_fit(id.ml_first_order.fit.coloured) << "\n"
+       << "  psd_log_first_order: " << plain_fit(id.psd_log_first_order) << "\n"
+       << "  ar1_lag_one: " << plain_fit(id.ar1_lag_one) << "\n"
        << "samples: " << error.size() << "\ninvalid_epochs_held: " << gaps << "\n"
        << "sample_time_s: " << format_double(T) << "\nwelch_segment: " << options.segment_length
-       << "\nwelch_segments: " << psd.segments << "\n"
+       << "\nwelch_segments: " << id.psd.segments << "\n"
        << "stationarity: {segment_s: " << format_double(options.stationarity_segment_s)
        << ", segments: " << stat.segments.size()
        << ", max_octave_band_spread_db: " << format_double(stat.max_band_spread_db) << "}\n";
@@ -165,11 +154,12 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
                   f.white_std / kDeg);
     return std::string(l);
   };
-  const std::string lines =
-      line("ML, white floor", ml_white.fit) +
-      line("PSD relative, white floor", psd_relative_white) +
-      line("PSD log, white floor", psd_log_white) + line("ML, first order", ml_plain.fit) +
-      line("PSD log, first order", {psd_log, 0.0}) + line("AR(1) lag-one", {ar1, 0.0});
+  const std::string lines = line("ML, white floor", id.ml_white.fit) +
+                            line("PSD relative, white floor", id.psd_relative_white) +
+                            line("PSD log, white floor", id.psd_log_white) +
+                            line("ML, first order", id.ml_first_order.fit) +
+                            line("PSD log, first order", {id.psd_log_first_order, 0.0}) +
+                            line("AR(1) lag-one", {id.ar1_lag_one, 0.0});
   std::snprintf(text, sizeof text,
                 "identified %s error (%zu samples at %g s, %d held):\n"
                 "  model: %s (BIC difference %.1f; > 0 favours the white floor), estimator %s:\n"
@@ -179,9 +169,9 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
                 "  stationarity: %zu segments of %g s, largest octave-band spread %.2f dB\n"
                 "wrote %s/: identified.yaml psd.csv\n",
                 options.column.c_str(), error.size(), T, gaps,
-                white ? "first order plus a white floor" : "first order", bic_difference,
+                id.white ? "first order plus a white floor" : "first order", id.bic_difference,
                 options.estimator.c_str(), fit.a, fit.b / kDeg, fit.sigma / kDeg,
-                top.white_std / kDeg, lines.c_str(), options.rescale_factor, scaled.a,
+                id.top.white_std / kDeg, lines.c_str(), options.rescale_factor, scaled.a,
                 scaled.b / kDeg, stat.segments.size(), options.stationarity_segment_s,
                 stat.max_band_spread_db, dir.string().c_str());
   return text;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "estimators/identification.hpp"
 #include "sim/campaign.hpp"
 #include "sim/dispersion.hpp"
 #include "sim/identify.hpp"
@@ -128,7 +129,7 @@ Command add_identify(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   c->add_option("--estimator", o->estimator,
                 "The fit written at the top level: ml, psd_relative or psd_log")
-      ->check(CLI::IsMember({"ml", "psd_relative", "psd_log"}))
+      ->check(CLI::IsMember(gpsatt::names_of(gpsatt::kGeneratorEstimatorNames)))
       ->capture_default_str();
   c->add_option("--stationarity-s", o->stationarity_segment_s,
                 "Segment length of the stationarity check, s")

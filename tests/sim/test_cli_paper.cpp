@@ -147,10 +147,7 @@ TEST_CASE("gpsatt paper, reduced: every table entry finite, every figure a PNG")
 
   // The entries are the studies' own numbers (the files beside the report), one per table.
   auto entry = [&](std::size_t table, const std::string& starts) {
-    for (const auto& e : paper["tables"][table]["entries"])
-      if (e["quantity"].get<std::string>().rfind(starts, 0) == 0) return e["ours"].get<double>();
-    FAIL("no entry '" << starts << "' in table " << table);
-    return 0.0;
+    return paper_entry(paper, table, starts)["ours"].get<double>();
   };
   const auto json = [&](const std::string& file) {
     return nlohmann::json::parse(slurp(out / file));

@@ -261,8 +261,7 @@ TEST_CASE("an estimator's defaults are AttitudeFilterDefaults', bit for bit, for
     CHECK(c.a_mp == own.a_mp);
     CHECK(c.b_mp_rad == own.b_mp_rad);
     CHECK(c.measurement_noise_std_rad ==
-          gpsatt::AttitudeFilterDefaults::measurement_noise_std_deg(c.type) *
-              gpsatt::AttitudeFilterConfig::kRadPerDeg);
+          gpsatt::AttitudeFilterDefaults::measurement_noise_std_deg(c.type) * gpsatt::kRadPerDeg);
     CHECK(c.inertia_kgm2 == own.inertia_kgm2);
     CHECK(c.steady_state == own.steady_state);
     CHECK(c.gate_sigma == own.gate_sigma);
