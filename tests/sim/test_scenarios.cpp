@@ -159,7 +159,7 @@ TEST_CASE("paper_closed_loop.yaml: the pointing error is the loop's closed-form 
 }
 
 TEST_CASE("long runs in bounded memory: 30 days of the paper's loop, 2 with the GPS chain") {
-  // The README (Robustness, long runs): statistics accumulate online, so memory does not grow
+  // tests/ROBUSTNESS.md (long runs): statistics accumulate online, so memory does not grow
   // with the duration (measured there with /usr/bin/time -v: 8.4 MB for 1 day, 8.3 MB for 30).
   // Here the loop itself, on the exact integrator (6 ms a day) with no output: the resident
   // set at the end of the last day against that after day 1, read from /proc/self/statm. Any
