@@ -87,25 +87,26 @@ add_dependencies(gpsatt_models gpsatt_check_layer_includes)
 
 # --- Engine and application --------------------------------------------------------------------
 add_library(gpsatt_sim STATIC
-  sim/campaign.cpp
-  sim/closed_loop.cpp
-  sim/filter_scores.cpp
-  sim/csv_table.cpp
-  sim/dispersion.cpp
-  sim/identify.cpp
-  sim/lut.cpp
-  sim/lut_file.cpp
-  sim/integrators.cpp
-  sim/mpi_world.cpp
-  sim/output_files.cpp
-  sim/paper.cpp
-  sim/report.cpp
-  sim/run.cpp
-  sim/scenario_gps.cpp
-  sim/scenario_loader.cpp
-  sim/statistics.cpp
-  sim/tune.cpp
-  sim/yaml_reader.cpp)
+  sim/io/csv_table.cpp
+  sim/io/gnuplot.cpp
+  sim/io/lut_file.cpp
+  sim/io/output_files.cpp
+  sim/io/statistics.cpp
+  sim/io/yaml_reader.cpp
+  sim/scenario/dispersion.cpp
+  sim/scenario/scenario_gps.cpp
+  sim/scenario/scenario_loader.cpp
+  sim/engine/closed_loop.cpp
+  sim/engine/filter_scores.cpp
+  sim/engine/integrators.cpp
+  sim/engine/run.cpp
+  sim/campaign/campaign.cpp
+  sim/campaign/mpi_world.cpp
+  sim/studies/identify.cpp
+  sim/studies/lut.cpp
+  sim/studies/paper.cpp
+  sim/studies/report.cpp
+  sim/studies/tune.cpp)
 target_link_libraries(gpsatt_sim
   PUBLIC gpsatt_models gpsatt_estimators yaml-cpp nlohmann_json::nlohmann_json
          SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunnonlinsolfixedpoint
@@ -113,10 +114,10 @@ target_link_libraries(gpsatt_sim
   PRIVATE gpsatt_warnings)
 target_compile_definitions(gpsatt_sim PUBLIC GPSATT_VERSION="${PROJECT_VERSION}")
 if(GPSATT_MPI)
-  # OpenMPI from Debian (libopenmpi-dev); only sim/mpi_world.cpp includes mpi.h.
+  # OpenMPI from Debian (libopenmpi-dev); only sim/campaign/mpi_world.cpp includes mpi.h.
   find_package(MPI REQUIRED COMPONENTS CXX)
   target_link_libraries(gpsatt_sim PRIVATE MPI::MPI_CXX)
-  set_source_files_properties(sim/mpi_world.cpp PROPERTIES COMPILE_DEFINITIONS GPSATT_WITH_MPI)
+  set_source_files_properties(sim/campaign/mpi_world.cpp PROPERTIES COMPILE_DEFINITIONS GPSATT_WITH_MPI)
 endif()
 
 add_executable(gpsatt sim/main.cpp)

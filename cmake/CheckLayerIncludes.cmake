@@ -2,7 +2,11 @@
 #  - estimators/ (the software under test) sees the truth only through
 #    models/measurement_record.hpp, as a real receiver sees only its record, and nothing of sim/;
 #  - models/ (the truth) includes nothing of estimators/ or sim/;
-#  - models/measurement_record.hpp, the boundary itself, includes nothing of the project's.
+#  - models/measurement_record.hpp, the boundary itself, includes nothing of the project's;
+#  - sim/ is layered, each folder on those below it alone: io (files, formats, statistics) <
+#    scenario (reading, validation, dispersion) < engine (the loop, integrators, recording) <
+#    campaign (Monte Carlo: definition, journal, executor, merge, sweep) < studies (identify,
+#    tune, lut, report, paper) < main.cpp.
 # Run with -DROOT=<a source tree>; the tests also run it on a tree that breaks each rule.
 set(violations "")
 function(check_folder folder forbidden allowed)
@@ -22,6 +26,10 @@ function(check_folder folder forbidden allowed)
 endfunction()
 check_folder(estimators "models|sim" "[\"<]models/measurement_record\\.hpp[\">]")
 check_folder(models "estimators|sim" "")
+check_folder(sim/io "sim/(scenario|engine|campaign|studies)" "")
+check_folder(sim/scenario "sim/(engine|campaign|studies)" "")
+check_folder(sim/engine "sim/(campaign|studies)" "")
+check_folder(sim/campaign "sim/studies" "")
 if(EXISTS "${ROOT}/models/measurement_record.hpp")
   file(STRINGS "${ROOT}/models/measurement_record.hpp" lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"")
   foreach(line IN LISTS lines)
@@ -32,5 +40,5 @@ if(violations)
   message(FATAL_ERROR "an include crosses a layer (estimators/ may include only "
                       "models/measurement_record.hpp from the truth side and nothing of sim/; "
                       "models/ nothing of estimators/ or sim/; the record nothing of the "
-                      "project's):${violations}")
+                      "project's; each folder of sim/ nothing of a folder above it):${violations}")
 endif()

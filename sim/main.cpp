@@ -13,18 +13,18 @@
 #include <vector>
 
 #include "estimators/identification.hpp"
-#include "sim/campaign.hpp"
-#include "sim/dispersion.hpp"
-#include "sim/identify.hpp"
-#include "sim/integrators.hpp"
-#include "sim/lut.hpp"
-#include "sim/mpi_world.hpp"
-#include "sim/output_files.hpp"
-#include "sim/paper.hpp"
-#include "sim/report.hpp"
-#include "sim/run.hpp"
-#include "sim/scenario_loader.hpp"
-#include "sim/tune.hpp"
+#include "sim/campaign/campaign.hpp"
+#include "sim/campaign/mpi_world.hpp"
+#include "sim/engine/integrators.hpp"
+#include "sim/engine/run.hpp"
+#include "sim/io/output_files.hpp"
+#include "sim/scenario/dispersion.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+#include "sim/studies/identify.hpp"
+#include "sim/studies/lut.hpp"
+#include "sim/studies/paper.hpp"
+#include "sim/studies/report.hpp"
+#include "sim/studies/tune.hpp"
 
 namespace {
 

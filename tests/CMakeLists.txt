@@ -96,22 +96,26 @@ if(GPSATT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   endforeach()
 endif()
 
-# The layer check passes on this tree and refuses each of three trees that break a rule.
+# The layer check passes on this tree and refuses each of four trees that break a rule.
 add_test(NAME layers_include_nothing_across
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayerIncludes.cmake)
 set_tests_properties(layers_include_nothing_across PROPERTIES TIMEOUT 60)
-foreach(broken estimators_into_sim models_into_estimators record_into_project)
+foreach(broken estimators_into_sim models_into_estimators record_into_project
+               engine_into_studies)
   add_test(NAME layers_check_refuses_${broken}
            COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/tests/data/layers/${broken}
                    -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayerIncludes.cmake)
 endforeach()
 set_tests_properties(layers_check_refuses_estimators_into_sim PROPERTIES TIMEOUT 60
-  PASS_REGULAR_EXPRESSION "estimators/bad.cpp: #include \"sim/run.hpp\"")
+  PASS_REGULAR_EXPRESSION "estimators/bad.cpp: #include \"sim/engine/run.hpp\"")
 set_tests_properties(layers_check_refuses_models_into_estimators PROPERTIES TIMEOUT 60
   PASS_REGULAR_EXPRESSION "models/bad.cpp: #include \"estimators/gps_attitude.hpp\"")
 set_tests_properties(layers_check_refuses_record_into_project PROPERTIES TIMEOUT 60
   PASS_REGULAR_EXPRESSION "models/measurement_record.hpp: #include \"models/frames.hpp\"")
+# Both of its files are named: the check reports every violation.
+set_tests_properties(layers_check_refuses_engine_into_studies PROPERTIES TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "sim/engine/bad.cpp: #include \"sim/studies/paper.hpp\".*sim/io/bad.cpp: #include \"sim/scenario/scenario.hpp\"|sim/io/bad.cpp: #include \"sim/scenario/scenario.hpp\".*sim/engine/bad.cpp: #include \"sim/studies/paper.hpp\"")
 
 # Benchmarks need Google Benchmark (libbenchmark-dev, installed by scripts/setup); a plain
 # build without it skips them.

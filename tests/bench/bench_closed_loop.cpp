@@ -13,9 +13,9 @@
 #include "estimators/gps_attitude.hpp"
 #include "estimators/multipath_table.hpp"
 #include "models/gps/receiver_model.hpp"
-#include "sim/campaign.hpp"
-#include "sim/closed_loop.hpp"
-#include "sim/scenario_loader.hpp"
+#include "sim/campaign/campaign.hpp"
+#include "sim/engine/closed_loop.hpp"
+#include "sim/scenario/scenario_loader.hpp"
 
 namespace {
 

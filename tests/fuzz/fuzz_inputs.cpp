@@ -16,9 +16,9 @@
 
 #include "models/gps/almanac.hpp"
 #include "models/multipath.hpp"
-#include "sim/dispersion.hpp"
-#include "sim/lut_file.hpp"
-#include "sim/scenario_loader.hpp"
+#include "sim/io/lut_file.hpp"
+#include "sim/scenario/dispersion.hpp"
+#include "sim/scenario/scenario_loader.hpp"
 
 namespace {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/run.hpp"
-#include "sim/scenario_loader.hpp"
+#include "sim/engine/run.hpp"
+#include "sim/scenario/scenario_loader.hpp"
 
 namespace gpsatt::test {
 

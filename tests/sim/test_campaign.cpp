@@ -7,9 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "sim/campaign.hpp"
-#include "sim/dispersion.hpp"
-#include "sim/scenario_loader.hpp"
+#include "sim/campaign/campaign.hpp"
+#include "sim/io/statistics.hpp"
+#include "sim/scenario/dispersion.hpp"
+#include "sim/scenario/scenario_loader.hpp"
 
 using Catch::Matchers::Contains;
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/closed_loop.hpp"
-#include "sim/scenario_loader.hpp"
+#include "sim/engine/closed_loop.hpp"
+#include "sim/scenario/scenario_loader.hpp"
 
 namespace {
 
@@ -32,8 +32,7 @@ struct Capture final : gpsatt::EpochObserver {
   }
 };
 
-std::vector<Epoch> run(const std::string& yaml,
-                                     const std::vector<std::string>& overrides = {}) {
+std::vector<Epoch> run(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
   const auto loaded = gpsatt::load_scenario_text(yaml, "<test>", overrides);
   Capture capture;
   gpsatt::run_closed_loop(loaded.scenario, 0, capture);

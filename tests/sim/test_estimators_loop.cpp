@@ -13,10 +13,10 @@
 
 #include "../temp_dir.hpp"
 #include "run_summary.hpp"
-#include "sim/run.hpp"
-#include "sim/scenario_loader.hpp"
-#include "sim/tune.hpp"
-#include "sim/yaml_reader.hpp"
+#include "sim/engine/run.hpp"
+#include "sim/io/yaml_reader.hpp"
+#include "sim/scenario/scenario_loader.hpp"
+#include "sim/studies/tune.hpp"
 
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;

@@ -10,9 +10,9 @@
 
 #include "../temp_dir.hpp"
 #include "run_summary.hpp"
-#include "sim/closed_loop.hpp"
-#include "sim/run.hpp"
-#include "sim/scenario_loader.hpp"
+#include "sim/engine/closed_loop.hpp"
+#include "sim/engine/run.hpp"
+#include "sim/scenario/scenario_loader.hpp"
 
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;

@@ -5,8 +5,8 @@
 #include <fstream>
 
 #include "../temp_dir.hpp"
-#include "sim/lut_file.hpp"
-#include "sim/yaml_reader.hpp"
+#include "sim/io/lut_file.hpp"
+#include "sim/io/yaml_reader.hpp"
 
 TEST_CASE("a table file reads back the table it was written from") {
   gpsatt::MultipathTable t(2.0);

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "../temp_dir.hpp"
-#include "sim/lut.hpp"
+#include "sim/studies/lut.hpp"
 
 namespace fs = std::filesystem;
 

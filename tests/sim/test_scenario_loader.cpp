@@ -4,7 +4,7 @@
 #include <numbers>
 #include <string>
 
-#include "sim/scenario_loader.hpp"
+#include "sim/scenario/scenario_loader.hpp"
 
 using Catch::Matchers::Contains;
 using gpsatt::InputError;

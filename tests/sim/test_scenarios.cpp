@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "run_summary.hpp"
-#include "sim/closed_loop.hpp"
-#include "sim/scenario_loader.hpp"
+#include "sim/engine/closed_loop.hpp"
+#include "sim/scenario/scenario_loader.hpp"
 
 namespace {
 

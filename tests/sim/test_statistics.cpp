@@ -2,7 +2,7 @@
 #include <cmath>
 #include <vector>
 
-#include "sim/statistics.hpp"
+#include "sim/io/statistics.hpp"
 
 TEST_CASE("running statistics agree with the two-pass formulas") {
   const std::vector<double> x = {1.5, -2.0, 3.25, 0.0, 7.0, -1.0, 2.5};

@@ -1,2 +1,2 @@
 // A software-under-test file that reaches into the engine: the layer check refuses it.
-#include "sim/run.hpp"
+#include "sim/engine/run.hpp"

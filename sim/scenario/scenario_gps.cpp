@@ -1,0 +1,370 @@
+#include "sim/scenario/scenario_gps.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "models/gps/gps_time.hpp"
+#include "sim/io/lut_file.hpp"
+
+namespace gpsatt {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Eigen::Vector3d to_vector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+Eigen::Vector3d unit_vector(MapReader& r, const char* key, std::array<double, 3> fallback) {
+  const Eigen::Vector3d v = to_vector(r.vector3(key, fallback));
+  if (v.norm() < 1e-9) r.fail(key, "must not be the zero vector");
+  return v.normalized();
+}
+
+ReflectorFrame read_frame(MapReader& r, const char* fallback) {
+  return r.choice("frame", fallback, {"site", "body"}) == "site" ? ReflectorFrame::site
+                                                                 : ReflectorFrame::body;
+}
+
+void read_multipath(MapReader& top, MultipathParams& m) {
+  for (MapReader& item : top.list("multipath")) {
+    const std::string type = item.required_choice(
+        "type", {"preset", "plane", "point", "phase_ar1", "attitude_ar1", "recorded"});
+    if (type == "preset") {
+      const std::string name = item.required_choice("name", {"estec_facility", "leo_spacecraft"});
+      const MultipathParams preset =
+          name == "estec_facility" ? estec_facility_reflectors() : leo_spacecraft_reflectors();
+      m.planes.insert(m.planes.end(), preset.planes.begin(), preset.planes.end());
+      m.points.insert(m.points.end(), preset.points.begin(), preset.points.end());
+    } else if (type == "plane") {
+      PlaneReflector p;
+      p.frame = read_frame(item, "site");
+      p.center = to_vector(item.vector3("center_m", {0, 0, 0}));
+      p.normal = unit_vector(item, "normal", {0, 0, 1});
+      const Eigen::Vector3d u = unit_vector(item, "axis_u", {1, 0, 0});
+      if (std::abs(u.dot(p.normal)) > 1e-6) item.fail("axis_u", "must be perpendicular to normal");
+      p.axis_u = u;
+      p.half_u_m = item.number("half_u_m", 1.0, Bounds::positive());
+      p.half_v_m = item.number("half_v_m", 1.0, Bounds::positive());
+      p.coefficient = item.number("coefficient", 0.1, Bounds::closed(0.0, 1.0));
+      p.phase_rad = item.number("phase_deg", 180.0) * kDeg;
+      m.planes.push_back(p);
+    } else if (type == "point") {
+      PointScatterer p;
+      p.frame = read_frame(item, "site");
+      p.position = to_vector(item.vector3("position_m", {1, 0, 0}));
+      p.coefficient = item.number("coefficient", 0.05, Bounds::closed(0.0, 1.0));
+      p.phase_rad = item.number("phase_deg", 0.0) * kDeg;
+      m.points.push_back(p);
+    } else if (type == "phase_ar1") {
+      // b in degrees of differential phase; the model works in cycles.
+      Ar1Params p;
+      p.a = item.number("a_mp", 0.98, Bounds::open(-1.0, 1.0));
+      p.b = item.number("b_mp_deg", 1.0, Bounds::non_negative()) / 360.0;
+      m.phase_ar1.push_back(p);
+    } else if (type == "attitude_ar1") {
+      Ar1Params p;
+      p.a = item.number("a_mp", 0.98, Bounds::open(-1.0, 1.0));
+      p.b = item.number("b_mp_deg", 0.044, Bounds::non_negative()) * kDeg;
+      m.attitude_ar1.push_back(p);
+    } else {
+      const std::string path = item.required_path("file");
+      const double scale = item.number("time_scale", 1.0, Bounds::positive());
+      const bool wrap = item.flag("wrap", true);
+      try {
+        m.recorded.push_back(read_recorded_stream(path, scale, wrap));
+      } catch (const DataFileError& e) {
+        throw InputError(e.what());
+      }
+    }
+    item.finish();
+  }
+}
+
+}  // namespace
+
+// The paper's facility (ENU site frame, origin on the roof below the table, antennas 1.3 m up):
+// a wall 7.5 m to the east, the parapet 2.2 m to the south and 0.95 m high (below the antenna
+// plane: its top edge scatters), a lightning rod about 0.6 m outside the radome, and the metallic
+// motor casing under the antenna support (body frame). The paper gives no coefficients. They
+// are chosen for its two facts: a differential-phase error of about 10.8 deg (1σ) with 2.5 mm
+// receiver noise, and a residual near the receiver noise after a 1 deg look-up table (6.1
+// deg). The second needs the wall weak (it is covered in plastic sheets): its reflection,
+// 7.5 m away, fringes with a period of minutes, faster than 1 deg cells can follow, and at
+// 0.25 it left 7.0 deg after the table.
+MultipathParams estec_facility_reflectors() {
+  MultipathParams m;
+  PlaneReflector wall;
+  wall.center = {7.5, 0.0, 3.0};
+  wall.normal = {-1.0, 0.0, 0.0};
+  wall.axis_u = {0.0, 1.0, 0.0};
+  wall.half_u_m = 15.0;
+  wall.half_v_m = 3.0;
+  wall.coefficient = 0.08;
+  m.planes.push_back(wall);
+  // The parapet's face is below the antenna plane, where a vertical plane cannot give a
+  // specular point (the reflected ray keeps its elevation, so it would meet the face above its
+  // top): what reaches the antennas comes from its top edge, modelled as a scatterer there.
+  PointScatterer parapet;
+  parapet.position = {0.0, -2.2, 0.95};
+  parapet.coefficient = 0.12;
+  m.points.push_back(parapet);
+  PlaneReflector casing;
+  casing.frame = ReflectorFrame::body;
+  casing.center = {0.0, 0.0, -0.35};
+  casing.normal = {0.0, 0.0, 1.0};
+  casing.axis_u = {1.0, 0.0, 0.0};
+  casing.half_u_m = 0.3;
+  casing.half_v_m = 0.3;
+  casing.coefficient = 0.38;
+  m.planes.push_back(casing);
+  PointScatterer rod;
+  rod.position = {-1.4, 0.3, 1.9};
+  rod.coefficient = 0.17;
+  m.points.push_back(rod);
+  return m;
+}
+
+// A spacecraft (body frame, antennas on the zenith face at z = 0): a solar-panel plane beside
+// the antennas, a little below them, and a boom tip above and to the side.
+MultipathParams leo_spacecraft_reflectors() {
+  MultipathParams m;
+  PlaneReflector panel;
+  panel.frame = ReflectorFrame::body;
+  panel.center = {0.0, 1.6, -0.3};
+  panel.normal = {0.0, 0.0, 1.0};
+  panel.axis_u = {1.0, 0.0, 0.0};
+  panel.half_u_m = 0.8;
+  panel.half_v_m = 1.0;
+  panel.coefficient = 0.25;
+  m.planes.push_back(panel);
+  PointScatterer boom;
+  boom.frame = ReflectorFrame::body;
+  boom.position = {0.3, -0.9, 1.2};
+  boom.coefficient = 0.15;
+  m.points.push_back(boom);
+  return m;
+}
+
+void read_gps_sections(MapReader& top, GpsConfig& g) {
+  if (!top.has("gps")) {
+    for (const char* key : {"multipath", "receiver"}) {
+      if (top.has(key)) top.fail(key, "needs a 'gps' section (the GPS chain is off without it)");
+    }
+    return;
+  }
+  g.enabled = true;
+  MapReader gps = top.map("gps");
+
+  // Time of scenario t = 0.
+  {
+    MapReader start = gps.map("start");
+    if (start.has("date")) {
+      const std::string date = start.text("date", "");
+      const auto t = gps_time_from_utc(date);
+      if (!t) start.fail("date", "expected a UTC date YYYY-MM-DDTHH:MM:SS from 1980-01-06 on");
+      g.start_week = t->week;
+      g.start_tow_s = t->seconds_of_week;
+    } else {
+      g.start_week = static_cast<int>(start.integer("week", 2086, Bounds::closed(0, 1e5)));
+      g.start_tow_s = start.number("tow_s", 0.0, Bounds{0.0, 604800.0, false, true});
+    }
+    start.finish();
+  }
+  {
+    MapReader c = gps.map("constellation");
+    const std::string source = c.choice("source", "builtin", {"builtin", "yuma", "sem"});
+    if (source == "builtin") {
+      // Its reference epoch: gps.start unless given (a later day of the same sky, as the
+      // look-up-table study's apply day, keeps the survey's).
+      const int week = static_cast<int>(c.integer("week", g.start_week, Bounds::closed(0, 1e5)));
+      const double toa = c.number("toa_s", g.start_tow_s, Bounds{0.0, 604800.0, false, true});
+      g.almanac = walker_constellation(week, toa);
+    } else {
+      const std::string path = c.required_path("file");
+      try {
+        g.almanac = source == "yuma" ? read_yuma_almanac(path) : read_sem_almanac(path);
+      } catch (const DataFileError& e) {
+        throw InputError(e.what());
+      }
+      resolve_almanac_weeks(g.almanac, g.start_week);
+      for (const AlmanacEntry& e : g.almanac.satellites) {
+        const double weeks = (g.start_week - e.week) + (g.start_tow_s - e.toa_s) / 604800.0;
+        if (std::abs(weeks) > 26.0) {
+          throw InputError(path + ":" + std::to_string(e.line) + ": error: the almanac (PRN " +
+                           std::to_string(e.prn) + ", week " + std::to_string(e.week) + ") is " +
+                           format_double(std::round(weeks)) +
+                           " weeks from gps.start: cannot resolve its week; check gps.start");
+        }
+      }
+    }
+    c.finish();
+  }
+  {
+    MapReader p = gps.map("platform");
+    const std::string type = p.choice("type", "leo", {"leo", "ground"});
+    g.antennas_follow_reference = p.choice("attitude", type == "ground" ? "reference" : "truth",
+                                           {"truth", "reference"}) == "reference";
+    if (type == "ground") {
+      g.platform.kind = PlatformParams::Kind::ground;
+      // The ESTEC GPS test facility, Noordwijk.
+      g.platform.site.latitude_rad =
+          p.number("latitude_deg", 52.2183, Bounds::closed(-90, 90)) * kDeg;
+      g.platform.site.longitude_rad =
+          p.number("longitude_deg", 4.4203, Bounds::closed(-180, 360)) * kDeg;
+      g.platform.site.height_m = p.number("height_m", 45.0, Bounds::closed(-500, 1e5));
+      g.platform.table_height_m = p.number("table_height_m", 1.3, Bounds::closed(0, 1000));
+      g.mount.heading_rad = p.number("heading_deg", 0.0) * kDeg;
+      g.mount.inner_tilt_rad = p.number("inner_tilt_deg", 0.0) * kDeg;
+    } else {
+      g.platform.kind = PlatformParams::Kind::leo;
+      g.platform.orbit.altitude_m =
+          p.number("altitude_km", 800.0, Bounds::closed(150, 20000)) * 1e3;
+      g.platform.orbit.inclination_rad =
+          p.number("inclination_deg", 98.6, Bounds::closed(0, 180)) * kDeg;
+      g.platform.orbit.raan_rad = p.number("raan_deg", 0.0) * kDeg;
+      g.platform.orbit.argument_of_latitude_rad = p.number("argument_of_latitude_deg", 0.0) * kDeg;
+      g.platform.earth_margin_m = p.number("earth_margin_km", 100.0, Bounds::non_negative()) * 1e3;
+    }
+    p.finish();
+  }
+  {
+    MapReader a = gps.map("antennas");
+    g.antennas.position_body[0] = to_vector(a.vector3("antenna1_m", {0.5, 0.0, 0.0}));
+    g.antennas.position_body[1] = to_vector(a.vector3("antenna2_m", {-0.5, 0.0, 0.0}));
+    if (g.antennas.baseline_body().norm() < 1e-3)
+      a.fail("antenna2_m", "the baseline must be longer than 1 mm");
+    g.antennas.elevation_mask_rad =
+        a.number("elevation_mask_deg", 10.0, Bounds::closed(-10, 89)) * kDeg;
+    g.antennas.cn0_zenith_dbhz = a.number("cn0_zenith_dbhz", 50.0, Bounds::closed(20, 70));
+    g.antennas.gain_roll_off_db = a.number("gain_roll_off_db", 10.0, Bounds::closed(0, 40));
+    g.antennas.line_bias_m = a.number("line_bias_mm", 0.0) * 1e-3;
+    a.finish();
+  }
+  gps.finish();
+
+  read_multipath(top, g.multipath);
+
+  MapReader r = top.map("receiver");
+  g.receiver.phase_noise_std_m = r.number("phase_noise_std_mm", 2.5, Bounds::non_negative()) * 1e-3;
+  g.receiver.cn0_noise_std_db = r.number("cn0_noise_std_db", 0.3, Bounds::non_negative());
+  g.receiver.cn0_resolution_db = r.number("cn0_resolution_db", 0.25, Bounds::non_negative());
+  g.receiver.cycle_slip_probability = r.number("cycle_slip_probability", 0.0, Bounds::closed(0, 1));
+  g.receiver.channels =
+      static_cast<int>(r.integer("channels", 12, Bounds::closed(1, kMaxTrackedSatellites)));
+  {
+    MapReader s = r.map("software");
+    GpsAttitudeConfig& c = g.software;
+    // The software's nominal geometry: by default the antennas' and the platform's.
+    c.baseline_body = to_vector(
+        s.vector3("baseline_m", {g.antennas.baseline_body().x(), g.antennas.baseline_body().y(),
+                                 g.antennas.baseline_body().z()}));
+    if (c.baseline_body.norm() < 1e-3) s.fail("baseline_m", "must be longer than 1 mm");
+    c.mount = g.mount;
+    c.three_dimensional =
+        s.choice("solution", "single_axis", {"single_axis", "baseline_3d"}) == "baseline_3d";
+    c.estimate_line_bias = s.flag("estimate_line_bias", false);
+    c.max_adop = s.number("max_adop", 20.0, Bounds::positive());
+    {
+      MapReader b = s.map("line_bias");
+      c.line_bias_mode =
+          b.enum_choice("mode",
+                        g.platform.kind == PlatformParams::Kind::ground ? LineBiasMode::self_survey
+                                                                        : LineBiasMode::none,
+                        kLineBiasModeNames);
+      c.known_line_bias_cycles = b.number("known_mm", 0.0) * 1e-3 / kL1WavelengthM;
+      c.survey_duration_s = b.number("survey_duration_s", 3600.0, Bounds::non_negative());
+      c.survey_theta_rad = b.number("survey_attitude_deg", 0.0) * kDeg;
+      b.finish();
+    }
+    c.attitude_known = s.flag("attitude_known", false);
+    {
+      MapReader l = s.map("lut");
+      LutConfig& t = c.lut;
+      if (l.has("file")) {
+        t.table = std::make_shared<const MultipathTable>(read_table(l.required_path("file")));
+      }
+      t.interpolation =
+          l.enum_choice("interpolation", LutInterpolation::bilinear, kLutInterpolationNames);
+      t.lookup_at_known_attitude = l.choice("lookup", "estimate", {"estimate", "known"}) == "known";
+      t.iterate = l.flag("iterate", true);
+      t.max_iterations = static_cast<int>(l.integer("max_iterations", 10, Bounds::closed(1, 100)));
+      t.tolerance_rad = l.number("tolerance_deg", 1e-4, Bounds::positive()) * kDeg;
+      if (t.table && c.three_dimensional) {
+        l.fail("file", "look-up-table compensation needs the single-axis solution");
+      }
+      l.finish();
+    }
+    {
+      MapReader m = s.map("snr");
+      // Each key's default is SnrConfig's own (the offset threshold's in degrees here).
+      SnrConfig& t = c.snr;
+      t.enabled = m.flag("enabled", t.enabled);
+      t.scaling = m.enum_choice("scaling", SnrScaling::automatic, kSnrScalingNames);
+      t.derivative = m.enum_choice("derivative", SnrDerivative::kalman, kSnrDerivativeNames);
+      t.kalman_order =
+          static_cast<int>(m.integer("kalman_order", t.kalman_order, Bounds::closed(2, 3)));
+      t.jerk_psd = m.number("jerk_psd", t.jerk_psd, Bounds::positive());
+      t.k_jerk_psd = m.number("k_jerk_psd", t.k_jerk_psd, Bounds::positive());
+      t.window_samples =
+          static_cast<int>(m.integer("window_samples", t.window_samples, Bounds::closed(3, 1024)));
+      t.settle_samples = static_cast<int>(
+          m.integer("settle_samples", t.settle_samples, Bounds::closed(1, 100000)));
+      t.cn0_noise_db =
+          m.number("cn0_noise_db", g.receiver.cn0_noise_std_db, Bounds::non_negative());
+      t.cn0_resolution_db =
+          m.number("cn0_resolution_db", g.receiver.cn0_resolution_db, Bounds::non_negative());
+      if (t.cn0_noise_db == 0.0 && t.cn0_resolution_db == 0.0) {
+        m.fail("cn0_noise_db", "the differentiator needs a non-zero C/N0 noise or resolution");
+      }
+      t.k_abs = m.number("k_abs", t.k_abs, Bounds::positive());
+      t.regression_samples = static_cast<int>(
+          m.integer("regression_samples", t.regression_samples, Bounds::closed(10, 10000)));
+      t.smoothing_s = m.number("smoothing_s", t.smoothing_s, Bounds::non_negative());
+      t.regression = m.enum_choice("regression", SnrRegression::joint, kSnrRegressionNames);
+      t.lead = m.flag("lead", t.lead);
+      t.joint_memory_samples =
+          m.number("joint_memory_samples", t.joint_memory_samples, Bounds::closed(10.0, 100000.0));
+      t.classifier.min_correlation =
+          m.number("min_correlation", t.classifier.min_correlation, Bounds::closed(0.0, 1.0));
+      t.classifier.offset_threshold_cycles =
+          m.number("offset_threshold_deg", 2.0, Bounds::non_negative()) / 360.0;
+      t.classifier.min_samples = static_cast<int>(
+          m.integer("min_samples", std::min(t.classifier.min_samples, t.regression_samples),
+                    Bounds::closed(3, t.regression_samples)));
+      if (t.regression == SnrRegression::joint &&
+          t.joint_memory_samples <= t.classifier.min_samples) {
+        // Its weights grow towards the memory and would never reach min_samples.
+        m.fail("joint_memory_samples",
+               "must exceed min_samples (" + std::to_string(t.classifier.min_samples) + ")");
+      }
+      t.compensate_offset = m.flag("compensate_offset", t.compensate_offset);
+      if (t.enabled && c.three_dimensional) {
+        m.fail("enabled", "SNR compensation needs the single-axis solution");
+      }
+      m.finish();
+    }
+    {
+      MapReader a = s.map("ambiguity");
+      AmbiguityConfig& m = c.ambiguity;
+      m.search_every_epoch = a.flag("search_every_epoch", false);
+      m.grid_step_rad = a.number("grid_step_deg", 0.25, Bounds::closed(0.01, 5.0)) * kDeg;
+      m.search_center_rad = a.number("search_center_deg", 0.0) * kDeg;
+      m.search_half_width_rad =
+          a.number("search_half_width_deg", 180.0, Bounds::closed(0.5, 180.0)) * kDeg;
+      m.max_residual_rms_cycles =
+          a.number("max_residual_rms_cycles", 0.1, Bounds::closed(0.001, 0.5));
+      m.ratio_threshold = a.number("ratio_threshold", 3.0, Bounds::at_least(1.0));
+      m.min_satellites = static_cast<int>(
+          a.integer("min_satellites", 4, Bounds::closed(2, kMaxTrackedSatellites)));
+      m.slip_threshold_cycles = a.number("slip_threshold_cycles", 0.25, Bounds::closed(0.01, 0.5));
+      m.new_fix_threshold_cycles =
+          a.number("new_fix_threshold_cycles", 0.15, Bounds::closed(0.01, 0.5));
+      a.finish();
+    }
+    s.finish();
+  }
+  r.finish();
+}
+
+}  // namespace gpsatt

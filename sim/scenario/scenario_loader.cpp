@@ -1,0 +1,540 @@
+#include "sim/scenario/scenario_loader.hpp"
+
+#include <yaml-cpp/eventhandler.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <sstream>
+
+#include "sim/scenario/scenario_gps.hpp"
+
+namespace gpsatt {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The first control character of a text, if any, and where: YAML holds printable text only
+// (YAML 1.2, 5.1), so one is refused before parsing, with its place (yaml-cpp's own messages
+// for them are unhelpful; the first input fuzzing hung on had NULs next to a stray ',').
+struct ControlCharacter {
+  int line = 1, column = 1;
+  std::string code;
+};
+std::optional<ControlCharacter> control_character(const std::string& text) {
+  ControlCharacter at;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F) {
+      char code[8];
+      std::snprintf(code, sizeof code, "0x%02X", c);
+      at.code = code;
+      return at;
+    }
+    if (c == '\n') {
+      ++at.line;
+      at.column = 1;
+    } else if ((c & 0xC0) != 0x80) {
+      ++at.column;  // a character, not a UTF-8 continuation byte
+    }
+  }
+  return std::nullopt;
+}
+
+// Applies one --set: walks (and creates) the maps along the dotted path, indexes lists by a
+// number, and puts the value (parsed as YAML, so lists and maps work too) at the end.
+void apply_override(YAML::Node& root, const std::string& argument, SourceMap& sources) {
+  const auto fail = [&](const std::string& why) {
+    throw InputError("--set '" + argument + "': error: " + why);
+  };
+  const auto equals = argument.find('=');
+  if (equals == std::string::npos || equals == 0) fail("expected path.to.key=value");
+  const std::string dotted = argument.substr(0, equals);
+  const std::string text = argument.substr(equals + 1);
+  if (const auto bad = control_character(argument))
+    fail("a control character (" + bad->code + "): a value is printable text");
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    fail("the value is not valid YAML: " + e.msg);
+  }
+  if (!value.IsDefined() || (value.IsNull() && text.empty())) fail("missing value after '='");
+
+  std::vector<std::string> parts;
+  std::stringstream stream(dotted);
+  for (std::string part; std::getline(stream, part, '.');) {
+    if (part.empty()) fail("empty key in '" + dotted + "'");
+    parts.push_back(part);
+  }
+  // yaml-cpp nodes are handles: reassigning one would rebind it, so walk with reset().
+  YAML::Node current;
+  current.reset(root);
+  std::string canonical;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    const bool last = i + 1 == parts.size();
+    YAML::Node next;
+    if (current.IsSequence()) {
+      std::size_t index = 0;
+      try {
+        index = std::stoul(part);
+      } catch (const std::exception&) {
+        fail("'" + canonical + "' is a list: expected an index, got '" + part + "'");
+      }
+      if (index >= current.size()) {
+        fail("'" + canonical + "' has " + std::to_string(current.size()) + " entries, no [" + part +
+             "]");
+      }
+      canonical += "[" + part + "]";
+      if (last) {
+        current[index] = value;
+        break;
+      }
+      next.reset(current[index]);
+    } else {
+      if (current.IsDefined() && !current.IsNull() && !current.IsMap()) {
+        fail("'" + canonical + "' is a single value, it has no key '" + part + "'");
+      }
+      canonical += (canonical.empty() ? "" : ".") + part;
+      if (last) {
+        current[part] = value;
+        break;
+      }
+      if (!current[part].IsDefined() || current[part].IsNull()) {
+        current[part] = YAML::Node(YAML::NodeType::Map);
+      }
+      next.reset(current[part]);
+    }
+    current.reset(next);
+  }
+  sources.add_override(canonical, argument);
+}
+
+ReferenceParams read_reference(MapReader r) {
+  ReferenceParams p;
+  const std::string type = r.choice("type", "constant", {"constant", "step", "ramp", "sinusoid"});
+  if (type == "constant") {
+    p.kind = ReferenceParams::Kind::constant;
+    p.value_rad = r.number("value_deg", 0.0) * kDeg;
+  } else if (type == "step") {
+    p.kind = ReferenceParams::Kind::step;
+    p.value_rad = r.number("initial_deg", 0.0) * kDeg;
+    p.final_rad = r.required_number("final_deg") * kDeg;
+    p.time_s = r.required_number("time_s", Bounds::non_negative());
+  } else if (type == "ramp") {
+    p.kind = ReferenceParams::Kind::ramp;
+    p.value_rad = r.number("initial_deg", 0.0) * kDeg;
+    p.rate_rad_s = r.required_number("rate_dps") * kDeg;
+    p.start_s = r.number("start_s", 0.0, Bounds::non_negative());
+    p.stop_s = r.required_number("stop_s", Bounds::non_negative());
+    if (p.stop_s <= p.start_s) r.fail("stop_s", "must be later than start_s");
+  } else {
+    p.kind = ReferenceParams::Kind::sinusoid;
+    p.value_rad = r.number("offset_deg", 0.0) * kDeg;
+    p.amplitude_rad = r.required_number("amplitude_deg") * kDeg;
+    p.frequency_hz = r.required_number("frequency_hz", Bounds::positive());
+    p.phase_rad = r.number("phase_deg", 0.0) * kDeg;
+  }
+  r.finish();
+  return p;
+}
+
+FeedbackConfig read_feedback(MapReader& r, std::string& source) {
+  FeedbackConfig f;
+  // 'truth': the attitude sensor (truth plus noise); or the name of an estimator (resolved
+  // once the estimators are read).
+  source = r.text("source", "truth");
+  f.sensor.noise_std_rad = r.number("noise_std_deg", 0.1, Bounds::non_negative()) * kDeg;
+  f.rate_source = r.enum_choice("rate_source", RateSource::sensor, kRateSourceNames);
+  f.sensor.has_rate = f.rate_source == RateSource::sensor;
+  f.sensor.rate_noise_std_rad_s =
+      r.number("rate_noise_std_dps", 0.0, Bounds::non_negative()) * kDeg;
+  r.finish();
+  return f;
+}
+
+DisturbanceParams read_disturbances(MapReader& top) {
+  DisturbanceParams d;
+  for (MapReader& item : top.list("disturbances")) {
+    const std::string type = item.required_choice("type", {"sinusoid", "constant", "random_walk"});
+    if (type == "sinusoid") {
+      SinusoidalTorque s;
+      s.amplitude_nm = item.number("amplitude_nm", 0.01);
+      s.angular_frequency_rad_s =
+          2.0 * std::numbers::pi * item.number("frequency_hz", 0.05, Bounds::positive());
+      s.phase_rad = item.number("phase_deg", 0.0) * kDeg;
+      d.sinusoids.push_back(s);
+    } else if (type == "constant") {
+      d.constants_nm.push_back(item.required_number("torque_nm"));
+    } else {
+      RandomWalkTorqueParams w;
+      w.initial_nm = item.number("initial_nm", 0.0);
+      w.std_nm_per_sqrt_s = item.required_number("std_nm_per_sqrt_s", Bounds::non_negative());
+      d.random_walks.push_back(w);
+    }
+    item.finish();
+  }
+  return d;
+}
+
+// The attitude filters and the raw attitude they are fed.
+void read_estimators(MapReader& top, Scenario& s) {
+  const bool any = top.has("estimators");
+  {
+    const bool explicit_source = top.has("raw_attitude");
+    MapReader r = top.map("raw_attitude");
+    const std::string fallback = !any && !explicit_source ? "none"
+                                 : s.gps.enabled          ? "gps"
+                                                          : "statistical";
+    const std::string source = r.choice("source", fallback, {"none", "gps", "statistical"});
+    if (source == "gps" && !s.gps.enabled) r.fail("source", "'gps' needs a gps section");
+    s.raw_attitude.source = source == "none"  ? RawAttitudeConfig::Source::none
+                            : source == "gps" ? RawAttitudeConfig::Source::gps
+                                              : RawAttitudeConfig::Source::statistical;
+    if (s.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
+      // Default split of the paper's 0.20 deg raw error: 0.10 deg white and 0.173 deg coloured
+      // (b = 0.173 · √(1 − 0.98²) = 0.0345 deg), so that √(0.10² + 0.173²) = 0.20.
+      RawAttitudeSensorParams& p = s.raw_attitude.statistical;
+      p.multipath.a = r.number("a_mp", 0.98, Bounds::open(-1.0, 1.0));
+      p.multipath.b = r.number("b_mp_deg", 0.0345, Bounds::non_negative()) * kDeg;
+      p.white_noise_std_rad = r.number("white_noise_std_deg", 0.10, Bounds::non_negative()) * kDeg;
+      if (r.has("recorded_file")) {
+        const std::string path = r.required_path("recorded_file");
+        const double scale = r.number("time_scale", 1.0, Bounds::positive());
+        const bool wrap = r.flag("wrap", true);
+        try {
+          p.recorded = read_recorded_stream(path, scale, wrap);
+        } catch (const DataFileError& e) {
+          throw InputError(e.what());
+        }
+      }
+    }
+    r.finish();
+  }
+  std::vector<std::string> names;
+  for (MapReader& item : top.list("estimators")) {
+    AttitudeFilterConfig c;
+    c.name = item.required_text("name");
+    if (c.name == "truth" || c.name == "raw" || c.name == "feedback" || c.name == "phase" ||
+        c.name.find_first_not_of(
+            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
+            std::string::npos) {
+      item.fail("name", "must be letters, digits and '_', and not truth, raw, feedback or phase");
+    }
+    if (std::find(names.begin(), names.end(), c.name) != names.end()) {
+      item.fail("name", "another estimator is named '" + c.name + "'");
+    }
+    names.push_back(c.name);
+    c.type = item.required_enum("type", kFilterTypeNames);
+    const bool multipath = is_multipath(c.type);
+    const bool dynamical = is_dynamical(c.type);
+    const ProcessNoiseKey noise = process_noise_key(c.type);
+    c.process_noise() = item.number(noise.key,
+                                    dynamical ? AttitudeFilterDefaults::process_noise_std_nm
+                                              : AttitudeFilterDefaults::process_noise_std_deg,
+                                    Bounds::positive()) *
+                        noise.to_config;
+    if (dynamical) {
+      const double error = item.number("inertia_error_percent", 0.0, Bounds::open(-100.0, 1000.0));
+      c.inertia_kgm2 = s.inertia_kgm2 * (1.0 + error / 100.0);
+    }
+    c.measurement_noise_std_rad =
+        item.number("measurement_noise_std_deg",
+                    AttitudeFilterDefaults::measurement_noise_std_deg(c.type), Bounds::positive()) *
+        kDeg;
+    if (multipath) {
+      c.a_mp = item.number("a_mp", AttitudeFilterDefaults::a_mp, Bounds::open(-1.0, 1.0));
+      c.b_mp_rad =
+          item.number("b_mp_deg", AttitudeFilterDefaults::b_mp_deg, Bounds::positive()) * kDeg;
+    }
+    c.steady_state = item.flag("steady_state", false);
+    c.gate_sigma = item.number("gate_sigma", 0.0, Bounds::non_negative());
+    c.paper_sigma_deg = item.number("paper_sigma_deg", 0.0, Bounds::non_negative());
+    if (c.steady_state) {  // the gain is solved once: a failure is the scenario's, found here
+      try {
+        const AttitudeFilter probe(c, s.sample_time_s());
+      } catch (const RiccatiError& e) {
+        item.fail("steady_state", e.what());
+      }
+    }
+    item.finish();
+    s.estimators.push_back(c);
+  }
+  if (s.estimators.size() > static_cast<std::size_t>(kMaxEstimators)) {
+    top.fail("estimators", "at most " + std::to_string(kMaxEstimators) + " estimators in one run");
+  }
+  if (!s.estimators.empty() && s.raw_attitude.source == RawAttitudeConfig::Source::none) {
+    top.fail("raw_attitude", "the estimators need a raw attitude: source gps or statistical");
+  }
+}
+
+IntegratorConfig read_integrator(MapReader r) {
+  IntegratorConfig c;
+  const std::string method = r.choice("method", "adams", {"adams", "bdf", "erk", "exact"});
+  c.method = method == "adams" ? IntegratorConfig::Method::adams
+             : method == "bdf" ? IntegratorConfig::Method::bdf
+             : method == "erk" ? IntegratorConfig::Method::erk
+                               : IntegratorConfig::Method::exact;
+  c.rtol = r.number("rtol", c.rtol, Bounds::open(0.0, 1.0));
+  c.atol = r.number("atol", c.atol, Bounds::positive());
+  c.cvode_formulation =
+      r.choice("cvode_formulation", "deviation", {"deviation", "restart"}) == "deviation"
+          ? IntegratorConfig::Formulation::deviation
+          : IntegratorConfig::Formulation::restart;
+  c.initial_step_from_previous =
+      r.choice("initial_step", "auto", {"auto", "previous"}) == "previous";
+  c.max_steps_per_sample =
+      r.integer("max_steps_per_sample", c.max_steps_per_sample, Bounds::closed(1, 1e9));
+  c.cvode_max_step_samples =
+      r.number("cvode_max_step_samples", c.cvode_max_step_samples, Bounds::closed(0.0, 1e6));
+  c.erk_table = r.choice("erk_table", c.erk_table,
+                         {"verner_8_5_6", "fehlberg_13_7_8", "dormand_prince_7_4_5",
+                          "fehlberg_6_4_5", "cash_karp_6_4_5", "zonneveld_5_3_4"});
+  c.erk_steps_per_sample = static_cast<int>(
+      r.integer("erk_steps_per_sample", c.erk_steps_per_sample, Bounds::closed(1, 1e6)));
+  r.finish();
+  return c;
+}
+
+TimeNs whole_nanoseconds(MapReader& r, const char* key, double seconds) {
+  const double ns = seconds * 1e9;
+  const double rounded = std::round(ns);
+  if (rounded > 9.0e18) r.fail(key, "must be at most 9e9 s (time is kept in int64 nanoseconds)");
+  if (std::abs(ns - rounded) > 1e-3 * std::max(1.0, std::abs(rounded) * 1e-12)) {
+    r.fail(key, "must be a whole number of nanoseconds, got " + format_double(seconds));
+  }
+  return static_cast<TimeNs>(rounded);
+}
+
+LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& sources) {
+  LoadedScenario out;
+  out.resolved = YAML::Node(YAML::NodeType::Map);
+  Scenario& s = out.scenario;
+  MapReader top(document, "", sources, out.resolved);
+
+  s.name = top.required_text("name");
+  // The name becomes the default output folder under results/: a plain file name only.
+  if (s.name == "." || s.name == ".." ||
+      s.name.find_first_not_of(
+          "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-") !=
+          std::string::npos) {
+    top.fail("name",
+             "must be a plain name of letters, digits, '.', '_' and '-', got '" + s.name + "'");
+  }
+  const std::optional<std::uint64_t> seed = top.optional_unsigned("seed");
+  s.seed = seed ? *seed : std::random_device{}();
+  out.resolved["seed"] = std::to_string(s.seed);
+  // The run's index in its campaign (0 for a single run): with the seed, the key of every
+  // random stream, so that a campaign's run is replayed by its scenario.yaml alone.
+  s.run_index = static_cast<std::uint64_t>(top.integer("run_index", 0, Bounds::non_negative()));
+  // The grid of `gpsatt sweep` (read there); a single run is the scenario as written.
+  top.skip("sweep");
+  const double duration_s = top.required_number("duration_s", Bounds::positive());
+  const double sample_time_s = top.number("sample_time_s", 1.0, Bounds::positive());
+  s.duration_ns = whole_nanoseconds(top, "duration_s", duration_s);
+  s.sample_time_ns = whole_nanoseconds(top, "sample_time_s", sample_time_s);
+  if (s.sample_time_ns == 0) top.fail("sample_time_s", "must be at least 1 ns");
+  if (s.duration_ns % s.sample_time_ns != 0) {
+    top.fail("duration_s", "must be a whole number of samples (sample_time_s = " +
+                               format_double(sample_time_s) + ")");
+  }
+
+  {
+    MapReader r = top.map("spacecraft");
+    s.inertia_kgm2 = r.number("inertia_kgm2", 200.0, Bounds::positive());
+    s.initial_state.theta_rad = r.number("initial_theta_deg", 0.0) * kDeg;
+    s.initial_state.omega_rad_s = r.number("initial_omega_dps", 0.0) * kDeg;
+    r.finish();
+  }
+  std::optional<MapReader> feedback_reader;
+  std::string feedback_source;
+  {
+    MapReader r = top.map("controller");
+    s.controller.kp_nm_per_rad = r.number("kp_nm_per_rad", 10.0, Bounds::non_negative());
+    s.controller.kd_nms_per_rad = r.number("kd_nms_per_rad", 226.0, Bounds::non_negative());
+    s.controller.max_torque_nm = r.number("max_torque_nm", 0.0, Bounds::non_negative());
+    s.reference = read_reference(r.map("reference"));
+    feedback_reader.emplace(r.map("feedback"));
+    s.feedback = read_feedback(*feedback_reader, feedback_source);
+    r.finish();
+  }
+  s.disturbances = read_disturbances(top);
+  s.integrator = read_integrator(top.map("integrator"));
+  read_gps_sections(top, s.gps);
+  s.gps.software.snr.interval_s = s.sample_time_s();
+  read_estimators(top, s);
+  if (feedback_source != "truth") {
+    std::string names;
+    for (std::size_t i = 0; i < s.estimators.size(); ++i) {
+      if (s.estimators[i].name == feedback_source) s.feedback.estimator = static_cast<int>(i);
+      names += ", " + s.estimators[i].name;
+    }
+    if (s.feedback.estimator < 0) {
+      feedback_reader->fail("source", "must be 'truth' or the name of an estimator (truth" + names +
+                                          "), got '" + feedback_source + "'");
+    }
+  }
+  {
+    MapReader r = top.map("metrics");
+    s.metrics_skip_initial_s =
+        r.number("skip_initial_s", 0.0, Bounds{0.0, s.duration_s(), false, true});
+    r.finish();
+  }
+  {
+    MapReader r = top.map("lut");
+    LutStudyConfig& l = s.lut;
+    l.survey_days = static_cast<int>(r.integer("survey_days", 4, Bounds::closed(1, 60)));
+    l.apply_day =
+        static_cast<int>(r.integer("apply_day", l.survey_days + 1, Bounds::closed(1, 366)));
+    l.cell_deg = r.number("cell_deg", 1.0, Bounds::closed(0.1, 90.0));
+    if (!MultipathTable::valid_cell_deg(l.cell_deg)) r.fail("cell_deg", "must divide 180");
+    l.min_samples = static_cast<int>(r.integer("min_samples", 10, Bounds::closed(1, 1e9)));
+    {
+      MapReader f = r.map("fir");
+      l.fir.cutoff_hz = f.number("cutoff_hz", 0.01, Bounds::positive());
+      l.fir.order = static_cast<int>(f.integer("order", 600, Bounds::closed(2, 100000)));
+      if (l.fir.order % 2 != 0) f.fail("order", "must be even (a symmetric, zero-phase kernel)");
+      if (l.fir.cutoff_hz * s.sample_time_s() >= 0.5) {
+        f.fail("cutoff_hz", "must lie below the Nyquist frequency of the sample time");
+      }
+      l.fir.window = f.enum_choice("window", FirWindow::hamming, kFirWindowNames);
+      f.finish();
+    }
+    l.budget_average_s = r.number("budget_average_s", 4.0, Bounds::positive());
+    l.stress_mask_deg = r.number("stress_mask_deg", 30.0, Bounds::closed(-10, 89));
+    r.finish();
+  }
+  {
+    MapReader r = top.map("output");
+    s.output.timeseries = r.flag("timeseries", true);
+    s.output.timeseries_every =
+        static_cast<int>(r.integer("timeseries_every", 1, Bounds::closed(1, 1e9)));
+    if (s.gps.enabled) s.output.observations = r.flag("observations", true);
+    r.finish();
+  }
+  top.finish();
+  return out;
+}
+
+// The paper's disturbance applies when the scenario says nothing about disturbances.
+void add_default_disturbances(YAML::Node& document) {
+  if (document.IsMap() && !document["disturbances"].IsDefined()) {
+    YAML::Node paper(YAML::NodeType::Map);
+    paper["type"] = "sinusoid";
+    document["disturbances"].push_back(paper);
+  }
+}
+
+// yaml-cpp 0.7's YAML::LoadAll loops for ever on a ',' that begins a token where a document's
+// node would start (", b", "!t, b", "[a] , b", "'a', b" at the top level; found by fuzzing,
+// tests/fuzz/regressions/scenario): it reads the ',' as an empty document without consuming
+// it, again and again, each one a node more in memory. So the documents are counted with
+// yaml-cpp's own parser, which is stopped at the second: that is refused, and where it starts
+// at a ',' the message says so. (A pre-scan of the text for such commas, tried first, could
+// not tell them from valid YAML such as "x: run[1], b" or a plain scalar's continuation.)
+class DocumentCounter final : public YAML::EventHandler {
+ public:
+  YAML::Mark last_start;
+  void OnDocumentStart(const YAML::Mark& mark) override { last_start = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// Throws InputError if the text holds more than one document (or a ',' that yaml-cpp reads as
+// endless empty ones).
+void check_one_document(const std::string& text, const std::string& origin) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  for (int documents = 0; parser.HandleNextDocument(counter);) {
+    if (++documents < 2) continue;
+    const YAML::Mark m = counter.last_start;
+    const std::string at = origin + ":" + std::to_string(m.line + 1) + ":" +
+                           std::to_string(m.column + 1) + ": error: ";
+    const auto pos = static_cast<std::size_t>(std::max(m.pos, 0));
+    if (pos < text.size() && text[pos] == ',')
+      throw InputError(at + "YAML syntax: a ',' outside a [...] or {...} list");
+    throw InputError(at + "a scenario file holds one YAML document, this is a second one");
+  }
+}
+
+YAML::Node parse(const std::string& text, const std::string& origin) {
+  if (const auto bad = control_character(text)) {
+    throw InputError(origin + ":" + std::to_string(bad->line) + ":" + std::to_string(bad->column) +
+                     ": error: a control character (" + bad->code +
+                     ") in the scenario: a YAML file holds printable text only");
+  }
+  try {
+    check_one_document(text, origin);
+    return YAML::Load(text);  // the first document alone: no loop over documents
+  } catch (const YAML::ParserException& e) {
+    throw InputError(origin + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": error: YAML syntax: " + e.msg);
+  }
+}
+
+}  // namespace
+
+ScenarioDocument parse_scenario_document(const std::string& text, const std::string& origin,
+                                         const std::vector<std::string>& overrides) {
+  ScenarioDocument out{parse(text, origin), SourceMap(origin)};
+  YAML::Node& document = out.document;
+  if (!document.IsDefined() || document.IsNull()) {
+    throw InputError(origin +
+                     ":1:1: error: the scenario is empty (it needs at least name and duration_s)");
+  }
+  if (!document.IsMap()) {
+    throw InputError(origin + ":1:1: error: a scenario must be a map of keys");
+  }
+  add_default_disturbances(document);
+  for (const auto& argument : overrides) apply_override(document, argument, out.sources);
+  return out;
+}
+
+LoadedScenario read_scenario_document(const ScenarioDocument& document) {
+  return read_scenario(document.document, document.sources);
+}
+
+std::string read_scenario_file_text(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path + ": error: cannot open the scenario file");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  if (file.bad()) throw InputError(path + ": error: cannot read the scenario file");
+  return buffer.str();
+}
+
+LoadedScenario load_scenario_text(const std::string& text, const std::string& origin,
+                                  const std::vector<std::string>& overrides) {
+  return read_scenario_document(parse_scenario_document(text, origin, overrides));
+}
+
+LoadedScenario load_scenario_file(const std::string& path,
+                                  const std::vector<std::string>& overrides) {
+  return load_scenario_text(read_scenario_file_text(path), path, overrides);
+}
+
+std::string resolved_scenario_text(const YAML::Node& resolved) {
+  YAML::Emitter emitter;
+  emitter << resolved;
+  return "# Resolved scenario written by gpsatt " GPSATT_VERSION
+         ": every key with its value, defaults and seed\n"
+         "# filled in. `gpsatt run` on this file alone reproduces the run bit for bit.\n" +
+         std::string(emitter.c_str()) + "\n";
+}
+
+}  // namespace gpsatt
