@@ -101,7 +101,11 @@ add_library(gpsatt_sim STATIC
   sim/engine/integrators.cpp
   sim/engine/run.cpp
   sim/campaign/campaign.cpp
+  sim/campaign/definition.cpp
+  sim/campaign/executor.cpp
+  sim/campaign/final_files.cpp
   sim/campaign/mpi_world.cpp
+  sim/campaign/sweep.cpp
   sim/studies/identify.cpp
   sim/studies/lut.cpp
   sim/studies/paper.cpp
