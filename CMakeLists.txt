@@ -69,6 +69,7 @@ target_link_libraries(gpsatt_models PUBLIC gpsatt_record Eigen3::Eigen PRIVATE g
 # It links the record only, never gpsatt_models; the check below also fails the build if any
 # estimators/ source includes a models/ header other than the record.
 add_library(gpsatt_estimators STATIC
+  estimators/ambiguity_resolver.cpp
   estimators/attitude_feedback.cpp
   estimators/attitude_filters.cpp
   estimators/gps_attitude.cpp

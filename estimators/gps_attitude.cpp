@@ -9,12 +9,8 @@
 namespace gpsatt {
 namespace {
 
-double wrap_cycles(double x) { return x - std::nearbyint(x); }
-
 // pred(θ) = A cos θ + B sin θ + C: the phase b(θ)·s/λ for one line of sight, with the mount
 // folded in (b_ref(θ) = R_z(h)ᵀ R_y(θ)ᵀ w, w = R_x(φ)ᵀ b_body).
-using PhaseModel = GpsAttitudeSolver::PhaseModel;
-
 PhaseModel phase_model(const Eigen::Vector3d& s_reference, const Eigen::Vector3d& w,
                        const Eigen::Matrix3d& heading) {
   const Eigen::Vector3d s = heading * s_reference;
@@ -29,7 +25,8 @@ GpsAttitudeSolver::GpsAttitudeSolver(const GpsAttitudeConfig& config)
       baseline_length_(config.baseline_body.norm()),
       heading_(frame_rotation_z(config.mount.heading_rad)),
       w_(frame_rotation_x(config.mount.inner_tilt_rad).transpose() * config.baseline_body),
-      tilt_(frame_rotation_x(config.mount.inner_tilt_rad)) {
+      tilt_(frame_rotation_x(config.mount.inner_tilt_rad)),
+      resolver_(config.ambiguity) {
   if (config.snr.enabled) snr_.emplace(config.snr);
 }
 
@@ -42,104 +39,6 @@ void GpsAttitudeSolver::survey(const MeasurementRecord& record) {
     ++survey_samples_;
   }
   if (survey_samples_ > 0) surveyed_bias_cycles_ = std::arg(survey_sum_) / (2.0 * std::numbers::pi);
-}
-
-bool GpsAttitudeSolver::cold_search(const GpsMeasurements& gps, double bias, double& theta) {
-  const int n = gps.count;
-  if (n < config_.ambiguity.min_satellites) return false;
-  const auto& model = models_;
-  std::array<double, kMaxTrackedSatellites> y;
-  for (int j = 0; j < n; ++j) {
-    y[static_cast<std::size_t>(j)] =
-        gps.observations[static_cast<std::size_t>(j)].differential_phase_cycles - bias;
-  }
-  const auto cost_at = [&](double t) {
-    const double c = std::cos(t), s = std::sin(t);
-    double cost = 0.0;
-    for (int j = 0; j < n; ++j) {
-      const double r =
-          wrap_cycles(y[static_cast<std::size_t>(j)] - model[static_cast<std::size_t>(j)].at(c, s));
-      cost += r * r;
-    }
-    return cost;
-  };
-  // Gauss–Newton on the wrapped residuals from a grid minimum.
-  const auto refine = [&](double t) {
-    for (int iteration = 0; iteration < 8; ++iteration) {
-      const double c = std::cos(t), s = std::sin(t);
-      double hr = 0.0, hh = 0.0;
-      for (int j = 0; j < n; ++j) {
-        const auto& m = model[static_cast<std::size_t>(j)];
-        const double r = wrap_cycles(y[static_cast<std::size_t>(j)] - m.at(c, s));
-        const double g = m.rate(c, s);
-        hr += g * r;
-        hh += g * g;
-      }
-      if (hh <= 0.0) break;
-      const double step = hr / hh;
-      t += step;
-      if (std::abs(step) < 1e-12) break;
-    }
-    return t;
-  };
-  // All local minima of the cost over the whole circle, refined. A window about an a-priori
-  // attitude is a prior that may only choose among candidates: the best minimum inside it must
-  // be the best of the whole circle too (else the prior is contradicted, and the search
-  // refuses), and beat the second best inside it by the ratio.
-  const bool whole_circle = config_.ambiguity.search_half_width_rad >= std::numbers::pi;
-  const double center = config_.ambiguity.search_center_rad;
-  const double half_width = config_.ambiguity.search_half_width_rad;
-  const auto in_window = [&](double t) {
-    return whole_circle || std::abs(std::remainder(t - center, 2 * std::numbers::pi)) <= half_width;
-  };
-  const int cells =
-      static_cast<int>(std::ceil(2.0 * std::numbers::pi / config_.ambiguity.grid_step_rad));
-  const double step = 2.0 * std::numbers::pi / cells;
-  const auto same = [&](double a, double b) {
-    return std::abs(std::remainder(a - b, 2 * std::numbers::pi)) < 0.5 * step;
-  };
-  constexpr double kInfinity = std::numeric_limits<double>::infinity();
-  double best_cost = kInfinity, second_cost = kInfinity, best_outside = kInfinity;
-  double best_theta = 0.0;
-  double previous = cost_at(-std::numbers::pi - step);
-  double current = cost_at(-std::numbers::pi);
-  for (int k = 0; k < cells; ++k) {
-    const double t = -std::numbers::pi + k * step;
-    const double next = cost_at(t + step);
-    if (current <= previous && current <= next) {
-      const double at = refine(t);
-      const double refined = cost_at(at);
-      if (!in_window(at)) {
-        best_outside = std::min(best_outside, refined);
-      } else if (best_cost < kInfinity && same(at, best_theta)) {
-        best_cost = std::min(best_cost, refined);  // the same minimum, reached twice
-      } else if (refined < best_cost) {
-        second_cost = best_cost;
-        best_cost = refined;
-        best_theta = at;
-      } else if (refined < second_cost) {
-        second_cost = refined;
-      }
-    }
-    previous = current;
-    current = next;
-  }
-  if (best_cost == kInfinity || best_outside < best_cost) return false;
-  const double rms = std::sqrt(best_cost / n);
-  if (rms > config_.ambiguity.max_residual_rms_cycles) return false;
-  // Whole circle: the ratio against the runner-up anywhere; with a window, inside it.
-  if (second_cost < config_.ambiguity.ratio_threshold * std::max(best_cost, 1e-300)) return false;
-  theta = best_theta;
-  const double c = std::cos(theta), s = std::sin(theta);
-  for (int j = 0; j < n; ++j) {
-    const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
-    Fix& fix = fixes_[static_cast<std::size_t>(o.prn)];
-    fix.fixed = true;
-    fix.pass = o.pass;
-    fix.integer = static_cast<std::int64_t>(std::nearbyint(
-        model[static_cast<std::size_t>(j)].at(c, s) - y[static_cast<std::size_t>(j)]));
-  }
-  return true;
 }
 
 bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bias, double& theta) {
@@ -276,7 +175,7 @@ void GpsAttitudeSolver::direction(const Eigen::Vector3d& s_reference, double the
   d_elevation = horizontal2 > 1e-24 ? dd.z() / std::sqrt(horizontal2) : 0.0;
 }
 
-void GpsAttitudeSolver::compensate(const GpsMeasurements& gps, double bias, double& theta) {
+void GpsAttitudeSolver::compensate_lut(const GpsMeasurements& gps, double bias, double& theta) {
   const LutConfig& lut = config_.lut;
   const MultipathTable& table = *lut.table;
   const int n = gps.count;
@@ -394,7 +293,7 @@ void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, 
     if (solve_single_axis(gps, bias, next)) {
       theta = next;
       solution_.snr_corrected = corrected;
-      // The bias unknown is relative to the first solution's phases (as in compensate()).
+      // The bias unknown is relative to the first solution's phases (as in compensate_lut()).
       solution_.line_bias_cycles += first_bias - bias;
     } else {
       // The compensated geometry failed to solve: keep the solution before it.
@@ -442,7 +341,27 @@ void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, 
 const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& record) {
   const GpsMeasurements& gps = record.gps;
   const double t_s = to_seconds(record.t_ns);
-  const int n = gps.count;
+  begin_epoch(gps, t_s);
+  const bool surveying =
+      config_.line_bias_mode == LineBiasMode::self_survey && t_s < config_.survey_duration_s;
+  const double bias = line_bias(record, surveying);
+  resolver_.forget_absent(gps);
+  if (gps.count < std::max(needed_satellites(), 2)) {
+    return reject(SolutionStatus::too_few_satellites);
+  }
+  double theta = have_theta_ ? last_theta_ : 0.0;
+  const SolutionStatus resolved = resolve(gps, bias, theta);
+  if (resolved != SolutionStatus::ok) return reject(resolved);
+  if (!acceptable_adop()) {
+    solution_.theta_rad = theta;
+    return reject(SolutionStatus::singular_geometry);
+  }
+  reference_directions(gps, theta);
+  compensate_multipath(gps, bias, surveying, theta);
+  return accept(theta, surveying);
+}
+
+void GpsAttitudeSolver::begin_epoch(const GpsMeasurements& gps, double t_s) {
   solution_.valid = false;
   solution_.cold_search = false;
   solution_.satellites_used = 0;
@@ -460,13 +379,14 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
   solution_.lut_iterated = false;
   solution_.snr_corrected = 0;
   if (snr_) snr_->observe(t_s, gps, solution_.snr);
-  for (int j = 0; j < n; ++j) {
+  for (int j = 0; j < gps.count; ++j) {
     models_[static_cast<std::size_t>(j)] =
         phase_model(gps.observations[static_cast<std::size_t>(j)].line_of_sight, w_, heading_);
   }
+}
 
+double GpsAttitudeSolver::line_bias(const MeasurementRecord& record, bool surveying) {
   double bias = 0.0;
-  bool surveying = false;
   switch (config_.line_bias_mode) {
     case LineBiasMode::none:
       break;
@@ -474,167 +394,104 @@ const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& re
       bias = config_.known_line_bias_cycles;
       break;
     case LineBiasMode::self_survey:
-      surveying = t_s < config_.survey_duration_s;
       if (surveying) survey(record);
       bias = surveyed_bias_cycles_;
       break;
   }
   solution_.line_bias_cycles = bias;
+  return bias;
+}
 
-  // Fixes of satellites no longer tracked, or tracked in a new pass, are gone.
-  std::array<bool, 33> present{};
-  for (int j = 0; j < n; ++j)
-    present[static_cast<std::size_t>(gps.observations[static_cast<std::size_t>(j)].prn)] = true;
-  for (std::size_t prn = 0; prn < fixes_.size(); ++prn) {
-    if (!present[prn]) fixes_[prn].fixed = false;
-  }
-  const int needed = (config_.three_dimensional ? 3 : 1) + (config_.estimate_line_bias ? 1 : 0);
-  if (n < std::max(needed, 2)) {
-    solution_.status = SolutionStatus::too_few_satellites;
-    return solution_;
-  }
+int GpsAttitudeSolver::needed_satellites() const {
+  return (config_.three_dimensional ? 3 : 1) + (config_.estimate_line_bias ? 1 : 0);
+}
 
-  const auto load_fixes = [&]() {
-    int fixed = 0;
-    for (int j = 0; j < n; ++j) {
-      const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
-      const Fix& fix = fixes_[static_cast<std::size_t>(o.prn)];
-      const bool ok = fix.fixed && fix.pass == o.pass;
-      solution_.fixed[static_cast<std::size_t>(j)] = ok;
-      solution_.integer[static_cast<std::size_t>(j)] = ok ? fix.integer : 0;
-      solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] =
-          o.differential_phase_cycles + static_cast<double>(fix.integer) - bias;
-      fixed += ok ? 1 : 0;
-    }
-    return fixed;
-  };
-  const auto solve = [&](double& theta) {
-    return config_.three_dimensional ? solve_three_dimensional(gps, bias, theta)
-                                     : solve_single_axis(gps, bias, theta);
-  };
+int GpsAttitudeSolver::load_fixes(const GpsMeasurements& gps, double bias) {
+  return resolver_.load(gps, bias, solution_.fixed, solution_.integer,
+                        solution_.corrected_phase_cycles);
+}
 
-  if (config_.ambiguity.search_every_epoch) {
-    for (Fix& f : fixes_) f.fixed = false;
+bool GpsAttitudeSolver::solve(const GpsMeasurements& gps, double bias, double& theta) {
+  return config_.three_dimensional ? solve_three_dimensional(gps, bias, theta)
+                                   : solve_single_axis(gps, bias, theta);
+}
+
+SolutionStatus GpsAttitudeSolver::resolve(const GpsMeasurements& gps, double bias, double& theta) {
+  if (config_.ambiguity.search_every_epoch) resolver_.forget_all();
+  const int needed = needed_satellites();
+  int fixed = load_fixes(gps, bias);
+  if (have_theta_ && fixed > 0 &&
+      resolver_.forget_jumps(gps, models_, last_theta_, solution_.fixed,
+                             solution_.corrected_phase_cycles)) {
+    fixed = load_fixes(gps, bias);
   }
-  double theta = have_theta_ ? last_theta_ : 0.0;
-  int fixed = load_fixes();
-  if (have_theta_ && fixed > 0) {
-    // Slips, before a solution can absorb them (a bias unknown or the 3-D baseline would take
-    // part of a jump): each fixed residual against the previous epoch's attitude, less their
-    // median (a common change, such as the bias), must stay small; the attitude itself moves
-    // far less than a cycle in one epoch.
-    const double c = std::cos(last_theta_), s = std::sin(last_theta_);
-    std::array<double, kMaxTrackedSatellites> r{};
-    std::array<double, kMaxTrackedSatellites> sorted{};
-    int m = 0;
-    for (int j = 0; j < n; ++j) {
-      if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
-      r[static_cast<std::size_t>(j)] =
-          solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] -
-          models_[static_cast<std::size_t>(j)].at(c, s);
-      sorted[static_cast<std::size_t>(m++)] = r[static_cast<std::size_t>(j)];
-    }
-    std::sort(sorted.begin(), sorted.begin() + m);
-    const double median = m % 2 == 1 ? sorted[static_cast<std::size_t>(m / 2)]
-                                     : 0.5 * (sorted[static_cast<std::size_t>(m / 2 - 1)] +
-                                              sorted[static_cast<std::size_t>(m / 2)]);
-    bool dropped = false;
-    for (int j = 0; j < n; ++j) {
-      if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
-      if (std::abs(r[static_cast<std::size_t>(j)] - median) >
-          config_.ambiguity.slip_threshold_cycles) {
-        fixes_[static_cast<std::size_t>(gps.observations[static_cast<std::size_t>(j)].prn)].fixed =
-            false;
-        dropped = true;
-      }
-    }
-    if (dropped) fixed = load_fixes();
+  bool solved = fixed >= needed && solve(gps, bias, theta);
+  if (solved && resolver_.forget_slips(gps, models_, theta, solution_.fixed,
+                                       solution_.corrected_phase_cycles)) {
+    fixed = load_fixes(gps, bias);
+    solved = fixed >= std::max(needed, 2) && solve(gps, bias, theta);
   }
-  bool solved = fixed >= needed && solve(theta);
-  if (solved) {
-    // Slips: a fixed residual beyond the threshold loses its fix.
-    const double c = std::cos(theta), s = std::sin(theta);
-    bool dropped = false;
-    for (int j = 0; j < n; ++j) {
-      if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
-      const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
-      const double r = solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] -
-                       models_[static_cast<std::size_t>(j)].at(c, s);
-      if (std::abs(r) > config_.ambiguity.slip_threshold_cycles) {
-        fixes_[static_cast<std::size_t>(o.prn)].fixed = false;
-        dropped = true;
-      }
-    }
-    if (dropped) {
-      fixed = load_fixes();
-      solved = fixed >= std::max(needed, 2) && solve(theta);
-    }
+  if (!solved || fixed < std::max(needed, 2)) return cold_start(gps, bias, theta);
+  if (resolver_.fix_new(gps, models_, solution_.line_bias_cycles, theta, solution_.fixed)) {
+    load_fixes(gps, bias);
+    solved = solve(gps, bias, theta);
   }
-  if (!solved || fixed < std::max(needed, 2)) {
-    // Cold start: the full single-axis search.
-    solution_.cold_search = true;
-    double searched = 0.0;
-    if (!cold_search(gps, bias, searched)) {
-      solution_.status = SolutionStatus::ambiguity_unresolved;
-      return solution_;
-    }
-    theta = searched;
-    fixed = load_fixes();
-    solved = solve(theta);
-  } else {
-    // Satellites without a fix join from the current attitude when they fit it well.
-    const double c = std::cos(theta), s = std::sin(theta);
-    bool added = false;
-    for (int j = 0; j < n; ++j) {
-      if (solution_.fixed[static_cast<std::size_t>(j)]) continue;
-      const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
-      const double predicted = models_[static_cast<std::size_t>(j)].at(c, s);
-      const double y = o.differential_phase_cycles - solution_.line_bias_cycles;
-      const double m = std::nearbyint(predicted - y);
-      if (std::abs(y + m - predicted) < config_.ambiguity.new_fix_threshold_cycles) {
-        fixes_[static_cast<std::size_t>(o.prn)] = {true, o.pass, static_cast<std::int64_t>(m)};
-        added = true;
-      }
-    }
-    if (added) {
-      fixed = load_fixes();
-      solved = solve(theta);
-    }
+  return solved ? SolutionStatus::ok : SolutionStatus::singular_geometry;
+}
+
+SolutionStatus GpsAttitudeSolver::cold_start(const GpsMeasurements& gps, double bias,
+                                             double& theta) {
+  solution_.cold_search = true;
+  double searched = 0.0;
+  if (!resolver_.cold_search(gps, models_, bias, searched)) {
+    return SolutionStatus::ambiguity_unresolved;
   }
-  if (!solved) {
-    solution_.status = SolutionStatus::singular_geometry;
-    return solution_;
+  theta = searched;
+  load_fixes(gps, bias);
+  return solve(gps, bias, theta) ? SolutionStatus::ok : SolutionStatus::singular_geometry;
+}
+
+bool GpsAttitudeSolver::acceptable_adop() const {
+  return !(solution_.adop > config_.max_adop || !std::isfinite(solution_.adop));
+}
+
+void GpsAttitudeSolver::reference_directions(const GpsMeasurements& gps, double theta) {
+  if (!config_.lut.table && !config_.attitude_known) return;
+  // Directions and residuals at the reference attitude, before any compensation.
+  const double at = config_.attitude_known ? config_.survey_theta_rad : theta;
+  reference_theta_ = at;
+  const double c = std::cos(at), s = std::sin(at);
+  for (int j = 0; j < gps.count; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    if (!solution_.fixed[jj]) continue;
+    direction(gps.observations[jj].line_of_sight, at, solution_.antenna_azimuth_rad[jj],
+              solution_.antenna_elevation_rad[jj], reference_d_azimuth_[jj],
+              reference_d_elevation_[jj]);
+    solution_.reference_residual_cycles[jj] =
+        solution_.corrected_phase_cycles[jj] - models_[jj].at(c, s);
   }
-  if (solution_.adop > config_.max_adop || !std::isfinite(solution_.adop)) {
-    solution_.theta_rad = theta;
-    solution_.status = SolutionStatus::singular_geometry;
-    return solution_;
-  }
-  if (config_.lut.table || config_.attitude_known) {
-    // Directions and residuals at the reference attitude, before any compensation.
-    const double at = config_.attitude_known ? config_.survey_theta_rad : theta;
-    reference_theta_ = at;
-    const double c = std::cos(at), s = std::sin(at);
-    for (int j = 0; j < n; ++j) {
-      const auto jj = static_cast<std::size_t>(j);
-      if (!solution_.fixed[jj]) continue;
-      direction(gps.observations[jj].line_of_sight, at, solution_.antenna_azimuth_rad[jj],
-                solution_.antenna_elevation_rad[jj], reference_d_azimuth_[jj],
-                reference_d_elevation_[jj]);
-      solution_.reference_residual_cycles[jj] =
-          solution_.corrected_phase_cycles[jj] - models_[jj].at(c, s);
-    }
-  }
+}
+
+void GpsAttitudeSolver::compensate_multipath(const GpsMeasurements& gps, double bias,
+                                             bool surveying, double& theta) {
   const double first_bias = solution_.line_bias_cycles;
   if (config_.lut.table && !config_.three_dimensional && !surveying) {
-    compensate(gps, bias, theta);
+    compensate_lut(gps, bias, theta);
   }
   if (snr_ && !config_.three_dimensional) compensate_snr(gps, bias, first_bias, theta);
+}
+
+const GpsAttitudeSolution& GpsAttitudeSolver::accept(double theta, bool surveying) {
   solution_.theta_rad = theta;
   solution_.valid = true;
   solution_.status = surveying ? SolutionStatus::surveying : SolutionStatus::ok;
   have_theta_ = true;
   last_theta_ = theta;
+  return solution_;
+}
+
+const GpsAttitudeSolution& GpsAttitudeSolver::reject(SolutionStatus status) {
+  solution_.status = status;
   return solution_;
 }
 

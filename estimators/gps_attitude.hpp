@@ -1,18 +1,11 @@
-// Receiver software: integer ambiguity resolution and least-squares attitude from the
-// differential carrier phases of the measurement record.
+// Receiver software: least-squares attitude from the differential carrier phases of the
+// measurement record, their integer ambiguities resolved by the AmbiguityResolver
+// (estimators/ambiguity_resolver.hpp).
 //
-// Ambiguities: the single-axis search. The attitude has one degree of freedom (θ about the
-// mount's y axis) and the baseline length is known, so a one-dimensional search over θ is
-// exhaustive: for each θ on a grid, the phases predicted by b(θ)·s/λ are compared with the
-// measured ones modulo one cycle; the best minimum is refined by Gauss–Newton and accepted
-// only if its residuals are small and the second-best minimum is clearly worse (ratio test).
-// It needs no prior (a cold start every epoch is possible); a window about an a-priori attitude
-// is an option, trusted as a prior (a best minimum on its edge is rejected). Fixes are kept
-// across a pass: before each solution, a fixed residual against the previous attitude that
-// jumps away from the others (a cycle slip) loses its fix;
-// a satellite whose fixed residual jumps (a cycle slip) loses its fix; a new satellite is
-// fixed from the current attitude. LAMBDA would solve the general 3-D problem but needs a
-// float solution from several epochs; the length-constrained 3-D search is larger than needed.
+// Each epoch, update() runs its steps in turn: the epoch's phase models and the line bias
+// (known, or self-surveyed at a known attitude); the fixes (those kept over each pass less the
+// cycle slips, a cold search where too few remain, new satellites joining) with the solution
+// they give; the ADOP check; the multipath compensations, by the look-up table and by SNR.
 //
 // Least squares: the single-axis solution (θ, optionally a residual line bias) by
 // Gauss–Newton with |b| known, or the 3-D baseline (b, optionally the bias) by linear LS
@@ -27,25 +20,13 @@
 #include <optional>
 #include <vector>
 
+#include "estimators/ambiguity_resolver.hpp"
 #include "estimators/enum_names.hpp"
 #include "estimators/multipath_table.hpp"
 #include "estimators/snr_compensation.hpp"
 #include "models/measurement_record.hpp"
 
 namespace gpsatt {
-
-struct AmbiguityConfig {
-  bool search_every_epoch = false;  // true: cold start each epoch (to measure success rates)
-  // The a-priori attitude and the half width of the search about it (π: the whole circle).
-  double search_center_rad = 0.0;
-  double search_half_width_rad = 3.14159265358979323846;
-  double grid_step_rad = 0.25 * 3.14159265358979323846 / 180.0;
-  double max_residual_rms_cycles = 0.1;
-  double ratio_threshold = 3.0;  // second-best cost over best cost
-  int min_satellites = 4;        // for a cold fix
-  double slip_threshold_cycles = 0.25;
-  double new_fix_threshold_cycles = 0.15;
-};
 
 enum class LineBiasMode { none, known, self_survey };
 inline constexpr std::array<EnumName<LineBiasMode>, 3> kLineBiasModeNames = {
@@ -156,24 +137,29 @@ class GpsAttitudeSolver {
   explicit GpsAttitudeSolver(const GpsAttitudeConfig& config);
   const GpsAttitudeSolution& update(const MeasurementRecord& record);
 
-  // The predicted phase of one satellite as a function of θ: a cos θ + b sin θ + c (cycles).
-  struct PhaseModel {
-    double a = 0.0, b = 0.0, c = 0.0;
-    double at(double cos_t, double sin_t) const { return a * cos_t + b * sin_t + c; }
-    double rate(double cos_t, double sin_t) const { return -a * sin_t + b * cos_t; }
-  };
-
  private:
-  struct Fix {
-    bool fixed = false;
-    std::uint32_t pass = 0;
-    std::int64_t integer = 0;
-  };
-  bool cold_search(const GpsMeasurements& gps, double bias, double& theta);
+  // The steps of update(), in their order.
+  void begin_epoch(const GpsMeasurements& gps, double t_s);
+  double line_bias(const MeasurementRecord& record, bool surveying);
+  // The fixes and the solution with them, from θ the previous attitude: ok,
+  // ambiguity_unresolved or singular_geometry.
+  SolutionStatus resolve(const GpsMeasurements& gps, double bias, double& theta);
+  bool acceptable_adop() const;
+  void reference_directions(const GpsMeasurements& gps, double theta);
+  void compensate_multipath(const GpsMeasurements& gps, double bias, bool surveying, double& theta);
+  const GpsAttitudeSolution& accept(double theta, bool surveying);
+  const GpsAttitudeSolution& reject(SolutionStatus status);
+
+  // Satellites the solution needs: its unknowns.
+  int needed_satellites() const;
+  // The resolver's fixes into the solution's per-observation fields; the number fixed.
+  int load_fixes(const GpsMeasurements& gps, double bias);
+  SolutionStatus cold_start(const GpsMeasurements& gps, double bias, double& theta);
+  bool solve(const GpsMeasurements& gps, double bias, double& theta);
   bool solve_single_axis(const GpsMeasurements& gps, double bias, double& theta);
   bool solve_three_dimensional(const GpsMeasurements& gps, double bias, double& theta);
   void survey(const MeasurementRecord& record);
-  void compensate(const GpsMeasurements& gps, double bias, double& theta);
+  void compensate_lut(const GpsMeasurements& gps, double bias, double& theta);
   // Also during the line-bias survey: the SNR corrections do not depend on the bias.
   void compensate_snr(const GpsMeasurements& gps, double bias, double first_bias, double& theta);
   // Azimuth and elevation in the antenna frame at θ, and their rates ∂/∂θ.
@@ -187,7 +173,7 @@ class GpsAttitudeSolver {
   Eigen::Vector3d w_;                                       // R_x(inner tilt)ᵀ b_body
   Eigen::Matrix3d tilt_;                                    // R_x(inner tilt)
   std::array<PhaseModel, kMaxTrackedSatellites> models_{};  // this epoch's, index for index
-  std::array<Fix, 33> fixes_{};                             // by PRN
+  AmbiguityResolver resolver_;
   GpsAttitudeSolution solution_;
   bool have_theta_ = false;
   double last_theta_ = 0.0;
