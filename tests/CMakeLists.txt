@@ -18,6 +18,7 @@ target_link_libraries(test_models PRIVATE gpsatt_test_main gpsatt_models gpsatt_
 target_compile_definitions(test_models PRIVATE GPSATT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 
 add_executable(test_estimators
+  estimators/test_ambiguity_resolver.cpp
   estimators/test_attitude_feedback.cpp
   estimators/test_attitude_filters.cpp
   estimators/test_riccati.cpp
