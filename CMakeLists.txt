@@ -76,7 +76,9 @@ add_library(gpsatt_estimators STATIC
   estimators/identification.cpp
   estimators/lut_builder.cpp
   estimators/multipath_table.cpp
-  estimators/snr_compensation.cpp)
+  estimators/snr_compensation.cpp
+  estimators/snr_derivative.cpp
+  estimators/snr_regression.cpp)
 target_link_libraries(gpsatt_estimators PUBLIC gpsatt_record Eigen3::Eigen
                       PRIVATE gpsatt_warnings ${FFTW3_LIBRARY})
 target_include_directories(gpsatt_estimators PRIVATE ${FFTW3_INCLUDE_DIR})

@@ -25,7 +25,9 @@ add_executable(test_estimators
   estimators/test_gps_attitude.cpp
   estimators/test_identification.cpp
   estimators/test_multipath_table.cpp
-  estimators/test_snr_compensation.cpp)
+  estimators/test_snr_compensation.cpp
+  estimators/test_snr_derivative.cpp
+  estimators/test_snr_regression.cpp)
 target_link_libraries(test_estimators PRIVATE gpsatt_test_main gpsatt_estimators gpsatt_warnings)
 
 add_executable(test_sim
