@@ -69,13 +69,16 @@ target_link_libraries(gpsatt_models PUBLIC gpsatt_record Eigen3::Eigen PRIVATE g
 # It links the record only, never gpsatt_models; the check below also fails the build if any
 # estimators/ source includes a models/ header other than the record.
 add_library(gpsatt_estimators STATIC
+  estimators/ambiguity_resolver.cpp
   estimators/attitude_feedback.cpp
   estimators/attitude_filters.cpp
   estimators/gps_attitude.cpp
   estimators/identification.cpp
   estimators/lut_builder.cpp
   estimators/multipath_table.cpp
-  estimators/snr_compensation.cpp)
+  estimators/snr_compensation.cpp
+  estimators/snr_derivative.cpp
+  estimators/snr_regression.cpp)
 target_link_libraries(gpsatt_estimators PUBLIC gpsatt_record Eigen3::Eigen
                       PRIVATE gpsatt_warnings ${FFTW3_LIBRARY})
 target_include_directories(gpsatt_estimators PRIVATE ${FFTW3_INCLUDE_DIR})

@@ -18,13 +18,16 @@ target_link_libraries(test_models PRIVATE gpsatt_test_main gpsatt_models gpsatt_
 target_compile_definitions(test_models PRIVATE GPSATT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 
 add_executable(test_estimators
+  estimators/test_ambiguity_resolver.cpp
   estimators/test_attitude_feedback.cpp
   estimators/test_attitude_filters.cpp
   estimators/test_riccati.cpp
   estimators/test_gps_attitude.cpp
   estimators/test_identification.cpp
   estimators/test_multipath_table.cpp
-  estimators/test_snr_compensation.cpp)
+  estimators/test_snr_compensation.cpp
+  estimators/test_snr_derivative.cpp
+  estimators/test_snr_regression.cpp)
 target_link_libraries(test_estimators PRIVATE gpsatt_test_main gpsatt_estimators gpsatt_warnings)
 
 add_executable(test_sim
