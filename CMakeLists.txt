@@ -109,9 +109,13 @@ add_library(gpsatt_sim STATIC
   sim/campaign/final_files.cpp
   sim/campaign/mpi_world.cpp
   sim/campaign/sweep.cpp
+  sim/campaign/work_pool.cpp
   sim/studies/identify.cpp
   sim/studies/lut.cpp
   sim/studies/paper.cpp
+  sim/studies/paper_entry.cpp
+  sim/studies/paper_output.cpp
+  sim/studies/paper_tables.cpp
   sim/studies/report.cpp
   sim/studies/tune.cpp)
 target_link_libraries(gpsatt_sim

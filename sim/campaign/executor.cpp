@@ -16,6 +16,7 @@
 
 #include "sim/campaign/final_files.hpp"
 #include "sim/campaign/journal.hpp"
+#include "sim/campaign/work_pool.hpp"
 #include "sim/engine/integrators.hpp"
 #include "sim/engine/run.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -96,19 +97,14 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
   std::FILE* journal = std::fopen((folder / journal_name).c_str(), "ab");
   if (journal == nullptr) throw OutputError("cannot append to " + (folder / journal_name).string());
   const auto start = std::chrono::steady_clock::now();
-  std::atomic<std::size_t> next{0};
   std::mutex journal_mutex;  // guards the journal file, the counts and the progress line
   std::atomic<bool> write_failed{false};  // a full disk: the workers stop taking runs
   double last_print = -1.0;
   {
     InterruptGuard guard;
-    std::vector<std::jthread> workers;
-    for (int w = 0; w < threads; ++w) {
-      workers.emplace_back([&] {
-        for (;;) {
-          if (g_interrupted.load() || write_failed.load()) return;
-          const std::size_t k = next.fetch_add(1);
-          if (k >= todo.size()) return;
+    run_jobs(
+        todo.size(), threads,
+        [&](std::size_t k) {
           const std::string line = execute_run(d, todo[k], folder);
           const std::lock_guard lock(journal_mutex);
           if (write_failed.load()) return;
@@ -128,10 +124,9 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
                          static_cast<double>(todo.size() - part.finished) / std::max(rate, 1e-9));
             std::fflush(stderr);
           }
-        }
-      });
-    }
-  }  // the workers join here
+        },
+        [&] { return g_interrupted.load() || write_failed.load(); });
+  }
   if (show && part.finished > 0) std::fprintf(stderr, "\n");
   const bool closed = std::fclose(journal) == 0;
   // Not an input error: the runs journalled whole before it are kept (a line cut short is
