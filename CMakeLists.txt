@@ -103,6 +103,8 @@ add_library(gpsatt_sim STATIC
   sim/engine/filter_scores.cpp
   sim/engine/integrators.cpp
   sim/engine/run.cpp
+  sim/engine/run_csv.cpp
+  sim/engine/run_statistics.cpp
   sim/campaign/campaign.cpp
   sim/campaign/definition.cpp
   sim/campaign/executor.cpp

@@ -1,0 +1,207 @@
+#include "sim/engine/run_csv.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "sim/io/yaml_reader.hpp"
+
+namespace gpsatt {
+namespace {
+
+constexpr double kToDeg = 180.0 / std::numbers::pi;
+
+}  // namespace
+
+RunCsvWriter::RunCsvWriter(const Scenario& scenario, std::optional<OutputFile>& timeseries,
+                           std::optional<OutputFile>& observations)
+    : timeseries_(timeseries),
+      observations_(observations),
+      every_(scenario.output.timeseries_every),
+      gps_(scenario.gps.enabled),
+      lut_(scenario.gps.enabled && scenario.gps.software.lut.table != nullptr),
+      snr_(scenario.gps.enabled && scenario.gps.software.snr.enabled),
+      directions_(lut_ || (scenario.gps.enabled && scenario.gps.software.attitude_known)),
+      statistical_raw_(scenario.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
+  if (timeseries_) {
+    timeseries_->write(
+        "t_s,truth_theta_deg,truth_omega_dps,reference_theta_deg,feedback_theta_deg,"
+        "feedback_omega_dps,control_torque_nm,disturbance_torque_nm");
+    if (gps_) {
+      timeseries_->write(
+          ",truth_antenna_theta_deg,raw_theta_deg,raw_valid,raw_status,adop,gps_tracked,"
+          "gps_used,line_bias_mm");
+      if (lut_)
+        timeseries_->write(",lut_bound,lut_eigenvalue,lut_passes,lut_iterated,lut_corrected");
+      if (snr_) timeseries_->write(",snr_corrected");
+    }
+    if (statistical_raw_) timeseries_->write(",raw_theta_deg,truth_raw_multipath_deg");
+    for (const AttitudeFilterConfig& c : scenario.estimators) {
+      timeseries_->write("," + c.name + "_theta_deg," + c.name + "_innovation_deg," + c.name +
+                         "_innovation_std_deg");
+    }
+    timeseries_->write("\n");
+  }
+  if (observations_) {
+    observations_->write(
+        "t_s,prn,azimuth_deg,elevation_deg,differential_phase_cycles,cn0_antenna1_dbhz,"
+        "cn0_antenna2_dbhz,fixed,software_integer,truth_geometric_cycles,truth_multipath_deg,"
+        "truth_noise_deg,truth_integer,truth_phase_error_deg,antenna_azimuth_deg,"
+        "antenna_elevation_deg,reference_residual_deg,lut_correction_deg");
+    if (snr_) {
+      observations_->write(
+          ",differential_amplitude,amplitude_rate,snr_region,snr_correlation,snr_k,"
+          "snr_offset_deg,snr_correction_deg,truth_direct_amplitude,truth_dominant_coefficient,"
+          "truth_fringe_rate_rad_s,snr_residual_deg");
+    }
+    observations_->write("\n");
+  }
+}
+
+void RunCsvWriter::on_epoch(const EpochRecord& e) {
+  if (timeseries_ && epoch_index_ % every_ == 0) write_row(e);
+  if (observations_ && epoch_index_ % every_ == 0) write_observations(e);
+  ++epoch_index_;
+}
+
+void RunCsvWriter::add(double v) {
+  if (!line_.empty() && line_.back() != '\n') line_ += ',';
+  line_ += format_double(v);
+}
+void RunCsvWriter::add_text(const char* text) {
+  if (!line_.empty() && line_.back() != '\n') line_ += ',';
+  line_ += text;
+}
+
+void RunCsvWriter::write_row(const EpochRecord& e) {
+  line_.clear();
+  add(to_seconds(e.t_ns));
+  add(e.truth.theta_rad * kToDeg);
+  add(e.truth.omega_rad_s * kToDeg);
+  add(e.reference.theta_rad * kToDeg);
+  add(e.feedback.theta_rad * kToDeg);
+  add(e.feedback.omega_rad_s * kToDeg);
+  add(e.control_torque_nm);
+  add(e.disturbance_torque_nm);
+  if (gps_) {
+    const GpsAttitudeSolution& sol = e.gps_solution;
+    add(e.antenna_theta_rad * kToDeg);
+    if (sol.valid)
+      add(sol.theta_rad * kToDeg);
+    else
+      add_text("");
+    add_text(sol.valid ? "1" : "0");
+    add_text(to_string(sol.status));
+    if (sol.valid)
+      add(sol.adop);
+    else
+      add_text("");
+    add(e.gps_truth.count);
+    add(sol.satellites_used);
+    add(sol.line_bias_cycles * kL1WavelengthM * 1e3);
+    if (lut_) {
+      // Per epoch: the bound and gᵀk at the uncompensated attitude, the passes made (0: no
+      // compensation this epoch), whether it iterated, the satellites corrected.
+      add(sol.lut_bound);
+      add(sol.lut_eigenvalue);
+      add(static_cast<double>(sol.lut_iterations));
+      add_text(sol.lut_iterated ? "1" : "0");
+      add(static_cast<double>(sol.lut_corrected));
+    }
+    if (snr_) add(static_cast<double>(sol.snr_corrected));
+  }
+  if (statistical_raw_) {
+    add(e.raw_theta_rad * kToDeg);
+    add(e.raw_multipath_rad * kToDeg);
+  }
+  for (int i = 0; i < e.estimator_count; ++i) {
+    const FilterEstimate& f = e.estimates[static_cast<std::size_t>(i)];
+    if (f.valid) {
+      add(f.theta_rad * kToDeg);
+    } else {
+      add_text("");
+    }
+    if (f.valid && f.innovation_std_rad > 0.0) {
+      add(f.innovation_rad * kToDeg);
+      add(f.innovation_std_rad * kToDeg);
+    } else {
+      add_text("");
+      add_text("");
+    }
+  }
+  line_ += '\n';
+  timeseries_->write(line_);
+}
+
+void RunCsvWriter::write_observations(const EpochRecord& e) {
+  line_.clear();
+  const double t = to_seconds(e.t_ns);
+  for (int j = 0; j < e.measurements.gps.count; ++j) {
+    const auto& o = e.measurements.gps.observations[static_cast<std::size_t>(j)];
+    const auto& tr = e.gps_truth.observations[static_cast<std::size_t>(j)];
+    const bool fixed = e.gps_solution.fixed[static_cast<std::size_t>(j)];
+    add(t);
+    add(o.prn);
+    add(o.azimuth_rad() * kToDeg);
+    add(o.elevation_rad() * kToDeg);
+    add(o.differential_phase_cycles);
+    add(o.cn0_dbhz[0]);
+    add(o.cn0_dbhz[1]);
+    add_text(fixed ? "1" : "0");
+    if (fixed)
+      add(static_cast<double>(e.gps_solution.integer[static_cast<std::size_t>(j)]));
+    else
+      add_text("");
+    add(tr.geometric_cycles);
+    add(tr.multipath_cycles * 360.0);
+    add(tr.noise_cycles * 360.0);
+    add(static_cast<double>(tr.integer));
+    if (fixed) {
+      add((e.gps_solution.corrected_phase_cycles[static_cast<std::size_t>(j)] -
+           tr.geometric_cycles) *
+          360.0);
+    } else {
+      add_text("");
+    }
+    if (fixed && directions_ && e.gps_solution.valid &&
+        !std::isnan(e.gps_solution.antenna_azimuth_rad[static_cast<std::size_t>(j)])) {
+      const auto jj = static_cast<std::size_t>(j);
+      add(e.gps_solution.antenna_azimuth_rad[jj] * kToDeg);
+      add(e.gps_solution.antenna_elevation_rad[jj] * kToDeg);
+      add(e.gps_solution.reference_residual_cycles[jj] * 360.0);
+      add(e.gps_solution.lut_correction_cycles[jj] * 360.0);
+    } else {
+      add_text(",,,");
+    }
+    if (snr_) {
+      const SnrObservation& r = e.gps_solution.snr[static_cast<std::size_t>(j)];
+      add(r.differential_amplitude);
+      if (r.rate_valid)
+        add(r.rate);
+      else
+        add_text("");
+      add_text(to_string(r.region));
+      if (r.region != SnrRegion::none) {
+        add(r.fit.correlation);
+        add(r.k_abs);
+        add(r.fit.offset * 360.0);
+      } else {
+        add_text(",,");
+      }
+      add(r.correction_cycles * 360.0);
+      add(std::pow(10.0, tr.direct_cn0_dbhz / 20.0));
+      add(tr.dominant_coefficient);
+      if (std::isfinite(tr.fringe_rate_rad_s))
+        add(tr.fringe_rate_rad_s);
+      else
+        add_text("");
+      if (std::isfinite(r.residual_cycles))
+        add(r.residual_cycles * 360.0);
+      else
+        add_text("");
+    }
+    line_ += '\n';
+  }
+  observations_->write(line_);
+}
+
+}  // namespace gpsatt

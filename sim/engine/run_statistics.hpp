@@ -1,0 +1,82 @@
+// The statistics of a run's summary.json, accumulated epoch by epoch: the attitude errors,
+// the GPS chain's (phase errors, fixes, availability, the table's and the SNR technique's
+// corrections against the truth multipath), and the filters' scores.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "models/measurement_record.hpp"
+#include "sim/engine/closed_loop.hpp"
+#include "sim/engine/filter_scores.hpp"
+#include "sim/io/statistics.hpp"
+#include "sim/scenario/scenario.hpp"
+
+namespace gpsatt {
+
+class RunStatistics {
+ public:
+  explicit RunStatistics(const Scenario& scenario);
+  // One epoch; those before the metrics' start (metrics.skip_initial_s) are not counted.
+  void on_epoch(const EpochRecord& e);
+
+  FilterScores filter_scores;  // the estimators' errors, NIS, likelihood, rejections
+  RunningStatistics feedback_error_deg;
+  RunningStatistics pointing_error_deg;
+  RunningStatistics truth_theta_deg;
+  RunningStatistics truth_omega_dps;
+  RunningStatistics control_torque_nm;
+  // GPS chain.
+  RunningStatistics raw_error_deg;
+  PerPrnStatistics phase_error_deg;
+  PerPrnStatistics phase_lut_error_deg;
+  RunningStatistics lut_bound;
+  RunningStatistics lut_eigenvalue;
+  RunningStatistics lut_iterations;
+  std::int64_t lut_epochs = 0;
+  std::int64_t lut_iterated_epochs = 0;
+  std::int64_t lut_bound_below_one = 0;
+  std::int64_t lut_corrected_observations = 0;
+  // The multipath part of the differential-phase error (truth), before and after the
+  // compensation (the table's and the SNR technique's corrections, where enabled), per PRN;
+  // with the SNR technique, also by region, and its fitted k against the geometry's.
+  PerPrnStatistics multipath_deg;
+  PerPrnStatistics multipath_snr_deg;
+  std::array<RunningStatistics, 4> multipath_by_region_deg;
+  std::array<RunningStatistics, 4> multipath_snr_by_region_deg;
+  // The ratio's distribution, for its median and quartiles: a histogram of log10(ratio) over
+  // [−3, 3] in steps of 0.01 (the ends collect what lies beyond), and the wrong signs apart.
+  static constexpr int kRatioBins = 601;
+  std::array<std::int64_t, kRatioBins> snr_k_ratio_bins{};
+  std::int64_t snr_k_ratio_samples = 0;
+  std::int64_t snr_k_wrong_sign = 0;
+  std::int64_t snr_k_within_10_percent = 0;
+  // The ratio's quantile p from the histogram.
+  double ratio_quantile(double p) const;
+  std::int64_t snr_corrected_observations = 0;
+  RunningStatistics truth_phase_noise_deg;
+  RunningStatistics truth_phase_multipath_deg;
+  RunningStatistics adop;
+  RunningStatistics tracked;
+  RunningStatistics used;
+  std::int64_t gps_epochs = 0;
+  std::int64_t valid_epochs = 0;
+  std::int64_t cold_searches = 0;
+  std::int64_t fixed_observations = 0;
+  std::int64_t wrong_fixes = 0;
+  std::int64_t epochs_with_five = 0;
+  std::int64_t epochs_with_five_correct = 0;
+  std::array<std::int64_t, 5> status_counts{};
+
+ private:
+  void accumulate_gps(const EpochRecord& e);
+  void accumulate_multipath(const GpsAttitudeSolution& sol, const GpsTruthObservation& tr,
+                            std::size_t j);
+
+  TimeNs skip_until_ns_;
+  bool lut_;
+  bool snr_;
+  bool statistical_raw_;
+};
+
+}  // namespace gpsatt
