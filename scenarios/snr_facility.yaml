@@ -25,7 +25,7 @@ receiver:
     line_bias: {mode: self_survey, survey_duration_s: 3600, survey_attitude_deg: 0}
     # The per-satellite regression: with several reflections at once the joint one (the
     # default) removes more of the multipath (16 % against 8 %) but its corrections pull the
-    # LS attitude (0.177 deg against 0.170, and 0.172 without SNR; README, SNR section).
+    # LS attitude (0.177 deg against 0.170, and 0.172 without SNR; results/studies.md).
     snr: {enabled: true, scaling: automatic, derivative: kalman, regression: per_satellite}
 output:
   observations: true

@@ -19,8 +19,8 @@ receiver:
     # a shorter regression (measured on 6 h: 25 % of the multipath removed, against 5 % worse
     # with the ground's settings).
     # The per-satellite regression: the joint one (the default) removes less (23.2 % against
-    # 24.5 %) and leaves a larger LS attitude error (0.188 deg against 0.182; README, SNR
-    # section).
+    # 24.5 %) and leaves a larger LS attitude error (0.188 deg against 0.182;
+    # results/studies.md, SNR compensation).
     snr: {enabled: true, jerk_psd: 2e-5, regression_samples: 300, smoothing_s: 5,
           regression: per_satellite}
 raw_attitude: {source: gps}

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # mpirun -n 2 gpsatt mc gives the runs.csv, summary.json and failures.csv of gpsatt mc on
-# threads (the README's cluster recipe, on one machine).
+# threads (sim/campaign/README.md's cluster recipe, on one machine).
 set -euo pipefail
 gpsatt=$1
 mpirun=$2

@@ -41,7 +41,7 @@ std::string error_of(const std::string& yaml) {
 }  // namespace
 
 TEST_CASE("kinematic and dynamical filters: the paper's ordering, raw 0.20 deg") {
-  // Six hours of the 24 h scenarios, seed 1 (the 24 h, 20-seed figures are in the README). The
+  // Six hours of the 24 h scenarios, seed 1 (the 24 h, 20-seed figures: results/studies.md). The
   // bands are ±4σ about the mean of 20 seeds × 6 h (`gpsatt run scenarios/paper_<variant>.yaml
   // --seed N --set duration_s=21600`, N = 1 … 20), σ the seed-to-seed standard deviation:
   //   kinematic: raw 0.2011 (sd 0.0054), simple 0.1563 (0.0067), multipath 0.1093 (0.0067),
@@ -143,8 +143,8 @@ TEST_CASE("the three tuning protocols do what they say") {
   // it is a figure of the data: measured over 20 seeds × 1 h (`gpsatt tune
   // scenarios/paper_kinematic.yaml --protocol P --set duration_s=3600 --seed N`, N = 1 … 20):
   //   best_each: both filters at the bottom of the search range, 1e-7 deg, on every seed (the
-  //     golden section's last bracket leaves at most 4.7e-5 of it; the README: with the true
-  //     attitude quiet the best is no process noise at all);
+  //     golden section's last bracket leaves at most 4.7e-5 of it; results/studies.md: with the
+  //     true attitude quiet the best is no process noise at all);
   //   from_data: the simple filter 0.0230 deg (sd 0.0015; seed 1 0.02233);
   //   the paper protocol's value (0.0032 … 0.18 deg, ln sd 0.92) and the multipath filter's
   //     from_data value (1e-7 … 0.011 deg) spread over decades in an hour: not asserted.

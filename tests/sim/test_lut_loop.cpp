@@ -180,8 +180,8 @@ TEST_CASE(
   // 0.00086 (0.5762); the raw LS attitude error with the table 0.10707 deg, 0.00049 (0.10743),
   // without 0.18029, 0.00063 (0.18106), their ratio 0.5939, 0.0023 (0.5933); epochs iterated
   // 0.99946, 0.00019 (0.99922); the largest bound 0.3354, 0.0053 (0.3423). The 4-day study
-  // over the whole day: 10.9 → 5.36 deg, every bound below 1, largest 0.34 (README); the paper
-  // 10.8 → 6.1 deg.
+  // over the whole day: 10.9 → 5.36 deg, every bound below 1, largest 0.34
+  // (results/studies.md); the paper 10.8 → 6.1 deg.
   const gpsatt::test::TempDir temp("gpsatt-lut-loop");
   check_figures(survey_and_apply("lut_ground.yaml", temp, 1, 6.0), {{11.238, 0.0125},
                                                                     {6.480, 0.0129},
@@ -202,7 +202,7 @@ TEST_CASE(
   // the raw LS attitude error with the table 0.13182 deg, 0.00063 (0.13139), without 0.20064,
   // 0.00073 (0.20023), their ratio 0.6570, 0.0025 (0.6562); epochs iterated 0.99947, 0.00017
   // (0.99944); the largest bound 0.3953, 0.0129 (0.4202). The study over the whole day: 12.7
-  // → 9.42 deg, raw 0.207 → 0.131 deg (README).
+  // → 9.42 deg, raw 0.207 → 0.131 deg (results/studies.md).
   const gpsatt::test::TempDir temp("gpsatt-lut-loop");
   check_figures(survey_and_apply("lut_leo.yaml", temp, 1, 6.0), {{12.607, 0.0119},
                                                                  {9.353, 0.0120},

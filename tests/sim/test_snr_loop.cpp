@@ -76,8 +76,8 @@ TEST_CASE("one dominant reflector: the causal SNR compensation removes 60 % of t
 TEST_CASE("several reflectors, facility and LEO: the SNR reduction and the regions' shares") {
   // Six hours of the 24 h scenarios, seed 1, against ±4σ about the mean of 20 seeds × 6 h
   // (`gpsatt run scenarios/snr_<facility|leo>.yaml --seed N --set duration_s=21600`, N = 1 … 20;
-  // mean, sd; seed 1 in brackets). The README's 24 h figures: facility 8 % removed, R1 15 %;
-  // LEO 24 %, R1 32 %.
+  // mean, sd; seed 1 in brackets). The 24 h figures (results/studies.md): facility 8 % removed,
+  // R1 15 %; LEO 24 %, R1 32 %.
   //   facility: removed 8.07 %, 0.31 (7.47); R1 0.1442, 0.0045 (0.1461); R2 0.4890, 0.0062
   //     (0.4876); R3 0.3583, 0.0063 (0.3580); inside R1 28.6 %, 0.65 (28.0);
   //   LEO: removed 25.09 %, 0.14 (25.21); R1 0.3276, 0.0020 (0.3267); R2 0.4699, 0.0031
