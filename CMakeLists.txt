@@ -114,10 +114,12 @@ add_library(gpsatt_sim STATIC
   sim/campaign/work_pool.cpp
   sim/studies/identify.cpp
   sim/studies/lut.cpp
+  sim/studies/lut_survey.cpp
   sim/studies/paper.cpp
   sim/studies/paper_entry.cpp
   sim/studies/paper_output.cpp
   sim/studies/paper_tables.cpp
+  sim/studies/process_noise_sweep.cpp
   sim/studies/report.cpp
   sim/studies/tune.cpp)
 target_link_libraries(gpsatt_sim

@@ -79,7 +79,7 @@ struct SnrConfig {
   // In R2, subtract the fitted offset too. Off by default: the offset of a residual carries
   // the LS attitude's own slow error (−h_j δθ, over the redundancy number), and subtracting it
   // lowered each satellite's multipath a little further but made the attitude worse
-  // (measured on the three SNR scenarios; README).
+  // (measured on the three SNR scenarios; results/studies.md).
   bool compensate_offset = false;
 };
 

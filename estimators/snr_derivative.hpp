@@ -73,7 +73,7 @@ inline double snr_phase_error_rad(double amplitude_rate, double k_abs, bool elev
 // ω_b ≈ (q / r)^(1/(2m+2)) (r the sample variance times the interval) with a relative error of
 // the order of (ω / ω_b)^(m+1), against the one-sided line fit's lag of half its window. (The
 // higher order allows a lower bandwidth for the same lag error; on the single-reflector
-// scenario it did not help, see the README.) Any interval between samples (a gap of a few
+// scenario it did not help, see results/studies.md.) Any interval between samples (a gap of a few
 // epochs is propagated across); fixed-size, no allocation.
 class KalmanDifferentiator {
  public:

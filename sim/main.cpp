@@ -145,7 +145,7 @@ Command add_report(CLI::App& app) {
   CLI::App* c = app.add_subcommand("report", "Figures of a run (PNG, gnuplot)");
   c->add_option("run_dir", *dir, "A run's output folder")->required();
   return {c, [dir] {
-            std::cout << gpsatt::report_run(*dir);
+            std::cout << gpsatt::report_run(*dir, gpsatt::process_noise_sweep);
             return 0;
           }};
 }

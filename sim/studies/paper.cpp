@@ -71,7 +71,7 @@ void single_run(const std::filesystem::path& scenario, const std::vector<std::st
   const LoadedScenario loaded = load_scenario_file(scenario.string(), overrides);
   run_scenario(loaded, folder);
   if (identify) identify_run(folder, IdentifyOptions{});
-  report_run(folder, /*process_noise_sweep=*/false);
+  report_run(folder);
 }
 
 // A folder for the reproduction: new, empty, or an earlier reproduction (then emptied of it).

@@ -15,8 +15,6 @@
 
 #include "estimators/identification.hpp"
 #include "estimators/snr_compensation.hpp"
-#include "sim/engine/closed_loop.hpp"
-#include "sim/engine/filter_scores.hpp"
 #include "sim/io/csv_table.hpp"
 #include "sim/io/gnuplot.hpp"
 #include "sim/io/lut_file.hpp"
@@ -298,7 +296,8 @@ std::string report_lut_study(const std::filesystem::path& dir, const nlohmann::j
 
 }  // namespace
 
-std::string report_run(const std::filesystem::path& dir, bool process_noise_sweep) {
+std::string report_run(const std::filesystem::path& dir,
+                       const ProcessNoiseSweep& process_noise_sweep) {
   {
     std::ifstream in(dir / "summary.json");
     if (in) {
@@ -381,18 +380,9 @@ std::string report_run(const std::filesystem::path& dir, bool process_noise_swee
         loaded.scenario.feedback.estimator < 0) {
       sweep = true;
       std::ofstream out(data / "sweep.dat");
-      for (int i = 0; i <= 16; ++i) {
-        const double fraction = std::pow(10.0, -4.0 + 5.0 * i / 16.0);  // 1e-4 … 10 × the run's
-        Scenario s = loaded.scenario;
-        for (auto& c : s.estimators) {
-          c.process_noise() *= fraction;
-        }
-        s.duration_ns = std::min<TimeNs>(
-            s.duration_ns, 21600LL * kNanosecondsPerSecond / s.sample_time_ns * s.sample_time_ns);
-        FilterScores scores(s);  // as summary.json scores the run
-        run_closed_loop(s, s.run_index, scores);
-        out << format_double(fraction);
-        for (const auto& e : scores.scores()) out << ' ' << format_double(e.error_deg.sigma());
+      for (const ProcessNoisePoint& point : process_noise_sweep(loaded.scenario)) {
+        out << format_double(point.fraction);
+        for (const double sigma : point.sigma_deg) out << ' ' << format_double(sigma);
         out << '\n';
       }
     }
