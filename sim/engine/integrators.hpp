@@ -15,19 +15,10 @@
 #include <string>
 
 #include "models/rigid_body.hpp"
+#include "sim/io/errors.hpp"
 #include "sim/scenario/scenario.hpp"
 
 namespace gpsatt {
-
-// A numerical failure of an integrator, with the simulated time at which it happened.
-class NumericalError : public std::runtime_error {
- public:
-  NumericalError(double t_s, const std::string& what) : std::runtime_error(what), t_s_(t_s) {}
-  double time_s() const { return t_s_; }
-
- private:
-  double t_s_;
-};
 
 struct IntegratorCounters {
   std::int64_t steps = 0;

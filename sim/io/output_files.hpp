@@ -10,13 +10,9 @@
 #include <string_view>
 #include <vector>
 
-namespace gpsatt {
+#include "sim/io/errors.hpp"
 
-// The output folder cannot be made or written: bad input (exit 2), found before any work.
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace gpsatt {
 
 class OutputFile {
  public:

@@ -20,14 +20,9 @@
 #include <vector>
 
 #include "estimators/enum_names.hpp"
+#include "sim/io/errors.hpp"
 
 namespace gpsatt {
-
-// Bad input: the message is complete ("file:line:column: error: ..."); the program exits 2.
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // Where each node of the document came from: the file, or a --set on the command line.
 class SourceMap {
