@@ -38,9 +38,19 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
   int gaps = 0;
   for (std::size_t row = 0; row < table.rows.size(); ++row) {
     const auto& f = table.rows[row];
+    // A field's number; an empty field is none (an invalid epoch, for the estimate only), and
+    // anything else that is not a finite number is an error at its line and column.
     const auto number = [&](int i, double& v) {
       const std::string& s = f[static_cast<std::size_t>(i)];
-      return !s.empty() && std::from_chars(s.data(), s.data() + s.size(), v).ec == std::errc();
+      if (s.empty()) return false;
+      const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+      if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) {
+        throw InputError(csv.string() + ":" + std::to_string(row + 2) + ":" +
+                         std::to_string(i + 1) +
+                         ": error: " + table.header[static_cast<std::size_t>(i)] + ": '" + s +
+                         "' is not a finite number");
+      }
+      return true;
     };
     double e = 0.0, t = 0.0, tt = 0.0;
     if (!number(truth, t) || !number(time, tt)) {
@@ -74,13 +84,31 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("gpsatt identify: error: ") + e.what());
   }
-  const GeneratorIdentification id =
-      identify_generator(error, T, options.segment_length, estimator);
+  // The stationarity check's segments need 32 samples for their Welch PSD of a quarter.
+  const int per_segment = static_cast<int>(
+      std::min(options.stationarity_segment_s / T, static_cast<double>(error.size() + 1)));
+  if (!(per_segment >= 32)) {
+    throw InputError("--stationarity-s: error: must span at least 32 samples (" +
+                     format_double(32.0 * T) + " s at this run's interval of " + format_double(T) +
+                     " s), got " + format_double(options.stationarity_segment_s));
+  }
+  GeneratorIdentification id;
+  StationarityCheck stat;
+  try {
+    id = identify_generator(error, T, options.segment_length, estimator);
+    stat = stationarity(error, T, per_segment, std::min(options.segment_length, per_segment / 4));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(csv.string() + ": error: the column " + options.column +
+                     " cannot be fitted: " + e.what());
+  }
   const FirstOrderFit fit = id.top.coloured;
+  if (!std::isfinite(fit.a) || !std::isfinite(fit.b) || !std::isfinite(id.top.white_std)) {
+    throw InputError(csv.string() + ": error: the column " + options.column +
+                     " cannot be fitted: the identified generator is not finite (a_mp " +
+                     format_double(fit.a) + ", b_mp " + format_double(fit.b / kDeg) +
+                     " deg); is its error against the truth all zero?");
+  }
   const FirstOrderFit scaled = rescale_frequency(fit, options.rescale_factor);
-  const int per_segment = static_cast<int>(options.stationarity_segment_s / T);
-  const StationarityCheck stat =
-      stationarity(error, T, per_segment, std::min(options.segment_length, per_segment / 4));
 
   std::ostringstream psd_csv;
   psd_csv << "frequency_hz,psd_rad2_per_hz,fitted_rad2_per_hz\n";
