@@ -89,11 +89,15 @@ add_dependencies(gpsatt_models gpsatt_check_layer_includes)
 add_library(gpsatt_sim STATIC
   sim/io/csv_table.cpp
   sim/io/gnuplot.cpp
+  sim/io/key_table.cpp
   sim/io/lut_file.cpp
   sim/io/output_files.cpp
   sim/io/statistics.cpp
   sim/io/yaml_reader.cpp
   sim/scenario/dispersion.cpp
+  sim/scenario/keys.cpp
+  sim/scenario/keys_gps.cpp
+  sim/scenario/scenario_filters.cpp
   sim/scenario/scenario_gps.cpp
   sim/scenario/scenario_loader.cpp
   sim/engine/closed_loop.cpp

@@ -35,8 +35,8 @@ inline constexpr std::array<EnumName<FilterType>, 4> kFilterTypeNames = {
      {FilterType::multipath_dynamical, "multipath_dynamical"}}};
 constexpr const char* to_string(FilterType t) { return name_of(kFilterTypeNames, t); }
 
-// The defaults, in the units a scenario gives them, once: the scenario loader, the README's key
-// reference and the struct below all take them from here.
+// The defaults, in the units a scenario gives them, once: the scenario's key table (and so the
+// loader and the reference) and the struct below all take them from here.
 struct AttitudeFilterDefaults {
   static constexpr double process_noise_std_deg = 0.01;  // kinematic, per sample
   static constexpr double process_noise_std_nm = 1e-3;   // dynamical
@@ -49,18 +49,6 @@ struct AttitudeFilterDefaults {
 };
 
 inline constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
-
-// The tunable process noise as a scenario (and tuned.yaml) gives it: the key, its unit, and
-// the factor from that unit to AttitudeFilterConfig's (rad per sample, or N m).
-struct ProcessNoiseKey {
-  const char* key;
-  const char* unit;
-  double to_config;
-};
-constexpr ProcessNoiseKey process_noise_key(FilterType t) {
-  return is_dynamical(t) ? ProcessNoiseKey{"process_noise_std_nm", "Nm", 1.0}
-                         : ProcessNoiseKey{"process_noise_std_deg", "deg", kRadPerDeg};
-}
 
 struct AttitudeFilterConfig {
   std::string name;

@@ -32,6 +32,7 @@ add_executable(test_sim
   sim/test_closed_loop_truth.cpp
   sim/test_estimators_loop.cpp
   sim/test_gps_chain.cpp
+  sim/test_keys.cpp
   sim/test_lut_file.cpp
   sim/test_lut_loop.cpp
   sim/test_scenario_loader.cpp

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "sim/io/key_table.hpp"
+
 namespace gpsatt {
 namespace {
 
@@ -104,8 +106,13 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 }
 
 MapReader::MapReader(const YAML::Node& node, std::string path, const SourceMap& sources,
-                     YAML::Node resolved)
-    : node_(node), path_(std::move(path)), sources_(&sources), resolved_(resolved) {
+                     YAML::Node resolved, const KeyTable* keys, std::string schema)
+    : node_(node),
+      path_(std::move(path)),
+      sources_(&sources),
+      resolved_(resolved),
+      keys_(keys),
+      schema_(std::move(schema)) {
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
     throw InputError(sources_->locate(path_, node_.Mark()) +
                      ": error: " + (path_.empty() ? "the scenario" : path_) +
@@ -188,15 +195,21 @@ double MapReader::parse_number(std::string_view key, const YAML::Node& node, Bou
   return value;
 }
 
-double MapReader::number(std::string_view key, double fallback, Bounds bounds) {
+double MapReader::number(std::string_view key, std::optional<double> fallback,
+                         std::optional<Bounds> given_bounds) {
+  const KeySpec* k = spec(key, KeyType::number);
+  const Bounds bounds = resolve_bounds(k, given_bounds);
+  double value = resolve_default(k, fallback, k ? k->number : 0.0, 0.0);
   asked_.emplace_back(key);
-  double value = fallback;
   if (has(key)) value = parse_number(key, scalar(key), bounds);
   record(key, format_double(value));
   return value;
 }
 
-double MapReader::required_number(std::string_view key, Bounds bounds) {
+double MapReader::required_number(std::string_view key, std::optional<Bounds> given_bounds) {
+  const KeySpec* k = spec(key, KeyType::number);
+  check_required(k);
+  const Bounds bounds = resolve_bounds(k, given_bounds);
   asked_.emplace_back(key);
   if (!has(key)) fail(key, "missing required key '" + std::string(key) + "' (a number)");
   const double value = parse_number(key, scalar(key), bounds);
@@ -204,9 +217,13 @@ double MapReader::required_number(std::string_view key, Bounds bounds) {
   return value;
 }
 
-std::int64_t MapReader::integer(std::string_view key, std::int64_t fallback, Bounds bounds) {
+std::int64_t MapReader::integer(std::string_view key, std::optional<std::int64_t> fallback,
+                                std::optional<Bounds> given_bounds) {
+  const KeySpec* k = spec(key, KeyType::integer);
+  const Bounds bounds = resolve_bounds(k, given_bounds);
+  std::int64_t value =
+      resolve_default<std::int64_t>(k, fallback, k ? static_cast<std::int64_t>(k->number) : 0, 0);
   asked_.emplace_back(key);
-  std::int64_t value = fallback;
   if (has(key)) {
     const std::string text = scalar(key).Scalar();
     const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
@@ -222,6 +239,7 @@ std::int64_t MapReader::integer(std::string_view key, std::int64_t fallback, Bou
 }
 
 std::optional<std::uint64_t> MapReader::optional_unsigned(std::string_view key) {
+  spec(key, KeyType::integer);
   asked_.emplace_back(key);
   if (!has(key)) return std::nullopt;
   const std::string text = scalar(key).Scalar();
@@ -234,9 +252,12 @@ std::optional<std::uint64_t> MapReader::optional_unsigned(std::string_view key) 
   return value;
 }
 
-std::array<double, 3> MapReader::vector3(std::string_view key, std::array<double, 3> fallback) {
+std::array<double, 3> MapReader::vector3(std::string_view key,
+                                         std::optional<std::array<double, 3>> fallback) {
+  const KeySpec* k = spec(key, KeyType::vector3);
+  std::array<double, 3> value =
+      resolve_default(k, fallback, k ? k->vector : std::array<double, 3>{}, {});
   asked_.emplace_back(key);
-  std::array<double, 3> value = fallback;
   if (has(key)) {
     const YAML::Node& n = node_;
     const YAML::Node list = n[std::string(key)];
@@ -256,6 +277,7 @@ std::array<double, 3> MapReader::vector3(std::string_view key, std::array<double
 }
 
 std::string MapReader::required_path(std::string_view key) {
+  spec(key, KeyType::path);
   asked_.emplace_back(key);
   if (!has(key)) fail(key, "missing required key '" + std::string(key) + "' (a file name)");
   const std::string given = scalar(key).Scalar();
@@ -269,9 +291,10 @@ std::string MapReader::required_path(std::string_view key) {
   return absolute;
 }
 
-bool MapReader::flag(std::string_view key, bool fallback) {
+bool MapReader::flag(std::string_view key, std::optional<bool> fallback) {
+  const KeySpec* k = spec(key, KeyType::flag);
+  bool value = resolve_default(k, fallback, k ? k->number != 0.0 : false, false);
   asked_.emplace_back(key);
-  bool value = fallback;
   if (has(key)) {
     const std::string text = lower(scalar(key).Scalar());
     if (text == "true" || text == "yes" || text == "on") {
@@ -286,15 +309,18 @@ bool MapReader::flag(std::string_view key, bool fallback) {
   return value;
 }
 
-std::string MapReader::text(std::string_view key, std::string_view fallback) {
+std::string MapReader::text(std::string_view key, std::optional<std::string_view> fallback) {
+  const KeySpec* k = spec(key, KeyType::text);
+  std::string value(
+      resolve_default(k, fallback, k ? std::string_view(k->text) : std::string_view(), {}));
   asked_.emplace_back(key);
-  std::string value(fallback);
   if (has(key)) value = scalar(key).Scalar();
   record(key, value);
   return value;
 }
 
 std::string MapReader::required_text(std::string_view key) {
+  check_required(spec(key, KeyType::text));
   asked_.emplace_back(key);
   if (!has(key)) fail(key, "missing required key '" + std::string(key) + "'");
   std::string value = scalar(key).Scalar();
@@ -311,10 +337,12 @@ std::string join_options(const std::vector<std::string>& options) {
 }
 }  // namespace
 
-std::string MapReader::choice(std::string_view key, std::string_view fallback,
-                              const std::vector<std::string>& options) {
+std::string MapReader::choice(std::string_view key, std::optional<std::string_view> fallback) {
+  const KeySpec* k = spec(key, KeyType::choice);
+  if (k == nullptr) throw std::logic_error("a choice is read with a key table");
+  const std::vector<std::string>& options = k->choices;
+  std::string value(resolve_default(k, fallback, std::string_view(k->text), {}));
   asked_.emplace_back(key);
-  std::string value(fallback);
   if (has(key)) value = scalar(key).Scalar();
   if (std::find(options.begin(), options.end(), value) == options.end()) {
     fail(key, "must be one of " + join_options(options) + ", got '" + value + "'");
@@ -323,17 +351,27 @@ std::string MapReader::choice(std::string_view key, std::string_view fallback,
   return value;
 }
 
-std::string MapReader::required_choice(std::string_view key,
-                                       const std::vector<std::string>& options) {
+std::string MapReader::required_choice(std::string_view key) {
+  const KeySpec* k = spec(key, KeyType::choice);
+  if (k == nullptr) throw std::logic_error("a choice is read with a key table");
+  check_required(k);
+  const std::vector<std::string>& options = k->choices;
   if (!has(key)) {
     asked_.emplace_back(key);
     fail(key,
          "missing required key '" + std::string(key) + "' (one of " + join_options(options) + ")");
   }
-  return choice(key, options.front(), options);
+  asked_.emplace_back(key);
+  const std::string value = scalar(key).Scalar();
+  if (std::find(options.begin(), options.end(), value) == options.end()) {
+    fail(key, "must be one of " + join_options(options) + ", got '" + value + "'");
+  }
+  record(key, value);
+  return value;
 }
 
 MapReader MapReader::map(std::string_view key) {
+  spec(key, KeyType::section);
   asked_.emplace_back(key);
   YAML::Node sub_resolved(YAML::NodeType::Map);
   resolved_[std::string(key)] = sub_resolved;
@@ -346,10 +384,12 @@ MapReader MapReader::map(std::string_view key) {
   if (child.IsDefined() && !child.IsNull() && !child.IsMap()) {
     fail(key, "expected a map of keys, got " + node_kind(child));
   }
-  return MapReader(child, key_path(key), *sources_, resolved_[std::string(key)]);
+  return MapReader(child, key_path(key), *sources_, resolved_[std::string(key)], keys_,
+                   schema_of(key));
 }
 
 std::vector<MapReader> MapReader::list(std::string_view key) {
+  spec(key, KeyType::list);
   asked_.emplace_back(key);
   YAML::Node sequence(YAML::NodeType::Sequence);
   resolved_[std::string(key)] = sequence;
@@ -368,7 +408,8 @@ std::vector<MapReader> MapReader::list(std::string_view key) {
     }
     YAML::Node item(YAML::NodeType::Map);
     resolved_sequence.push_back(item);
-    items.emplace_back(given[i], item_path, *sources_, resolved_sequence[i]);
+    items.emplace_back(given[i], item_path, *sources_, resolved_sequence[i], keys_,
+                       schema_of(key) + "[]");
   }
   return items;
 }

@@ -1,9 +1,11 @@
 // Reading YAML into typed values with the location of every mistake.
 //
-// A MapReader is asked for each key it knows (with its default and range); what it was given
-// but never asked for is an unknown key, reported with the nearest known one. Every value
-// read, defaults included, is written into a "resolved" tree, so the resolved scenario that a
-// run writes out reproduces the run alone.
+// A MapReader is asked for each key it knows; what it was given but never asked for is an
+// unknown key, reported with the nearest known one. Given a key table (sim/io/key_table.hpp),
+// it takes each key's default, range and choices from the table; without one (a small map
+// such as a distribution's parameters) the caller gives them. Every value read, defaults
+// included, is written into a "resolved" tree, so the resolved scenario that a run writes out
+// reproduces the run alone.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -53,12 +55,16 @@ struct Bounds {
   bool lo_open = false;
   bool hi_open = false;
 
-  static Bounds any() { return {}; }
-  static Bounds positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-  static Bounds non_negative() { return {0.0, std::numeric_limits<double>::infinity()}; }
-  static Bounds closed(double a, double b) { return {a, b, false, false}; }
-  static Bounds open(double a, double b) { return {a, b, true, true}; }
-  static Bounds at_least(double a) { return {a, std::numeric_limits<double>::infinity()}; }
+  static constexpr Bounds any() { return {}; }
+  static constexpr Bounds positive() {
+    return {0.0, std::numeric_limits<double>::infinity(), true, false};
+  }
+  static constexpr Bounds non_negative() { return {0.0, std::numeric_limits<double>::infinity()}; }
+  static constexpr Bounds closed(double a, double b) { return {a, b, false, false}; }
+  static constexpr Bounds open(double a, double b) { return {a, b, true, true}; }
+  static constexpr Bounds at_least(double a) {
+    return {a, std::numeric_limits<double>::infinity()};
+  }
   bool contains(double v) const;
   std::string describe() const;
 };
@@ -87,33 +93,54 @@ E value_named(const std::array<EnumName<E>, N>& names, std::string_view name) {
   return names.front().value;
 }
 
+class KeyTable;
+struct KeySpec;
+enum class KeyType;
+
 class MapReader {
  public:
   // `node` may be undefined or null (an absent optional section): it reads as an empty map.
-  MapReader(const YAML::Node& node, std::string path, const SourceMap& sources,
-            YAML::Node resolved);
+  // With `keys`, every key asked for is looked up in the table under `schema` (the section's
+  // path there: "controller", "estimators[]").
+  MapReader(const YAML::Node& node, std::string path, const SourceMap& sources, YAML::Node resolved,
+            const KeyTable* keys = nullptr, std::string schema = "");
 
-  double number(std::string_view key, double fallback, Bounds bounds = Bounds::any());
-  double required_number(std::string_view key, Bounds bounds = Bounds::any());
-  std::int64_t integer(std::string_view key, std::int64_t fallback, Bounds bounds = Bounds::any());
-  bool flag(std::string_view key, bool fallback);
-  std::string text(std::string_view key, std::string_view fallback);
+  // A default is given here only where the table says it is computed (or without a table);
+  // a range only where the table says it depends on other keys (or without a table, where
+  // none means any finite value). Anything else is a programming error (std::logic_error).
+  double number(std::string_view key, std::optional<double> fallback = {},
+                std::optional<Bounds> bounds = {});
+  double required_number(std::string_view key, std::optional<Bounds> bounds = {});
+  std::int64_t integer(std::string_view key, std::optional<std::int64_t> fallback = {},
+                       std::optional<Bounds> bounds = {});
+  bool flag(std::string_view key, std::optional<bool> fallback = {});
+  std::string text(std::string_view key, std::optional<std::string_view> fallback = {});
   std::string required_text(std::string_view key);
-  std::string choice(std::string_view key, std::string_view fallback,
-                     const std::vector<std::string>& options);
-  std::string required_choice(std::string_view key, const std::vector<std::string>& options);
-  // The same among an enum's names (its table beside the enum), returned as the enum.
+  // Among the table's choices (in its order, as messages list them).
+  std::string choice(std::string_view key, std::optional<std::string_view> fallback = {});
+  std::string required_choice(std::string_view key);
+  // The same among an enum's names (its table beside the enum, which the key table's choices
+  // must equal), returned as the enum.
   template <class E, std::size_t N>
-  E enum_choice(std::string_view key, E fallback, const std::array<EnumName<E>, N>& names) {
-    return value_named(names, choice(key, name_of(names, fallback), names_of(names)));
+  E enum_choice(std::string_view key, const std::array<EnumName<E>, N>& names) {
+    check_choices(key, names_of(names));
+    return value_named(names, choice(key));
+  }
+  // Where the key table says the default is computed: this one.
+  template <class E, std::size_t N>
+  E enum_choice(std::string_view key, const std::array<EnumName<E>, N>& names, E fallback) {
+    check_choices(key, names_of(names));
+    return value_named(names, choice(key, name_of(names, fallback)));
   }
   template <class E, std::size_t N>
   E required_enum(std::string_view key, const std::array<EnumName<E>, N>& names) {
-    return value_named(names, required_choice(key, names_of(names)));
+    check_choices(key, names_of(names));
+    return value_named(names, required_choice(key));
   }
   std::optional<std::uint64_t> optional_unsigned(std::string_view key);
   // A list of three numbers, e.g. a position [x, y, z].
-  std::array<double, 3> vector3(std::string_view key, std::array<double, 3> fallback);
+  std::array<double, 3> vector3(std::string_view key,
+                                std::optional<std::array<double, 3>> fallback = {});
   // A file name, relative to the scenario file's folder; recorded as an absolute path.
   std::string required_path(std::string_view key);
 
@@ -121,9 +148,12 @@ class MapReader {
   // An optional list of maps (absent: empty).
   std::vector<MapReader> list(std::string_view key);
 
+  // The entry of a list is of this type: its keys are looked up under "list[type=TYPE]" first.
+  void variant(std::string_view type);
+
   bool has(std::string_view key) const;
   // A key this reader accepts but another part reads (e.g. `sweep`, for gpsatt sweep).
-  void skip(std::string_view key) { asked_.emplace_back(key); }
+  void skip(std::string_view key);
   // Reports the first key that was given but never asked for. Call after every question.
   void finish();
 
@@ -137,12 +167,19 @@ class MapReader {
   YAML::Node scalar(std::string_view key) const;  // the key's node, checked to be a scalar
   void record(std::string_view key, const std::string& value);
   double parse_number(std::string_view key, const YAML::Node& node, Bounds bounds) const;
+  // The key's entry in the table (nullptr without a table), checked to be of this type.
+  const KeySpec* spec(std::string_view key, KeyType type) const;
+  void check_choices(std::string_view key, const std::vector<std::string>& names) const;
+  std::string schema_of(std::string_view key) const;
 
   YAML::Node node_;
   std::string path_;
   const SourceMap* sources_;
   YAML::Node resolved_;
   std::vector<std::string> asked_;
+  const KeyTable* keys_ = nullptr;
+  std::string schema_;
+  std::string variant_schema_;
 };
 
 }  // namespace gpsatt

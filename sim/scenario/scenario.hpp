@@ -1,13 +1,16 @@
 // A scenario as typed configuration: what the YAML file says, in SI units and radians.
-// The README's scenario reference lists every key with its unit, default and range.
+// Every key with its unit, default and range: the key table, sim/scenario/keys.cpp (printed by
+// `gpsatt keys` into scenarios/REFERENCE.md).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "estimators/attitude_feedback.hpp"
 #include "estimators/attitude_filters.hpp"
+#include "estimators/enum_names.hpp"
 #include "estimators/gps_attitude.hpp"
 #include "estimators/lut_builder.hpp"
 #include "models/antenna.hpp"
@@ -38,6 +41,15 @@ struct IntegratorConfig {
   int erk_steps_per_sample = 1;
 };
 
+inline constexpr std::array<EnumName<IntegratorConfig::Method>, 4> kIntegratorMethodNames = {
+    {{IntegratorConfig::Method::adams, "adams"},
+     {IntegratorConfig::Method::bdf, "bdf"},
+     {IntegratorConfig::Method::erk, "erk"},
+     {IntegratorConfig::Method::exact, "exact"}}};
+inline constexpr std::array<EnumName<IntegratorConfig::Formulation>, 2> kFormulationNames = {
+    {{IntegratorConfig::Formulation::deviation, "deviation"},
+     {IntegratorConfig::Formulation::restart, "restart"}}};
+
 struct FeedbackConfig {
   AttitudeSensorParams sensor;
   RateSource rate_source = RateSource::sensor;
@@ -52,6 +64,13 @@ struct RawAttitudeConfig {
   Source source = Source::none;
   RawAttitudeSensorParams statistical;
 };
+
+inline constexpr std::array<EnumName<RawAttitudeConfig::Source>, 3> kRawAttitudeSourceNames = {
+    {{RawAttitudeConfig::Source::none, "none"},
+     {RawAttitudeConfig::Source::gps, "gps"},
+     {RawAttitudeConfig::Source::statistical, "statistical"}}};
+inline constexpr std::array<EnumName<ReflectorFrame>, 2> kReflectorFrameNames = {
+    {{ReflectorFrame::site, "site"}, {ReflectorFrame::body, "body"}}};
 
 struct OutputConfig {
   bool timeseries = true;

@@ -15,62 +15,57 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 Eigen::Vector3d to_vector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
-Eigen::Vector3d unit_vector(MapReader& r, const char* key, std::array<double, 3> fallback) {
-  const Eigen::Vector3d v = to_vector(r.vector3(key, fallback));
+Eigen::Vector3d unit_vector(MapReader& r, const char* key) {
+  const Eigen::Vector3d v = to_vector(r.vector3(key));
   if (v.norm() < 1e-9) r.fail(key, "must not be the zero vector");
   return v.normalized();
 }
 
-ReflectorFrame read_frame(MapReader& r, const char* fallback) {
-  return r.choice("frame", fallback, {"site", "body"}) == "site" ? ReflectorFrame::site
-                                                                 : ReflectorFrame::body;
-}
-
 void read_multipath(MapReader& top, MultipathParams& m) {
   for (MapReader& item : top.list("multipath")) {
-    const std::string type = item.required_choice(
-        "type", {"preset", "plane", "point", "phase_ar1", "attitude_ar1", "recorded"});
+    const std::string type = item.required_choice("type");
+    item.variant(type);
     if (type == "preset") {
-      const std::string name = item.required_choice("name", {"estec_facility", "leo_spacecraft"});
+      const std::string name = item.required_choice("name");
       const MultipathParams preset =
           name == "estec_facility" ? estec_facility_reflectors() : leo_spacecraft_reflectors();
       m.planes.insert(m.planes.end(), preset.planes.begin(), preset.planes.end());
       m.points.insert(m.points.end(), preset.points.begin(), preset.points.end());
     } else if (type == "plane") {
       PlaneReflector p;
-      p.frame = read_frame(item, "site");
-      p.center = to_vector(item.vector3("center_m", {0, 0, 0}));
-      p.normal = unit_vector(item, "normal", {0, 0, 1});
-      const Eigen::Vector3d u = unit_vector(item, "axis_u", {1, 0, 0});
+      p.frame = item.enum_choice("frame", kReflectorFrameNames);
+      p.center = to_vector(item.vector3("center_m"));
+      p.normal = unit_vector(item, "normal");
+      const Eigen::Vector3d u = unit_vector(item, "axis_u");
       if (std::abs(u.dot(p.normal)) > 1e-6) item.fail("axis_u", "must be perpendicular to normal");
       p.axis_u = u;
-      p.half_u_m = item.number("half_u_m", 1.0, Bounds::positive());
-      p.half_v_m = item.number("half_v_m", 1.0, Bounds::positive());
-      p.coefficient = item.number("coefficient", 0.1, Bounds::closed(0.0, 1.0));
-      p.phase_rad = item.number("phase_deg", 180.0) * kDeg;
+      p.half_u_m = item.number("half_u_m");
+      p.half_v_m = item.number("half_v_m");
+      p.coefficient = item.number("coefficient");
+      p.phase_rad = item.number("phase_deg") * kDeg;
       m.planes.push_back(p);
     } else if (type == "point") {
       PointScatterer p;
-      p.frame = read_frame(item, "site");
-      p.position = to_vector(item.vector3("position_m", {1, 0, 0}));
-      p.coefficient = item.number("coefficient", 0.05, Bounds::closed(0.0, 1.0));
-      p.phase_rad = item.number("phase_deg", 0.0) * kDeg;
+      p.frame = item.enum_choice("frame", kReflectorFrameNames);
+      p.position = to_vector(item.vector3("position_m"));
+      p.coefficient = item.number("coefficient");
+      p.phase_rad = item.number("phase_deg") * kDeg;
       m.points.push_back(p);
     } else if (type == "phase_ar1") {
       // b in degrees of differential phase; the model works in cycles.
       Ar1Params p;
-      p.a = item.number("a_mp", 0.98, Bounds::open(-1.0, 1.0));
-      p.b = item.number("b_mp_deg", 1.0, Bounds::non_negative()) / 360.0;
+      p.a = item.number("a_mp");
+      p.b = item.number("b_mp_deg") / 360.0;
       m.phase_ar1.push_back(p);
     } else if (type == "attitude_ar1") {
       Ar1Params p;
-      p.a = item.number("a_mp", 0.98, Bounds::open(-1.0, 1.0));
-      p.b = item.number("b_mp_deg", 0.044, Bounds::non_negative()) * kDeg;
+      p.a = item.number("a_mp");
+      p.b = item.number("b_mp_deg") * kDeg;
       m.attitude_ar1.push_back(p);
     } else {
       const std::string path = item.required_path("file");
-      const double scale = item.number("time_scale", 1.0, Bounds::positive());
-      const bool wrap = item.flag("wrap", true);
+      const double scale = item.number("time_scale");
+      const bool wrap = item.flag("wrap");
       try {
         m.recorded.push_back(read_recorded_stream(path, scale, wrap));
       } catch (const DataFileError& e) {
@@ -160,25 +155,25 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
   {
     MapReader start = gps.map("start");
     if (start.has("date")) {
-      const std::string date = start.text("date", "");
+      const std::string date = start.text("date");
       const auto t = gps_time_from_utc(date);
       if (!t) start.fail("date", "expected a UTC date YYYY-MM-DDTHH:MM:SS from 1980-01-06 on");
       g.start_week = t->week;
       g.start_tow_s = t->seconds_of_week;
     } else {
-      g.start_week = static_cast<int>(start.integer("week", 2086, Bounds::closed(0, 1e5)));
-      g.start_tow_s = start.number("tow_s", 0.0, Bounds{0.0, 604800.0, false, true});
+      g.start_week = static_cast<int>(start.integer("week"));
+      g.start_tow_s = start.number("tow_s");
     }
     start.finish();
   }
   {
     MapReader c = gps.map("constellation");
-    const std::string source = c.choice("source", "builtin", {"builtin", "yuma", "sem"});
+    const std::string source = c.choice("source");
     if (source == "builtin") {
       // Its reference epoch: gps.start unless given (a later day of the same sky, as the
       // look-up-table study's apply day, keeps the survey's).
-      const int week = static_cast<int>(c.integer("week", g.start_week, Bounds::closed(0, 1e5)));
-      const double toa = c.number("toa_s", g.start_tow_s, Bounds{0.0, 604800.0, false, true});
+      const int week = static_cast<int>(c.integer("week", g.start_week));
+      const double toa = c.number("toa_s", g.start_tow_s);
       g.almanac = walker_constellation(week, toa);
     } else {
       const std::string path = c.required_path("file");
@@ -202,43 +197,39 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
   }
   {
     MapReader p = gps.map("platform");
-    const std::string type = p.choice("type", "leo", {"leo", "ground"});
-    g.antennas_follow_reference = p.choice("attitude", type == "ground" ? "reference" : "truth",
-                                           {"truth", "reference"}) == "reference";
+    const std::string type = p.choice("type");
+    g.antennas_follow_reference =
+        p.choice("attitude", type == "ground" ? "reference" : "truth") == "reference";
+    p.variant(type);
     if (type == "ground") {
       g.platform.kind = PlatformParams::Kind::ground;
       // The ESTEC GPS test facility, Noordwijk.
-      g.platform.site.latitude_rad =
-          p.number("latitude_deg", 52.2183, Bounds::closed(-90, 90)) * kDeg;
-      g.platform.site.longitude_rad =
-          p.number("longitude_deg", 4.4203, Bounds::closed(-180, 360)) * kDeg;
-      g.platform.site.height_m = p.number("height_m", 45.0, Bounds::closed(-500, 1e5));
-      g.platform.table_height_m = p.number("table_height_m", 1.3, Bounds::closed(0, 1000));
-      g.mount.heading_rad = p.number("heading_deg", 0.0) * kDeg;
-      g.mount.inner_tilt_rad = p.number("inner_tilt_deg", 0.0) * kDeg;
+      g.platform.site.latitude_rad = p.number("latitude_deg") * kDeg;
+      g.platform.site.longitude_rad = p.number("longitude_deg") * kDeg;
+      g.platform.site.height_m = p.number("height_m");
+      g.platform.table_height_m = p.number("table_height_m");
+      g.mount.heading_rad = p.number("heading_deg") * kDeg;
+      g.mount.inner_tilt_rad = p.number("inner_tilt_deg") * kDeg;
     } else {
       g.platform.kind = PlatformParams::Kind::leo;
-      g.platform.orbit.altitude_m =
-          p.number("altitude_km", 800.0, Bounds::closed(150, 20000)) * 1e3;
-      g.platform.orbit.inclination_rad =
-          p.number("inclination_deg", 98.6, Bounds::closed(0, 180)) * kDeg;
-      g.platform.orbit.raan_rad = p.number("raan_deg", 0.0) * kDeg;
-      g.platform.orbit.argument_of_latitude_rad = p.number("argument_of_latitude_deg", 0.0) * kDeg;
-      g.platform.earth_margin_m = p.number("earth_margin_km", 100.0, Bounds::non_negative()) * 1e3;
+      g.platform.orbit.altitude_m = p.number("altitude_km") * 1e3;
+      g.platform.orbit.inclination_rad = p.number("inclination_deg") * kDeg;
+      g.platform.orbit.raan_rad = p.number("raan_deg") * kDeg;
+      g.platform.orbit.argument_of_latitude_rad = p.number("argument_of_latitude_deg") * kDeg;
+      g.platform.earth_margin_m = p.number("earth_margin_km") * 1e3;
     }
     p.finish();
   }
   {
     MapReader a = gps.map("antennas");
-    g.antennas.position_body[0] = to_vector(a.vector3("antenna1_m", {0.5, 0.0, 0.0}));
-    g.antennas.position_body[1] = to_vector(a.vector3("antenna2_m", {-0.5, 0.0, 0.0}));
+    g.antennas.position_body[0] = to_vector(a.vector3("antenna1_m"));
+    g.antennas.position_body[1] = to_vector(a.vector3("antenna2_m"));
     if (g.antennas.baseline_body().norm() < 1e-3)
       a.fail("antenna2_m", "the baseline must be longer than 1 mm");
-    g.antennas.elevation_mask_rad =
-        a.number("elevation_mask_deg", 10.0, Bounds::closed(-10, 89)) * kDeg;
-    g.antennas.cn0_zenith_dbhz = a.number("cn0_zenith_dbhz", 50.0, Bounds::closed(20, 70));
-    g.antennas.gain_roll_off_db = a.number("gain_roll_off_db", 10.0, Bounds::closed(0, 40));
-    g.antennas.line_bias_m = a.number("line_bias_mm", 0.0) * 1e-3;
+    g.antennas.elevation_mask_rad = a.number("elevation_mask_deg") * kDeg;
+    g.antennas.cn0_zenith_dbhz = a.number("cn0_zenith_dbhz");
+    g.antennas.gain_roll_off_db = a.number("gain_roll_off_db");
+    g.antennas.line_bias_m = a.number("line_bias_mm") * 1e-3;
     a.finish();
   }
   gps.finish();
@@ -246,50 +237,47 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
   read_multipath(top, g.multipath);
 
   MapReader r = top.map("receiver");
-  g.receiver.phase_noise_std_m = r.number("phase_noise_std_mm", 2.5, Bounds::non_negative()) * 1e-3;
-  g.receiver.cn0_noise_std_db = r.number("cn0_noise_std_db", 0.3, Bounds::non_negative());
-  g.receiver.cn0_resolution_db = r.number("cn0_resolution_db", 0.25, Bounds::non_negative());
-  g.receiver.cycle_slip_probability = r.number("cycle_slip_probability", 0.0, Bounds::closed(0, 1));
-  g.receiver.channels =
-      static_cast<int>(r.integer("channels", 12, Bounds::closed(1, kMaxTrackedSatellites)));
+  g.receiver.phase_noise_std_m = r.number("phase_noise_std_mm") * 1e-3;
+  g.receiver.cn0_noise_std_db = r.number("cn0_noise_std_db");
+  g.receiver.cn0_resolution_db = r.number("cn0_resolution_db");
+  g.receiver.cycle_slip_probability = r.number("cycle_slip_probability");
+  g.receiver.channels = static_cast<int>(r.integer("channels"));
   {
     MapReader s = r.map("software");
     GpsAttitudeConfig& c = g.software;
     // The software's nominal geometry: by default the antennas' and the platform's.
-    c.baseline_body = to_vector(
-        s.vector3("baseline_m", {g.antennas.baseline_body().x(), g.antennas.baseline_body().y(),
-                                 g.antennas.baseline_body().z()}));
+    c.baseline_body =
+        to_vector(s.vector3("baseline_m", std::array<double, 3>{g.antennas.baseline_body().x(),
+                                                                g.antennas.baseline_body().y(),
+                                                                g.antennas.baseline_body().z()}));
     if (c.baseline_body.norm() < 1e-3) s.fail("baseline_m", "must be longer than 1 mm");
     c.mount = g.mount;
-    c.three_dimensional =
-        s.choice("solution", "single_axis", {"single_axis", "baseline_3d"}) == "baseline_3d";
-    c.estimate_line_bias = s.flag("estimate_line_bias", false);
-    c.max_adop = s.number("max_adop", 20.0, Bounds::positive());
+    c.three_dimensional = s.choice("solution") == "baseline_3d";
+    c.estimate_line_bias = s.flag("estimate_line_bias");
+    c.max_adop = s.number("max_adop");
     {
       MapReader b = s.map("line_bias");
       c.line_bias_mode =
-          b.enum_choice("mode",
+          b.enum_choice("mode", kLineBiasModeNames,
                         g.platform.kind == PlatformParams::Kind::ground ? LineBiasMode::self_survey
-                                                                        : LineBiasMode::none,
-                        kLineBiasModeNames);
-      c.known_line_bias_cycles = b.number("known_mm", 0.0) * 1e-3 / kL1WavelengthM;
-      c.survey_duration_s = b.number("survey_duration_s", 3600.0, Bounds::non_negative());
-      c.survey_theta_rad = b.number("survey_attitude_deg", 0.0) * kDeg;
+                                                                        : LineBiasMode::none);
+      c.known_line_bias_cycles = b.number("known_mm") * 1e-3 / kL1WavelengthM;
+      c.survey_duration_s = b.number("survey_duration_s");
+      c.survey_theta_rad = b.number("survey_attitude_deg") * kDeg;
       b.finish();
     }
-    c.attitude_known = s.flag("attitude_known", false);
+    c.attitude_known = s.flag("attitude_known");
     {
       MapReader l = s.map("lut");
       LutConfig& t = c.lut;
       if (l.has("file")) {
         t.table = std::make_shared<const MultipathTable>(read_table(l.required_path("file")));
       }
-      t.interpolation =
-          l.enum_choice("interpolation", LutInterpolation::bilinear, kLutInterpolationNames);
-      t.lookup_at_known_attitude = l.choice("lookup", "estimate", {"estimate", "known"}) == "known";
-      t.iterate = l.flag("iterate", true);
-      t.max_iterations = static_cast<int>(l.integer("max_iterations", 10, Bounds::closed(1, 100)));
-      t.tolerance_rad = l.number("tolerance_deg", 1e-4, Bounds::positive()) * kDeg;
+      t.interpolation = l.enum_choice("interpolation", kLutInterpolationNames);
+      t.lookup_at_known_attitude = l.choice("lookup") == "known";
+      t.iterate = l.flag("iterate");
+      t.max_iterations = static_cast<int>(l.integer("max_iterations"));
+      t.tolerance_rad = l.number("tolerance_deg") * kDeg;
       if (t.table && c.three_dimensional) {
         l.fail("file", "look-up-table compensation needs the single-axis solution");
       }
@@ -297,38 +285,29 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     }
     {
       MapReader m = s.map("snr");
-      // Each key's default is SnrConfig's own (the offset threshold's in degrees here).
+      // Each key's default is SnrConfig's own, through the key table.
       SnrConfig& t = c.snr;
-      t.enabled = m.flag("enabled", t.enabled);
-      t.scaling = m.enum_choice("scaling", SnrScaling::automatic, kSnrScalingNames);
-      t.derivative = m.enum_choice("derivative", SnrDerivative::kalman, kSnrDerivativeNames);
-      t.kalman_order =
-          static_cast<int>(m.integer("kalman_order", t.kalman_order, Bounds::closed(2, 3)));
-      t.jerk_psd = m.number("jerk_psd", t.jerk_psd, Bounds::positive());
-      t.k_jerk_psd = m.number("k_jerk_psd", t.k_jerk_psd, Bounds::positive());
-      t.window_samples =
-          static_cast<int>(m.integer("window_samples", t.window_samples, Bounds::closed(3, 1024)));
-      t.settle_samples = static_cast<int>(
-          m.integer("settle_samples", t.settle_samples, Bounds::closed(1, 100000)));
-      t.cn0_noise_db =
-          m.number("cn0_noise_db", g.receiver.cn0_noise_std_db, Bounds::non_negative());
-      t.cn0_resolution_db =
-          m.number("cn0_resolution_db", g.receiver.cn0_resolution_db, Bounds::non_negative());
+      t.enabled = m.flag("enabled");
+      t.scaling = m.enum_choice("scaling", kSnrScalingNames);
+      t.derivative = m.enum_choice("derivative", kSnrDerivativeNames);
+      t.kalman_order = static_cast<int>(m.integer("kalman_order"));
+      t.jerk_psd = m.number("jerk_psd");
+      t.k_jerk_psd = m.number("k_jerk_psd");
+      t.window_samples = static_cast<int>(m.integer("window_samples"));
+      t.settle_samples = static_cast<int>(m.integer("settle_samples"));
+      t.cn0_noise_db = m.number("cn0_noise_db", g.receiver.cn0_noise_std_db);
+      t.cn0_resolution_db = m.number("cn0_resolution_db", g.receiver.cn0_resolution_db);
       if (t.cn0_noise_db == 0.0 && t.cn0_resolution_db == 0.0) {
         m.fail("cn0_noise_db", "the differentiator needs a non-zero C/N0 noise or resolution");
       }
-      t.k_abs = m.number("k_abs", t.k_abs, Bounds::positive());
-      t.regression_samples = static_cast<int>(
-          m.integer("regression_samples", t.regression_samples, Bounds::closed(10, 10000)));
-      t.smoothing_s = m.number("smoothing_s", t.smoothing_s, Bounds::non_negative());
-      t.regression = m.enum_choice("regression", SnrRegression::joint, kSnrRegressionNames);
-      t.lead = m.flag("lead", t.lead);
-      t.joint_memory_samples =
-          m.number("joint_memory_samples", t.joint_memory_samples, Bounds::closed(10.0, 100000.0));
-      t.classifier.min_correlation =
-          m.number("min_correlation", t.classifier.min_correlation, Bounds::closed(0.0, 1.0));
-      t.classifier.offset_threshold_cycles =
-          m.number("offset_threshold_deg", 2.0, Bounds::non_negative()) / 360.0;
+      t.k_abs = m.number("k_abs");
+      t.regression_samples = static_cast<int>(m.integer("regression_samples"));
+      t.smoothing_s = m.number("smoothing_s");
+      t.regression = m.enum_choice("regression", kSnrRegressionNames);
+      t.lead = m.flag("lead");
+      t.joint_memory_samples = m.number("joint_memory_samples");
+      t.classifier.min_correlation = m.number("min_correlation");
+      t.classifier.offset_threshold_cycles = m.number("offset_threshold_deg") / 360.0;
       t.classifier.min_samples = static_cast<int>(
           m.integer("min_samples", std::min(t.classifier.min_samples, t.regression_samples),
                     Bounds::closed(3, t.regression_samples)));
@@ -338,7 +317,7 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
         m.fail("joint_memory_samples",
                "must exceed min_samples (" + std::to_string(t.classifier.min_samples) + ")");
       }
-      t.compensate_offset = m.flag("compensate_offset", t.compensate_offset);
+      t.compensate_offset = m.flag("compensate_offset");
       if (t.enabled && c.three_dimensional) {
         m.fail("enabled", "SNR compensation needs the single-axis solution");
       }
@@ -347,19 +326,15 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     {
       MapReader a = s.map("ambiguity");
       AmbiguityConfig& m = c.ambiguity;
-      m.search_every_epoch = a.flag("search_every_epoch", false);
-      m.grid_step_rad = a.number("grid_step_deg", 0.25, Bounds::closed(0.01, 5.0)) * kDeg;
-      m.search_center_rad = a.number("search_center_deg", 0.0) * kDeg;
-      m.search_half_width_rad =
-          a.number("search_half_width_deg", 180.0, Bounds::closed(0.5, 180.0)) * kDeg;
-      m.max_residual_rms_cycles =
-          a.number("max_residual_rms_cycles", 0.1, Bounds::closed(0.001, 0.5));
-      m.ratio_threshold = a.number("ratio_threshold", 3.0, Bounds::at_least(1.0));
-      m.min_satellites = static_cast<int>(
-          a.integer("min_satellites", 4, Bounds::closed(2, kMaxTrackedSatellites)));
-      m.slip_threshold_cycles = a.number("slip_threshold_cycles", 0.25, Bounds::closed(0.01, 0.5));
-      m.new_fix_threshold_cycles =
-          a.number("new_fix_threshold_cycles", 0.15, Bounds::closed(0.01, 0.5));
+      m.search_every_epoch = a.flag("search_every_epoch");
+      m.grid_step_rad = a.number("grid_step_deg") * kDeg;
+      m.search_center_rad = a.number("search_center_deg") * kDeg;
+      m.search_half_width_rad = a.number("search_half_width_deg") * kDeg;
+      m.max_residual_rms_cycles = a.number("max_residual_rms_cycles");
+      m.ratio_threshold = a.number("ratio_threshold");
+      m.min_satellites = static_cast<int>(a.integer("min_satellites"));
+      m.slip_threshold_cycles = a.number("slip_threshold_cycles");
+      m.new_fix_threshold_cycles = a.number("new_fix_threshold_cycles");
       a.finish();
     }
     s.finish();

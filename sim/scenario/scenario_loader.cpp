@@ -11,6 +11,8 @@
 #include <random>
 #include <sstream>
 
+#include "sim/scenario/keys.hpp"
+#include "sim/scenario/scenario_filters.hpp"
 #include "sim/scenario/scenario_gps.hpp"
 
 namespace gpsatt {
@@ -117,28 +119,29 @@ void apply_override(YAML::Node& root, const std::string& argument, SourceMap& so
 
 ReferenceParams read_reference(MapReader r) {
   ReferenceParams p;
-  const std::string type = r.choice("type", "constant", {"constant", "step", "ramp", "sinusoid"});
+  const std::string type = r.choice("type");
+  r.variant(type);
   if (type == "constant") {
     p.kind = ReferenceParams::Kind::constant;
-    p.value_rad = r.number("value_deg", 0.0) * kDeg;
+    p.value_rad = r.number("value_deg") * kDeg;
   } else if (type == "step") {
     p.kind = ReferenceParams::Kind::step;
-    p.value_rad = r.number("initial_deg", 0.0) * kDeg;
+    p.value_rad = r.number("initial_deg") * kDeg;
     p.final_rad = r.required_number("final_deg") * kDeg;
-    p.time_s = r.required_number("time_s", Bounds::non_negative());
+    p.time_s = r.required_number("time_s");
   } else if (type == "ramp") {
     p.kind = ReferenceParams::Kind::ramp;
-    p.value_rad = r.number("initial_deg", 0.0) * kDeg;
+    p.value_rad = r.number("initial_deg") * kDeg;
     p.rate_rad_s = r.required_number("rate_dps") * kDeg;
-    p.start_s = r.number("start_s", 0.0, Bounds::non_negative());
-    p.stop_s = r.required_number("stop_s", Bounds::non_negative());
+    p.start_s = r.number("start_s");
+    p.stop_s = r.required_number("stop_s");
     if (p.stop_s <= p.start_s) r.fail("stop_s", "must be later than start_s");
   } else {
     p.kind = ReferenceParams::Kind::sinusoid;
-    p.value_rad = r.number("offset_deg", 0.0) * kDeg;
+    p.value_rad = r.number("offset_deg") * kDeg;
     p.amplitude_rad = r.required_number("amplitude_deg") * kDeg;
-    p.frequency_hz = r.required_number("frequency_hz", Bounds::positive());
-    p.phase_rad = r.number("phase_deg", 0.0) * kDeg;
+    p.frequency_hz = r.required_number("frequency_hz");
+    p.phase_rad = r.number("phase_deg") * kDeg;
   }
   r.finish();
   return p;
@@ -148,12 +151,11 @@ FeedbackConfig read_feedback(MapReader& r, std::string& source) {
   FeedbackConfig f;
   // 'truth': the attitude sensor (truth plus noise); or the name of an estimator (resolved
   // once the estimators are read).
-  source = r.text("source", "truth");
-  f.sensor.noise_std_rad = r.number("noise_std_deg", 0.1, Bounds::non_negative()) * kDeg;
-  f.rate_source = r.enum_choice("rate_source", RateSource::sensor, kRateSourceNames);
+  source = r.text("source");
+  f.sensor.noise_std_rad = r.number("noise_std_deg") * kDeg;
+  f.rate_source = r.enum_choice("rate_source", kRateSourceNames);
   f.sensor.has_rate = f.rate_source == RateSource::sensor;
-  f.sensor.rate_noise_std_rad_s =
-      r.number("rate_noise_std_dps", 0.0, Bounds::non_negative()) * kDeg;
+  f.sensor.rate_noise_std_rad_s = r.number("rate_noise_std_dps") * kDeg;
   r.finish();
   return f;
 }
@@ -161,20 +163,20 @@ FeedbackConfig read_feedback(MapReader& r, std::string& source) {
 DisturbanceParams read_disturbances(MapReader& top) {
   DisturbanceParams d;
   for (MapReader& item : top.list("disturbances")) {
-    const std::string type = item.required_choice("type", {"sinusoid", "constant", "random_walk"});
+    const std::string type = item.required_choice("type");
+    item.variant(type);
     if (type == "sinusoid") {
       SinusoidalTorque s;
-      s.amplitude_nm = item.number("amplitude_nm", 0.01);
-      s.angular_frequency_rad_s =
-          2.0 * std::numbers::pi * item.number("frequency_hz", 0.05, Bounds::positive());
-      s.phase_rad = item.number("phase_deg", 0.0) * kDeg;
+      s.amplitude_nm = item.number("amplitude_nm");
+      s.angular_frequency_rad_s = 2.0 * std::numbers::pi * item.number("frequency_hz");
+      s.phase_rad = item.number("phase_deg") * kDeg;
       d.sinusoids.push_back(s);
     } else if (type == "constant") {
       d.constants_nm.push_back(item.required_number("torque_nm"));
     } else {
       RandomWalkTorqueParams w;
-      w.initial_nm = item.number("initial_nm", 0.0);
-      w.std_nm_per_sqrt_s = item.required_number("std_nm_per_sqrt_s", Bounds::non_negative());
+      w.initial_nm = item.number("initial_nm");
+      w.std_nm_per_sqrt_s = item.required_number("std_nm_per_sqrt_s");
       d.random_walks.push_back(w);
     }
     item.finish();
@@ -182,121 +184,17 @@ DisturbanceParams read_disturbances(MapReader& top) {
   return d;
 }
 
-// The attitude filters and the raw attitude they are fed.
-void read_estimators(MapReader& top, Scenario& s) {
-  const bool any = top.has("estimators");
-  {
-    const bool explicit_source = top.has("raw_attitude");
-    MapReader r = top.map("raw_attitude");
-    const std::string fallback = !any && !explicit_source ? "none"
-                                 : s.gps.enabled          ? "gps"
-                                                          : "statistical";
-    const std::string source = r.choice("source", fallback, {"none", "gps", "statistical"});
-    if (source == "gps" && !s.gps.enabled) r.fail("source", "'gps' needs a gps section");
-    s.raw_attitude.source = source == "none"  ? RawAttitudeConfig::Source::none
-                            : source == "gps" ? RawAttitudeConfig::Source::gps
-                                              : RawAttitudeConfig::Source::statistical;
-    if (s.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
-      // Default split of the paper's 0.20 deg raw error: 0.10 deg white and 0.173 deg coloured
-      // (b = 0.173 · √(1 − 0.98²) = 0.0345 deg), so that √(0.10² + 0.173²) = 0.20.
-      RawAttitudeSensorParams& p = s.raw_attitude.statistical;
-      p.multipath.a = r.number("a_mp", 0.98, Bounds::open(-1.0, 1.0));
-      p.multipath.b = r.number("b_mp_deg", 0.0345, Bounds::non_negative()) * kDeg;
-      p.white_noise_std_rad = r.number("white_noise_std_deg", 0.10, Bounds::non_negative()) * kDeg;
-      if (r.has("recorded_file")) {
-        const std::string path = r.required_path("recorded_file");
-        const double scale = r.number("time_scale", 1.0, Bounds::positive());
-        const bool wrap = r.flag("wrap", true);
-        try {
-          p.recorded = read_recorded_stream(path, scale, wrap);
-        } catch (const DataFileError& e) {
-          throw InputError(e.what());
-        }
-      }
-    }
-    r.finish();
-  }
-  std::vector<std::string> names;
-  for (MapReader& item : top.list("estimators")) {
-    AttitudeFilterConfig c;
-    c.name = item.required_text("name");
-    if (c.name == "truth" || c.name == "raw" || c.name == "feedback" || c.name == "phase" ||
-        c.name.find_first_not_of(
-            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
-            std::string::npos) {
-      item.fail("name", "must be letters, digits and '_', and not truth, raw, feedback or phase");
-    }
-    if (std::find(names.begin(), names.end(), c.name) != names.end()) {
-      item.fail("name", "another estimator is named '" + c.name + "'");
-    }
-    names.push_back(c.name);
-    c.type = item.required_enum("type", kFilterTypeNames);
-    const bool multipath = is_multipath(c.type);
-    const bool dynamical = is_dynamical(c.type);
-    const ProcessNoiseKey noise = process_noise_key(c.type);
-    c.process_noise() = item.number(noise.key,
-                                    dynamical ? AttitudeFilterDefaults::process_noise_std_nm
-                                              : AttitudeFilterDefaults::process_noise_std_deg,
-                                    Bounds::positive()) *
-                        noise.to_config;
-    if (dynamical) {
-      const double error = item.number("inertia_error_percent", 0.0, Bounds::open(-100.0, 1000.0));
-      c.inertia_kgm2 = s.inertia_kgm2 * (1.0 + error / 100.0);
-    }
-    c.measurement_noise_std_rad =
-        item.number("measurement_noise_std_deg",
-                    AttitudeFilterDefaults::measurement_noise_std_deg(c.type), Bounds::positive()) *
-        kDeg;
-    if (multipath) {
-      c.a_mp = item.number("a_mp", AttitudeFilterDefaults::a_mp, Bounds::open(-1.0, 1.0));
-      c.b_mp_rad =
-          item.number("b_mp_deg", AttitudeFilterDefaults::b_mp_deg, Bounds::positive()) * kDeg;
-    }
-    c.steady_state = item.flag("steady_state", false);
-    c.gate_sigma = item.number("gate_sigma", 0.0, Bounds::non_negative());
-    c.paper_sigma_deg = item.number("paper_sigma_deg", 0.0, Bounds::non_negative());
-    if (c.steady_state) {  // the gain is solved once: a failure is the scenario's, found here
-      try {
-        const AttitudeFilter probe(c, s.sample_time_s());
-      } catch (const RiccatiError& e) {
-        item.fail("steady_state", e.what());
-      }
-    }
-    item.finish();
-    s.estimators.push_back(c);
-  }
-  if (s.estimators.size() > static_cast<std::size_t>(kMaxEstimators)) {
-    top.fail("estimators", "at most " + std::to_string(kMaxEstimators) + " estimators in one run");
-  }
-  if (!s.estimators.empty() && s.raw_attitude.source == RawAttitudeConfig::Source::none) {
-    top.fail("raw_attitude", "the estimators need a raw attitude: source gps or statistical");
-  }
-}
-
 IntegratorConfig read_integrator(MapReader r) {
   IntegratorConfig c;
-  const std::string method = r.choice("method", "adams", {"adams", "bdf", "erk", "exact"});
-  c.method = method == "adams" ? IntegratorConfig::Method::adams
-             : method == "bdf" ? IntegratorConfig::Method::bdf
-             : method == "erk" ? IntegratorConfig::Method::erk
-                               : IntegratorConfig::Method::exact;
-  c.rtol = r.number("rtol", c.rtol, Bounds::open(0.0, 1.0));
-  c.atol = r.number("atol", c.atol, Bounds::positive());
-  c.cvode_formulation =
-      r.choice("cvode_formulation", "deviation", {"deviation", "restart"}) == "deviation"
-          ? IntegratorConfig::Formulation::deviation
-          : IntegratorConfig::Formulation::restart;
-  c.initial_step_from_previous =
-      r.choice("initial_step", "auto", {"auto", "previous"}) == "previous";
-  c.max_steps_per_sample =
-      r.integer("max_steps_per_sample", c.max_steps_per_sample, Bounds::closed(1, 1e9));
-  c.cvode_max_step_samples =
-      r.number("cvode_max_step_samples", c.cvode_max_step_samples, Bounds::closed(0.0, 1e6));
-  c.erk_table = r.choice("erk_table", c.erk_table,
-                         {"verner_8_5_6", "fehlberg_13_7_8", "dormand_prince_7_4_5",
-                          "fehlberg_6_4_5", "cash_karp_6_4_5", "zonneveld_5_3_4"});
-  c.erk_steps_per_sample = static_cast<int>(
-      r.integer("erk_steps_per_sample", c.erk_steps_per_sample, Bounds::closed(1, 1e6)));
+  c.method = r.enum_choice("method", kIntegratorMethodNames);
+  c.rtol = r.number("rtol");
+  c.atol = r.number("atol");
+  c.cvode_formulation = r.enum_choice("cvode_formulation", kFormulationNames);
+  c.initial_step_from_previous = r.choice("initial_step") == "previous";
+  c.max_steps_per_sample = r.integer("max_steps_per_sample");
+  c.cvode_max_step_samples = r.number("cvode_max_step_samples");
+  c.erk_table = r.choice("erk_table");
+  c.erk_steps_per_sample = static_cast<int>(r.integer("erk_steps_per_sample"));
   r.finish();
   return c;
 }
@@ -315,7 +213,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   LoadedScenario out;
   out.resolved = YAML::Node(YAML::NodeType::Map);
   Scenario& s = out.scenario;
-  MapReader top(document, "", sources, out.resolved);
+  MapReader top(document, "", sources, out.resolved, &scenario_keys());
 
   s.name = top.required_text("name");
   // The name becomes the default output folder under results/: a plain file name only.
@@ -331,11 +229,11 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   out.resolved["seed"] = std::to_string(s.seed);
   // The run's index in its campaign (0 for a single run): with the seed, the key of every
   // random stream, so that a campaign's run is replayed by its scenario.yaml alone.
-  s.run_index = static_cast<std::uint64_t>(top.integer("run_index", 0, Bounds::non_negative()));
+  s.run_index = static_cast<std::uint64_t>(top.integer("run_index"));
   // The grid of `gpsatt sweep` (read there); a single run is the scenario as written.
   top.skip("sweep");
-  const double duration_s = top.required_number("duration_s", Bounds::positive());
-  const double sample_time_s = top.number("sample_time_s", 1.0, Bounds::positive());
+  const double duration_s = top.required_number("duration_s");
+  const double sample_time_s = top.number("sample_time_s");
   s.duration_ns = whole_nanoseconds(top, "duration_s", duration_s);
   s.sample_time_ns = whole_nanoseconds(top, "sample_time_s", sample_time_s);
   if (s.sample_time_ns == 0) top.fail("sample_time_s", "must be at least 1 ns");
@@ -346,18 +244,18 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
 
   {
     MapReader r = top.map("spacecraft");
-    s.inertia_kgm2 = r.number("inertia_kgm2", 200.0, Bounds::positive());
-    s.initial_state.theta_rad = r.number("initial_theta_deg", 0.0) * kDeg;
-    s.initial_state.omega_rad_s = r.number("initial_omega_dps", 0.0) * kDeg;
+    s.inertia_kgm2 = r.number("inertia_kgm2");
+    s.initial_state.theta_rad = r.number("initial_theta_deg") * kDeg;
+    s.initial_state.omega_rad_s = r.number("initial_omega_dps") * kDeg;
     r.finish();
   }
   std::optional<MapReader> feedback_reader;
   std::string feedback_source;
   {
     MapReader r = top.map("controller");
-    s.controller.kp_nm_per_rad = r.number("kp_nm_per_rad", 10.0, Bounds::non_negative());
-    s.controller.kd_nms_per_rad = r.number("kd_nms_per_rad", 226.0, Bounds::non_negative());
-    s.controller.max_torque_nm = r.number("max_torque_nm", 0.0, Bounds::non_negative());
+    s.controller.kp_nm_per_rad = r.number("kp_nm_per_rad");
+    s.controller.kd_nms_per_rad = r.number("kd_nms_per_rad");
+    s.controller.max_torque_nm = r.number("max_torque_nm");
     s.reference = read_reference(r.map("reference"));
     feedback_reader.emplace(r.map("feedback"));
     s.feedback = read_feedback(*feedback_reader, feedback_source);
@@ -382,39 +280,37 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   {
     MapReader r = top.map("metrics");
     s.metrics_skip_initial_s =
-        r.number("skip_initial_s", 0.0, Bounds{0.0, s.duration_s(), false, true});
+        r.number("skip_initial_s", std::nullopt, Bounds{0.0, s.duration_s(), false, true});
     r.finish();
   }
   {
     MapReader r = top.map("lut");
     LutStudyConfig& l = s.lut;
-    l.survey_days = static_cast<int>(r.integer("survey_days", 4, Bounds::closed(1, 60)));
-    l.apply_day =
-        static_cast<int>(r.integer("apply_day", l.survey_days + 1, Bounds::closed(1, 366)));
-    l.cell_deg = r.number("cell_deg", 1.0, Bounds::closed(0.1, 90.0));
+    l.survey_days = static_cast<int>(r.integer("survey_days"));
+    l.apply_day = static_cast<int>(r.integer("apply_day", l.survey_days + 1));
+    l.cell_deg = r.number("cell_deg");
     if (!MultipathTable::valid_cell_deg(l.cell_deg)) r.fail("cell_deg", "must divide 180");
-    l.min_samples = static_cast<int>(r.integer("min_samples", 10, Bounds::closed(1, 1e9)));
+    l.min_samples = static_cast<int>(r.integer("min_samples"));
     {
       MapReader f = r.map("fir");
-      l.fir.cutoff_hz = f.number("cutoff_hz", 0.01, Bounds::positive());
-      l.fir.order = static_cast<int>(f.integer("order", 600, Bounds::closed(2, 100000)));
+      l.fir.cutoff_hz = f.number("cutoff_hz");
+      l.fir.order = static_cast<int>(f.integer("order"));
       if (l.fir.order % 2 != 0) f.fail("order", "must be even (a symmetric, zero-phase kernel)");
       if (l.fir.cutoff_hz * s.sample_time_s() >= 0.5) {
         f.fail("cutoff_hz", "must lie below the Nyquist frequency of the sample time");
       }
-      l.fir.window = f.enum_choice("window", FirWindow::hamming, kFirWindowNames);
+      l.fir.window = f.enum_choice("window", kFirWindowNames);
       f.finish();
     }
-    l.budget_average_s = r.number("budget_average_s", 4.0, Bounds::positive());
-    l.stress_mask_deg = r.number("stress_mask_deg", 30.0, Bounds::closed(-10, 89));
+    l.budget_average_s = r.number("budget_average_s");
+    l.stress_mask_deg = r.number("stress_mask_deg");
     r.finish();
   }
   {
     MapReader r = top.map("output");
-    s.output.timeseries = r.flag("timeseries", true);
-    s.output.timeseries_every =
-        static_cast<int>(r.integer("timeseries_every", 1, Bounds::closed(1, 1e9)));
-    if (s.gps.enabled) s.output.observations = r.flag("observations", true);
+    s.output.timeseries = r.flag("timeseries");
+    s.output.timeseries_every = static_cast<int>(r.integer("timeseries_every"));
+    if (s.gps.enabled) s.output.observations = r.flag("observations");
     r.finish();
   }
   top.finish();

@@ -10,6 +10,7 @@
 #include "sim/engine/filter_scores.hpp"
 #include "sim/io/output_files.hpp"
 #include "sim/io/statistics.hpp"
+#include "sim/scenario/keys.hpp"
 
 namespace gpsatt {
 namespace {
@@ -147,15 +148,17 @@ std::string tune_scenario(const LoadedScenario& loaded, TuningProtocol protocol,
        << ", " << s.duration_s() << " s).\nestimators:\n";
   for (std::size_t i = 0; i < n; ++i) {
     const auto& c = s.estimators[i];
-    const ProcessNoiseKey key = process_noise_key(c.type);
-    const double shown = q[i] / key.to_config;
+    // The key and its unit, as the scenario gives them (the key table's).
+    const KeySpec& key = process_noise_key(c.type);
+    const double shown = q[i] / key.scale;
     std::snprintf(
         line, sizeof line, "  %-16s %-20s %11.4g %-2s %12.4f %10s %14.1f\n", c.name.c_str(),
-        to_string(c.type), shown, key.unit, final_run[i].error_deg.sigma(),
+        to_string(c.type), shown, is_dynamical(c.type) ? "Nm" : "deg",
+        final_run[i].error_deg.sigma(),
         c.paper_sigma_deg > 0.0 ? std::to_string(c.paper_sigma_deg).substr(0, 4).c_str() : "-",
         final_run[i].log_likelihood);
     table << line;
-    yaml << "  - {name: " << c.name << ", " << key.key << ": " << format_double(shown)
+    yaml << "  - {name: " << c.name << ", " << key.name() << ": " << format_double(shown)
          << ", sigma_deg: " << format_double(final_run[i].error_deg.sigma()) << "}\n";
   }
   OutputFolder folder(out_dir);
