@@ -19,6 +19,7 @@
 #include "sim/engine/run.hpp"
 #include "sim/io/output_files.hpp"
 #include "sim/scenario/dispersion.hpp"
+#include "sim/scenario/keys.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 #include "sim/studies/identify.hpp"
 #include "sim/studies/lut.hpp"
@@ -110,6 +111,15 @@ Command add_validate(CLI::App& app) {
               std::cout << "# dispersed (shown at its nominal value): " << d.path << ": "
                         << d.describe() << "\n";
             std::cerr << o->scenario << ": valid\n";
+            return 0;
+          }};
+}
+
+Command add_keys(CLI::App& app) {
+  CLI::App* c = app.add_subcommand(
+      "keys", "Print every scenario key (unit, default, range, meaning) as Markdown tables");
+  return {c, [] {
+            std::cout << gpsatt::scenario_reference_markdown();
             return 0;
           }};
 }
@@ -368,9 +378,10 @@ int main(int argc, char** argv) {
   CLI::App app{"gpsatt: closed-loop GPS attitude determination under multipath"};
   app.set_version_flag("--version", std::string("gpsatt ") + GPSATT_VERSION);
   app.require_subcommand(1);
-  const std::vector<Command> commands = {
-      add_run(app), add_validate(app), add_identify(app), add_report(app), add_tune(app),
-      add_lut(app), add_mc(app),       add_sweep(app),    add_merge(app),  add_paper(app)};
+  const std::vector<Command> commands = {add_run(app),      add_validate(app), add_keys(app),
+                                         add_identify(app), add_report(app),   add_tune(app),
+                                         add_lut(app),      add_mc(app),       add_sweep(app),
+                                         add_merge(app),    add_paper(app)};
 
   try {
     app.parse(argc, argv);

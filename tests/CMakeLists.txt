@@ -97,6 +97,13 @@ if(GPSATT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   endforeach()
 endif()
 
+# scenarios/REFERENCE.md is the key table as `gpsatt keys` prints it.
+add_test(NAME scenario_reference_is_current
+         COMMAND ${CMAKE_COMMAND} -DGPSATT=$<TARGET_FILE:gpsatt>
+                 -DREFERENCE=${PROJECT_SOURCE_DIR}/scenarios/REFERENCE.md
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckReference.cmake)
+set_tests_properties(scenario_reference_is_current PROPERTIES TIMEOUT 60)
+
 # The layer check passes on this tree and refuses each of four trees that break a rule.
 add_test(NAME layers_include_nothing_across
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
