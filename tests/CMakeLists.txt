@@ -35,6 +35,7 @@ add_executable(test_sim
   sim/test_closed_loop_truth.cpp
   sim/test_estimators_loop.cpp
   sim/test_gps_chain.cpp
+  sim/test_keys.cpp
   sim/test_lut_file.cpp
   sim/test_lut_loop.cpp
   sim/test_scenario_loader.cpp
@@ -98,6 +99,13 @@ if(GPSATT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     set_tests_properties(fuzz_${target} PROPERTIES TIMEOUT ${GPSATT_TEST_TIMEOUT})
   endforeach()
 endif()
+
+# scenarios/REFERENCE.md is the key table as `gpsatt keys` prints it.
+add_test(NAME scenario_reference_is_current
+         COMMAND ${CMAKE_COMMAND} -DGPSATT=$<TARGET_FILE:gpsatt>
+                 -DREFERENCE=${PROJECT_SOURCE_DIR}/scenarios/REFERENCE.md
+                 -P ${PROJECT_SOURCE_DIR}/cmake/CheckReference.cmake)
+set_tests_properties(scenario_reference_is_current PROPERTIES TIMEOUT 60)
 
 # The layer check passes on this tree and refuses each of four trees that break a rule.
 add_test(NAME layers_include_nothing_across
