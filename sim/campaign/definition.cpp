@@ -48,6 +48,7 @@ Definition define(const std::string& path, const std::string& text,
   if (std::find(overrides.begin(), overrides.end(), fixed) == overrides.end())
     overrides.push_back(fixed);
   d.overrides = overrides;
+  d.parsed = std::make_shared<const ParsedScenario>(d.scenario_text, d.scenario_path, d.overrides);
   return d;
 }
 
@@ -65,6 +66,7 @@ Definition definition_from(const Json& j, const std::string& text) {
   d.keep = j["keep"].get<std::string>();
   d.shard_index = j["shard"][0].get<int>();
   d.shard_count = j["shard"][1].get<int>();
+  d.parsed = std::make_shared<const ParsedScenario>(d.scenario_text, d.scenario_path, d.overrides);
   return d;
 }
 

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -27,6 +28,8 @@ struct Definition {
   std::string keep = "none";
   int shard_index = 0, shard_count = 1;
   std::vector<Dispersion> dispersions;
+  // The scenario parsed once, from which each run's is copied (scenario_text, path, overrides).
+  std::shared_ptr<const ParsedScenario> parsed;
 
   Json to_json() const {
     Json j;

@@ -208,10 +208,7 @@ std::string execute_run(const Definition& d, std::int64_t index,
       drawn[x.path] = values.back();
     }
     line["drawn"] = drawn;
-    std::vector<std::string> overrides = d.overrides;
-    overrides.push_back("run_index=" + std::to_string(index));
-    const LoadedScenario loaded =
-        load_scenario_with_values(d.scenario_text, d.scenario_path, overrides, values);
+    const LoadedScenario loaded = d.parsed->load({"run_index=" + std::to_string(index)}, values);
     const Json summary = d.keeps(index)
                              ? run_scenario(loaded, folder / "runs" / std::to_string(index)).summary
                              : run_summary(loaded);

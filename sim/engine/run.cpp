@@ -38,20 +38,6 @@ class RunRecorder final : public EpochObserver {
   RunCsvWriter csv_;
 };
 
-const char* method_name(IntegratorConfig::Method m) {
-  switch (m) {
-    case IntegratorConfig::Method::adams:
-      return "adams";
-    case IntegratorConfig::Method::bdf:
-      return "bdf";
-    case IntegratorConfig::Method::erk:
-      return "erk";
-    case IntegratorConfig::Method::exact:
-      return "exact";
-  }
-  return "?";
-}
-
 // The SNR technique's block of summary.json: the share of the used observations in each region,
 // the multipath before and after overall and by region, and the fitted k against the geometry.
 nlohmann::ordered_json snr_summary(const SnrConfig& config, const RunStatistics& r) {
@@ -112,7 +98,7 @@ nlohmann::ordered_json make_summary(const Scenario& s, const LoopResult& loop,
   summary["sample_time_s"] = s.sample_time_s();
   summary["epochs"] = loop.epochs;
   summary["metrics_skip_initial_s"] = s.metrics_skip_initial_s;
-  summary["integrator"] = {{"method", method_name(s.integrator.method)},
+  summary["integrator"] = {{"method", name_of(kIntegratorMethodNames, s.integrator.method)},
                            {"steps", loop.integrator.steps},
                            {"rhs_evaluations", loop.integrator.rhs_evaluations}};
   summary["metrics"]["feedback"] = recorder.feedback_error_deg.to_json("deg");

@@ -272,4 +272,29 @@ LoadedScenario load_scenario_with_values(const std::string& text, const std::str
   return read_scenario_document(doc);
 }
 
+ParsedScenario::ParsedScenario(std::string text, std::string origin,
+                               std::vector<std::string> overrides)
+    : text_(std::move(text)),
+      origin_(std::move(origin)),
+      overrides_(std::move(overrides)),
+      parsed_(parse_scenario_document(text_, origin_, overrides_)) {}
+
+LoadedScenario ParsedScenario::load(const std::vector<std::string>& run_overrides,
+                                    const std::vector<std::string>& values) const {
+  ScenarioDocument doc{YAML::Node(), parsed_.sources};
+  {
+    const std::lock_guard lock(mutex_);
+    doc.document = YAML::Clone(parsed_.document);
+  }
+  try {
+    apply_overrides(doc, run_overrides);
+    substitute_dispersions(doc.document, values);
+    return read_scenario_document(doc);
+  } catch (const InputError&) {
+    std::vector<std::string> all = overrides_;
+    all.insert(all.end(), run_overrides.begin(), run_overrides.end());
+    return load_scenario_with_values(text_, origin_, all, values);  // throws, with the place
+  }
+}
+
 }  // namespace gpsatt

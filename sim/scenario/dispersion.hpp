@@ -19,6 +19,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -61,5 +62,23 @@ std::vector<std::string> nominal_values(const std::vector<Dispersion>& dispersio
 LoadedScenario load_scenario_with_values(const std::string& text, const std::string& origin,
                                          const std::vector<std::string>& overrides,
                                          const std::vector<std::string>& values);
+
+// A campaign's scenario, parsed once (with its --set): each run's document is a copy of it
+// with the run's own overrides (its index) and drawn values put in, then validated. A copy
+// (YAML::Clone) keeps no marks, so a run whose values are refused is loaded again from the
+// text for the message with its file, line and column: the same as load_scenario_with_values
+// in every case. Safe to share between threads.
+class ParsedScenario {
+ public:
+  ParsedScenario(std::string text, std::string origin, std::vector<std::string> overrides);
+  LoadedScenario load(const std::vector<std::string>& run_overrides,
+                      const std::vector<std::string>& values) const;
+
+ private:
+  std::string text_, origin_;
+  std::vector<std::string> overrides_;
+  ScenarioDocument parsed_;
+  mutable std::mutex mutex_;  // yaml-cpp's const reads are not free of writes (cached sizes)
+};
 
 }  // namespace gpsatt

@@ -401,6 +401,11 @@ ScenarioDocument parse_scenario_document(const std::string& text, const std::str
   return out;
 }
 
+void apply_overrides(ScenarioDocument& document, const std::vector<std::string>& overrides) {
+  for (const auto& argument : overrides)
+    apply_override(document.document, argument, document.sources);
+}
+
 LoadedScenario read_scenario_document(const ScenarioDocument& document) {
   return read_scenario(document.document, document.sources);
 }

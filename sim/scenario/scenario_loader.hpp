@@ -24,6 +24,8 @@ struct ScenarioDocument {
 };
 ScenarioDocument parse_scenario_document(const std::string& text, const std::string& origin,
                                          const std::vector<std::string>& overrides = {});
+// Applies more --set overrides to a parsed document.
+void apply_overrides(ScenarioDocument& document, const std::vector<std::string>& overrides);
 // Validates a document into a scenario (throws InputError).
 LoadedScenario read_scenario_document(const ScenarioDocument& document);
 // The whole of a scenario file (throws InputError when it cannot be read).
