@@ -89,34 +89,24 @@ void read_multipath(MapReader& top, MultipathParams& m) {
 // 0.25 it left 7.0 deg after the table.
 MultipathParams estec_facility_reflectors() {
   MultipathParams m;
-  PlaneReflector wall;
-  wall.center = {7.5, 0.0, 3.0};
-  wall.normal = {-1.0, 0.0, 0.0};
-  wall.axis_u = {0.0, 1.0, 0.0};
-  wall.half_u_m = 15.0;
-  wall.half_v_m = 3.0;
-  wall.coefficient = 0.08;
-  m.planes.push_back(wall);
+  m.planes.push_back({.center = {7.5, 0.0, 3.0},  // the wall
+                      .normal = {-1.0, 0.0, 0.0},
+                      .axis_u = {0.0, 1.0, 0.0},
+                      .half_u_m = 15.0,
+                      .half_v_m = 3.0,
+                      .coefficient = 0.08});
   // The parapet's face is below the antenna plane, where a vertical plane cannot give a
   // specular point (the reflected ray keeps its elevation, so it would meet the face above its
   // top): what reaches the antennas comes from its top edge, modelled as a scatterer there.
-  PointScatterer parapet;
-  parapet.position = {0.0, -2.2, 0.95};
-  parapet.coefficient = 0.12;
-  m.points.push_back(parapet);
-  PlaneReflector casing;
-  casing.frame = ReflectorFrame::body;
-  casing.center = {0.0, 0.0, -0.35};
-  casing.normal = {0.0, 0.0, 1.0};
-  casing.axis_u = {1.0, 0.0, 0.0};
-  casing.half_u_m = 0.3;
-  casing.half_v_m = 0.3;
-  casing.coefficient = 0.38;
-  m.planes.push_back(casing);
-  PointScatterer rod;
-  rod.position = {-1.4, 0.3, 1.9};
-  rod.coefficient = 0.17;
-  m.points.push_back(rod);
+  m.points.push_back({.position = {0.0, -2.2, 0.95}, .coefficient = 0.12});
+  m.planes.push_back({.frame = ReflectorFrame::body,  // the motor casing
+                      .center = {0.0, 0.0, -0.35},
+                      .normal = {0.0, 0.0, 1.0},
+                      .axis_u = {1.0, 0.0, 0.0},
+                      .half_u_m = 0.3,
+                      .half_v_m = 0.3,
+                      .coefficient = 0.38});
+  m.points.push_back({.position = {-1.4, 0.3, 1.9}, .coefficient = 0.17});  // the lightning rod
   return m;
 }
 
@@ -124,20 +114,15 @@ MultipathParams estec_facility_reflectors() {
 // the antennas, a little below them, and a boom tip above and to the side.
 MultipathParams leo_spacecraft_reflectors() {
   MultipathParams m;
-  PlaneReflector panel;
-  panel.frame = ReflectorFrame::body;
-  panel.center = {0.0, 1.6, -0.3};
-  panel.normal = {0.0, 0.0, 1.0};
-  panel.axis_u = {1.0, 0.0, 0.0};
-  panel.half_u_m = 0.8;
-  panel.half_v_m = 1.0;
-  panel.coefficient = 0.25;
-  m.planes.push_back(panel);
-  PointScatterer boom;
-  boom.frame = ReflectorFrame::body;
-  boom.position = {0.3, -0.9, 1.2};
-  boom.coefficient = 0.15;
-  m.points.push_back(boom);
+  m.planes.push_back({.frame = ReflectorFrame::body,  // the solar panel
+                      .center = {0.0, 1.6, -0.3},
+                      .normal = {0.0, 0.0, 1.0},
+                      .axis_u = {1.0, 0.0, 0.0},
+                      .half_u_m = 0.8,
+                      .half_v_m = 1.0,
+                      .coefficient = 0.25});
+  m.points.push_back(
+      {.frame = ReflectorFrame::body, .position = {0.3, -0.9, 1.2}, .coefficient = 0.15});
   return m;
 }
 
