@@ -53,6 +53,7 @@ target_link_libraries(gpsatt_record INTERFACE Eigen3::Eigen)
 add_library(gpsatt_models STATIC
   models/attitude_sensor.cpp
   models/controller.cpp
+  models/data_file.cpp
   models/disturbances.cpp
   models/frames.cpp
   models/gps/almanac.cpp

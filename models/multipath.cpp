@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "models/data_file.hpp"
 #include "models/gps/almanac.hpp"
 
 namespace gpsatt {
@@ -115,11 +116,8 @@ RecordedStream parse_recorded_stream(const std::string& text, const std::string&
 }
 
 RecordedStream read_recorded_stream(const std::string& path, double time_scale, bool wrap) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw DataFileError(path + ": error: cannot open the recorded error stream");
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  return parse_recorded_stream(buffer.str(), path, time_scale, wrap);
+  return parse_recorded_stream(read_data_file(path, 256 * kMiB, "recorded error stream"), path,
+                               time_scale, wrap);
 }
 
 }  // namespace gpsatt

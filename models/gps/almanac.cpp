@@ -13,11 +13,7 @@ namespace gpsatt {
 namespace {
 
 std::string read_text(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw DataFileError(path + ": error: cannot open the almanac file");
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  return buffer.str();
+  return read_data_file(path, 16 * kMiB, "almanac file");
 }
 
 [[noreturn]] void fail(const std::string& origin, int line, const std::string& message) {

@@ -6,13 +6,9 @@
 #include <string>
 #include <vector>
 
-namespace gpsatt {
+#include "models/data_file.hpp"
 
-// A data file that cannot be used: the message starts "file:line: error:".
-class DataFileError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace gpsatt {
 
 // One satellite's almanac, in SI units and radians (IS-GPS-200 20.3.3.5.1.2).
 struct AlmanacEntry {

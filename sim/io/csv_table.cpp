@@ -1,5 +1,8 @@
 #include "sim/io/csv_table.hpp"
 
+#include <istream>
+
+#include "sim/io/input_file.hpp"
 #include "sim/io/yaml_reader.hpp"
 
 namespace gpsatt {
@@ -20,6 +23,24 @@ void split(std::string& line, std::vector<std::string>& fields) {
   }
 }
 
+// One line into `text`, without its '\n'; false at the end of the file. A line is bounded
+// (a CSV of ours has lines of a few hundred bytes): a longer one is an error at its line.
+constexpr std::size_t kMaxLineBytes = 1 << 20;
+bool read_line(std::istream& in, std::string& text, const std::filesystem::path& path, long line) {
+  text.clear();
+  std::streambuf* buffer = in.rdbuf();
+  int c = buffer->sbumpc();
+  if (c == std::char_traits<char>::eof()) return false;
+  while (c != std::char_traits<char>::eof() && c != '\n') {
+    if (text.size() >= kMaxLineBytes)
+      throw InputError(path.string() + ":" + std::to_string(line) +
+                       ": error: a line of more than 1 MiB: not a CSV file of gpsatt's");
+    text.push_back(static_cast<char>(c));
+    c = buffer->sbumpc();
+  }
+  return true;
+}
+
 }  // namespace
 
 int CsvTable::column(const std::string& name) const {
@@ -29,9 +50,11 @@ int CsvTable::column(const std::string& name) const {
   return -1;
 }
 
-CsvReader::CsvReader(const std::filesystem::path& path) : path_(path), in_(path) {
+CsvReader::CsvReader(const std::filesystem::path& path, std::uintmax_t max_bytes) : path_(path) {
+  check_input_file(path, max_bytes, "CSV file");
+  in_.open(path, std::ios::binary);
   if (!in_) throw InputError(path.string() + ": error: cannot open (not a run folder?)");
-  std::getline(in_, text_);
+  read_line(in_, text_, path_, 1);
   split(text_, header_);
 }
 
@@ -43,7 +66,7 @@ std::size_t CsvReader::column(const std::string& name) const {
 }
 
 bool CsvReader::next() {
-  if (!std::getline(in_, text_)) return false;
+  if (!read_line(in_, text_, path_, line_ + 1)) return false;
   ++line_;
   split(text_, fields_);
   if (fields_.size() != header_.size()) {
@@ -55,7 +78,7 @@ bool CsvReader::next() {
 }
 
 CsvTable read_csv_table(const std::filesystem::path& path) {
-  CsvReader reader(path);
+  CsvReader reader(path, kMaxCsvTableBytes);  // held whole in memory: bounded
   CsvTable table;
   table.header = reader.header();
   while (reader.next()) table.rows.push_back(reader.fields());

@@ -2,8 +2,10 @@
 // as text fields, whole or streamed row by row (a day's observations are too many to hold).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,8 +22,10 @@ CsvTable read_csv_table(const std::filesystem::path& path);
 
 class CsvReader {
  public:
-  // Opens the file and reads its header; throws InputError when it cannot be opened.
-  explicit CsvReader(const std::filesystem::path& path);
+  // Opens the file and reads its header; throws InputError when it cannot be opened, is not a
+  // regular file or holds more than max_bytes (streamed: by default no bound but its lines').
+  explicit CsvReader(const std::filesystem::path& path,
+                     std::uintmax_t max_bytes = std::numeric_limits<std::uintmax_t>::max());
   const std::vector<std::string>& header() const { return header_; }
   // The column's index; throws InputError naming the file when it is absent.
   std::size_t column(const std::string& name) const;

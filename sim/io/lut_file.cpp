@@ -6,6 +6,7 @@
 #include <sstream>
 #include <vector>
 
+#include "sim/io/input_file.hpp"
 #include "sim/io/yaml_reader.hpp"
 
 namespace gpsatt {
@@ -59,6 +60,7 @@ MultipathTable parse_table(const std::string& text, const std::string& path) {
   int number = 0;
   double cell_deg = 0.0;
   bool have_cell = false, have_columns = false, have_format = false;
+  long filled_cells = -1;  // as the header says, where it does
   std::vector<std::string> provenance;
   std::vector<std::string> rows;
   std::vector<int> row_lines;
@@ -89,6 +91,12 @@ MultipathTable parse_table(const std::string& text, const std::string& path) {
         }
         have_cell = true;
       }
+      if (key == "filled_cells") {
+        double n = 0.0;
+        if (!parse_finite_double(value, n) || n < 0.0 || n > 1e9 || n != std::floor(n))
+          fail(path, number, "filled_cells must be a whole number, got '" + value + "'");
+        filled_cells = static_cast<long>(n);
+      }
       if (key == "provenance") provenance.push_back(value);
       continue;
     }
@@ -107,6 +115,9 @@ MultipathTable parse_table(const std::string& text, const std::string& path) {
   if (!have_format) fail(path, number, "no '# format:' line: not a look-up table file");
   if (!have_cell) fail(path, number, "no '# cell_deg:' line in the header");
   if (!have_columns) fail(path, number, "no column line: not a look-up table file");
+  // Every line of a table ends with a newline: a file without one at its end was cut short.
+  if (!text.empty() && text.back() != '\n')
+    fail(path, number, "the file ends within a line: a table cut short?");
   MultipathTable table(cell_deg);
   table.provenance = provenance;
   for (std::size_t r = 0; r < rows.size(); ++r) {
@@ -146,10 +157,16 @@ MultipathTable parse_table(const std::string& text, const std::string& path) {
     if (table.samples(i, j) != 0) fail(path, at, "a second row for this cell");
     table.set(i, j, value, static_cast<int>(samples));
   }
+  if (filled_cells >= 0 && table.filled_cells() != filled_cells) {
+    fail(path, number,
+         "the header says " + std::to_string(filled_cells) + " filled cells, the rows hold " +
+             std::to_string(table.filled_cells()) + ": a table cut short?");
+  }
   return table;
 }
 
 MultipathTable read_table(const std::string& path) {
+  check_input_file(path, kMaxTableBytes, "look-up table file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the look-up table file");
   std::stringstream text;

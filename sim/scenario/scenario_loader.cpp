@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "sim/io/input_file.hpp"
 #include "sim/scenario/keys.hpp"
 #include "sim/scenario/scenario_filters.hpp"
 #include "sim/scenario/scenario_gps.hpp"
@@ -411,6 +412,7 @@ LoadedScenario read_scenario_document(const ScenarioDocument& document) {
 }
 
 std::string read_scenario_file_text(const std::string& path) {
+  check_input_file(path, kMaxScenarioBytes, "scenario file");
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path + ": error: cannot open the scenario file");
   std::stringstream buffer;

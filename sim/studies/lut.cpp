@@ -182,6 +182,7 @@ std::string lut_build(const LutCommandOptions& o) {
 
 std::string lut_apply(const LutCommandOptions& o, const std::string& table_path, int day) {
   const LoadedScenario base = load(o, {});
+  require_table_scenario(base.scenario, o.scenario_path);
   const int d = day > 0 ? day : base.scenario.lut.apply_day;
   const LoadedScenario loaded =
       load(o, apply_day_overrides(

@@ -18,16 +18,20 @@ LoadedScenario load(const LutCommandOptions& o, const std::vector<std::string>& 
   return load_scenario_file(o.scenario_path, overrides);
 }
 
-void require_survey_scenario(const Scenario& s, const std::string& path) {
+void require_table_scenario(const Scenario& s, const std::string& path) {
   if (!s.gps.enabled) throw InputError(path + ": the look-up table needs a GPS chain (gps:)");
-  if (!s.gps.software.attitude_known) {
+  if (s.gps.software.three_dimensional) {
+    throw InputError(path + ": look-up-table compensation needs the single-axis solution");
+  }
+}
+
+void require_survey_scenario(const Scenario& s, const std::string& path) {
+  if (s.gps.enabled && !s.gps.software.attitude_known) {
     throw InputError(path +
                      ": the survey needs the attitude known to the software "
                      "(receiver.software.attitude_known: true, a fixed table)");
   }
-  if (s.gps.software.three_dimensional) {
-    throw InputError(path + ": look-up-table compensation needs the single-axis solution");
-  }
+  require_table_scenario(s, path);
 }
 
 namespace {

@@ -15,7 +15,9 @@ inline constexpr double kDaySeconds = 86400.0;
 
 // The command's scenario with its overrides and `extra` after them.
 LoadedScenario load(const LutCommandOptions& o, const std::vector<std::string>& extra);
-// Refuses a scenario that cannot survey: no GPS chain, the attitude unknown, a 3-D solution.
+// Refuses a scenario a table cannot be applied in: no GPS chain, a 3-D solution.
+void require_table_scenario(const Scenario& s, const std::string& path);
+// Refuses a scenario that cannot survey: the above, or the attitude unknown to the software.
 void require_survey_scenario(const Scenario& s, const std::string& path);
 
 struct BuiltTables {

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "sim/io/input_file.hpp"
+
 namespace gpsatt::paper {
 
 std::string fixed(double v, int decimals) {
@@ -52,6 +54,7 @@ Entry ours_only(std::string quantity, std::string unit, int decimals) {
 }
 
 nlohmann::json read_json(const std::filesystem::path& p) {
+  check_input_file(p, kMaxJsonBytes, "JSON file");
   std::ifstream in(p);
   if (!in) throw std::runtime_error("cannot read " + p.string());
   return nlohmann::json::parse(in);

@@ -17,6 +17,7 @@
 #include "estimators/snr_compensation.hpp"
 #include "sim/io/csv_table.hpp"
 #include "sim/io/gnuplot.hpp"
+#include "sim/io/input_file.hpp"
 #include "sim/io/lut_file.hpp"
 #include "sim/io/output_files.hpp"
 #include "sim/io/statistics.hpp"
@@ -127,6 +128,7 @@ bool snr_figures(const std::filesystem::path& dir, const std::filesystem::path& 
     }
   }
   {
+    check_input_file(dir / "summary.json", kMaxJsonBytes, "run's summary.json");
     std::ifstream in(dir / "summary.json");
     const nlohmann::json summary = nlohmann::json::parse(in);
     std::ofstream out(data / "per_prn.dat");
@@ -299,6 +301,7 @@ std::string report_lut_study(const std::filesystem::path& dir, const nlohmann::j
 std::string report_run(const std::filesystem::path& dir,
                        const ProcessNoiseSweep& process_noise_sweep) {
   {
+    check_input_file(dir / "summary.json", kMaxJsonBytes, "run's summary.json");
     std::ifstream in(dir / "summary.json");
     if (in) {
       nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);
