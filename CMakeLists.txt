@@ -92,6 +92,7 @@ add_dependencies(gpsatt_models gpsatt_check_layer_includes)
 add_library(gpsatt_sim STATIC
   sim/io/csv_table.cpp
   sim/io/gnuplot.cpp
+  sim/io/interrupt.cpp
   sim/io/lut_file.cpp
   sim/io/output_files.cpp
   sim/io/statistics.cpp

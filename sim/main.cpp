@@ -3,7 +3,8 @@
 //
 // Exit codes: 0 success; 1 the run failed (a numerical failure, reported with its simulated
 // time, or a file that could not be written); 2 bad input (scenario, --set, command line, an
-// output folder that cannot be made or written), nothing written; 130 interrupted (mc).
+// output folder that cannot be made or written, or that holds another kind of result), nothing
+// written; 130 interrupted (SIGINT, SIGTERM, SIGHUP), what was not finished removed.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <functional>
@@ -17,6 +18,7 @@
 #include "sim/campaign/mpi_world.hpp"
 #include "sim/engine/integrators.hpp"
 #include "sim/engine/run.hpp"
+#include "sim/io/interrupt.hpp"
 #include "sim/io/output_files.hpp"
 #include "sim/scenario/dispersion.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -170,6 +172,7 @@ Command add_tune(CLI::App& app) {
                 o->out.empty() ? std::filesystem::path("results") /
                                      (loaded.scenario.name + "-tune-" + *protocol)
                                : std::filesystem::path(o->out);
+            gpsatt::check_folder_kind(folder, gpsatt::FolderKind::tune);  // before any run
             std::cout << gpsatt::tune_scenario(loaded, p, folder);
             return 0;
           }};
@@ -321,7 +324,7 @@ Command add_sweep(CLI::App& app) {
             o->sweep.campaign.overrides = o->scenario.overrides_with_seed();
             o->sweep.campaign.out = o->scenario.out;
             std::cout << gpsatt::run_sweep(o->sweep);
-            return 0;
+            return gpsatt::interrupted() ? kExitInterrupted : 0;
           }};
 }
 
@@ -380,9 +383,13 @@ int main(int argc, char** argv) {
   }
 
   try {
+    const gpsatt::InterruptGuard signals;
     for (const Command& c : commands)
       if (c.app->parsed()) return c.run();
     return kExitBadInput;  // not reached: one subcommand is required
+  } catch (const gpsatt::Interrupted& e) {
+    std::cerr << "gpsatt: " << e.what() << "; what it had not finished is removed\n";
+    return kExitInterrupted;
   } catch (const gpsatt::InputError& e) {
     std::cerr << e.what() << '\n';
     return kExitBadInput;

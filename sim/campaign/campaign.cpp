@@ -36,7 +36,7 @@ std::pair<Definition, std::filesystem::path> create_campaign(const CampaignOptio
     throw OutputError(folder.string() +
                       " holds a campaign already: complete it with gpsatt mc --resume " +
                       folder.string() + " (as one process), or choose another --out");
-  OutputFolder output(folder);
+  OutputFolder output(folder, FolderKind::campaign);
   write_file_atomically(folder, "campaign.yaml", d.scenario_text);
   write_file_atomically(folder, "campaign.json", d.to_json().dump(2) + "\n");
   output.keep();
@@ -73,7 +73,8 @@ CampaignOutcome run_campaign(const CampaignOptions& options, const MpiWorld& wor
   Definition d;
   on_all_ranks(world, "preparing its folder", [&] {
     d = definition_from(Json::parse(json_text), yaml_text);
-    OutputFolder output(folder);  // on every rank: a rank's journal is in its own folder
+    OutputFolder output(
+        folder, FolderKind::campaign);  // on every rank: a rank's journal is in its own folder
     output.keep();
   });
   return execute_mpi(d, folder, options, world);
@@ -81,6 +82,11 @@ CampaignOutcome run_campaign(const CampaignOptions& options, const MpiWorld& wor
 
 CampaignOutcome resume_campaign(const std::filesystem::path& folder, const CampaignOptions& here) {
   const Definition d = read_definition(folder);
+  // What a killed execution left half-written: its temporaries, in the folder and in runs/IDX/.
+  remove_stale_temporaries(folder);
+  std::error_code ignored;
+  for (const auto& run : std::filesystem::directory_iterator(folder / "runs", ignored))
+    remove_stale_temporaries(run.path());
   return execute(d, folder, here.threads, here.max_runs, here.quiet);
 }
 
@@ -130,7 +136,7 @@ std::string merge_campaigns(const std::vector<std::filesystem::path>& shards,
   first.shard_count = 1;
   if (std::filesystem::exists(out / "campaign.json"))
     throw OutputError(out.string() + " holds a campaign already; choose another --out");
-  OutputFolder output(out);
+  OutputFolder output(out, FolderKind::campaign);
   // campaign.json last: a merge that fails leaves none (and removes what it wrote), so that
   // it can simply be run again.
   const std::vector<std::string> written = {"runs.jsonl",   "runs.csv",      "failures.csv",

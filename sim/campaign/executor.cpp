@@ -6,7 +6,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <mutex>
 #include <sstream>
@@ -19,36 +18,11 @@
 #include "sim/campaign/work_pool.hpp"
 #include "sim/engine/integrators.hpp"
 #include "sim/engine/run.hpp"
+#include "sim/io/interrupt.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace gpsatt::campaign {
 namespace {
-
-// Ctrl-C: the one piece of process-wide state, because a signal handler can reach nothing
-// else. It only asks the workers to start no new run; each finished run is already in the
-// journal.
-std::atomic<bool> g_interrupted{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-extern "C" void on_interrupt(int) { g_interrupted.store(true); }
-
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    g_interrupted.store(false);
-    previous_ = std::signal(SIGINT, on_interrupt);
-    previous_term_ = std::signal(SIGTERM, on_interrupt);
-  }
-  ~InterruptGuard() {
-    std::signal(SIGINT, previous_);
-    std::signal(SIGTERM, previous_term_);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  void (*previous_)(int) = SIG_DFL;
-  void (*previous_term_)(int) = SIG_DFL;
-};
 
 // Every numeric leaf of the run's metrics (metrics.<name>.<field>), and a few run-level
 // figures (the GPS availability and fixes, the SNR reduction), flattened to "name.field".
@@ -105,7 +79,12 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
     run_jobs(
         todo.size(), threads,
         [&](std::size_t k) {
-          const std::string line = execute_run(d, todo[k], folder);
+          std::string line;
+          try {
+            line = execute_run(d, todo[k], folder);
+          } catch (const Interrupted&) {
+            return;  // stopped at an epoch: not journalled, its files removed; run again later
+          }
           const std::lock_guard lock(journal_mutex);
           if (write_failed.load()) return;
           if (std::fwrite(line.data(), 1, line.size(), journal) != line.size() ||
@@ -125,7 +104,7 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
             std::fflush(stderr);
           }
         },
-        [&] { return g_interrupted.load() || write_failed.load(); });
+        [&] { return interrupted() || write_failed.load(); });
   }
   if (show && part.finished > 0) std::fprintf(stderr, "\n");
   const bool closed = std::fclose(journal) == 0;
@@ -150,7 +129,7 @@ CampaignOutcome conclude(const Definition& d, const std::filesystem::path& folde
   for (const std::int64_t i : done.runs()) mine_done += d.mine(i) ? 1 : 0;
   CampaignOutcome outcome;
   outcome.complete = mine_done == d.my_runs();
-  outcome.interrupted = g_interrupted.load();
+  outcome.interrupted = interrupted();
   Json timing;
   timing["host"] = host_name();
   timing["mpi_ranks"] = ranks;
@@ -277,7 +256,7 @@ CampaignOutcome execute_mpi(const Definition& d, const std::filesystem::path& fo
   if (world.rank() != 0) {
     std::error_code ignored;
     std::filesystem::remove(folder / journal, ignored);
-    return {"", true, g_interrupted.load()};
+    return {"", true, interrupted()};
   }
   for (std::size_t r = 1; r < texts.size(); ++r)
     part.finished += static_cast<std::size_t>(std::count(texts[r].begin(), texts[r].end(), '\n'));

@@ -1,5 +1,6 @@
 // Runs a campaign's runs: on threads (std::jthread workers) into the journal, or across the
-// ranks of an MPI world; Ctrl-C (SIGINT, SIGTERM) stops them taking new runs.
+// ranks of an MPI world; Ctrl-C (SIGINT, SIGTERM, SIGHUP) stops them at their next epoch, the
+// runs stopped not journalled (their files removed), for --resume to run again.
 #pragma once
 
 #include <cstdint>

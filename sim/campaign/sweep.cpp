@@ -212,7 +212,7 @@ std::string run_sweep(const SweepOptions& options) {
     campaigns.push_back(o);
     coordinates.push_back(at);
   }
-  OutputFolder output(folder);
+  OutputFolder output(folder, FolderKind::sweep);
   output.keep();
   std::vector<Json> summaries;
   for (std::size_t p = 0; p < points; ++p) {

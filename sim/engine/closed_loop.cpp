@@ -15,6 +15,7 @@
 #include "sim/engine/closed_loop.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "models/controller.hpp"
 #include "models/disturbances.hpp"
 #include "models/raw_attitude_sensor.hpp"
+#include "sim/io/interrupt.hpp"
 
 namespace gpsatt {
 
@@ -64,6 +66,12 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
   for (std::int64_t k = 0; k <= N; ++k) {
     const TimeNs t = k * T;
     const double t_s = to_seconds(t);
+    // SIGINT, SIGTERM, SIGHUP: the run stops here, its files unfinished (removed as it unwinds).
+    if (interrupted()) {
+      char at[64];
+      std::snprintf(at, sizeof at, " at t = %.9g s of a run", t_s);
+      stop_if_interrupted(at);
+    }
 
     epoch.reference = reference_at(scenario.reference, t_s);
     // Sensors: the record is all the software sees.

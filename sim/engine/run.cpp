@@ -200,7 +200,7 @@ nlohmann::ordered_json run_summary(const LoadedScenario& loaded) {
 
 RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path& folder) {
   const Scenario& s = loaded.scenario;
-  OutputFolder output(folder);
+  OutputFolder output(folder, FolderKind::run);
 
   std::optional<OutputFile> timeseries;
   if (s.output.timeseries) timeseries.emplace(folder, "timeseries.csv");
@@ -215,7 +215,8 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
   const nlohmann::ordered_json summary = make_summary(s, loop, recorder.statistics);
 
   // Only now, the run complete and every file written, do the files take their names; the
-  // summary last. Files of an earlier run that this one does not write are removed.
+  // summary last. Files of an earlier run that this one does not write are removed, and what
+  // was derived from its data (identify's, report's).
   OutputFile summary_file(folder, "summary.json");
   summary_file.write(summary.dump(2) + "\n");
   OutputFile scenario_file(folder, "scenario.yaml");
@@ -228,6 +229,10 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
                          (std::string(stale) == "observations.csv" && observations);
     std::error_code ignored;
     if (!written) std::filesystem::remove(folder / stale, ignored);
+  }
+  for (const char* derived : {"identified.yaml", "psd.csv", "figures"}) {
+    std::error_code ignored;
+    std::filesystem::remove_all(folder / derived, ignored);
   }
   if (timeseries) timeseries->publish();
   if (observations) observations->publish();

@@ -2,6 +2,8 @@
 //   InputError      bad input: a scenario, an option, a file given; exit 2, nothing written
 //   OutputError     the output folder cannot be made or written; exit 2, found before any work
 //   NumericalError  a numerical failure (an integrator's), with the simulated time; exit 1
+//   Interrupted     SIGINT, SIGTERM or SIGHUP (sim/io/interrupt.hpp); exit 130, what the
+//                   command had not finished removed
 // The estimators' RiccatiError (estimators/riccati.hpp) and the almanac readers' DataFileError
 // (models/gps/almanac.hpp) are the libraries' own; the scenario loader turns both into
 // InputError at the key or file that caused them.
@@ -9,6 +11,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace gpsatt {
 
@@ -32,6 +35,17 @@ class NumericalError : public std::runtime_error {
 
  private:
   double t_s_;
+};
+
+// A signal stopped the command. Not a std::exception, so that no handler of failures (a
+// campaign's failed run, a study's error) takes it for one: it reaches main(), which exits 130.
+class Interrupted {
+ public:
+  explicit Interrupted(std::string what) : what_(std::move(what)) {}
+  const std::string& what() const { return what_; }
+
+ private:
+  std::string what_;
 };
 
 }  // namespace gpsatt

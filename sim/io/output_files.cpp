@@ -1,9 +1,13 @@
 #include "sim/io/output_files.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <system_error>
 
 namespace gpsatt {
@@ -54,6 +58,105 @@ void write_file_atomically(const std::filesystem::path& folder, const std::strin
   file.commit();
 }
 
+namespace {
+
+// The schema of a folder's summary.json ("" if none or unreadable).
+std::string summary_schema(const std::filesystem::path& folder) {
+  std::ifstream in(folder / "summary.json");
+  if (!in) return "";
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_object() && j.contains("schema") && j["schema"].is_string()
+             ? j["schema"].get<std::string>()
+             : "";
+}
+
+// The process that a temporary's name holds, or 0: .NAME.PID.partial, .gpsatt-write-test.PID,
+// .data.PID.
+int temporary_pid(std::string name) {
+  if (!name.starts_with(".")) return 0;
+  const bool partial = name.ends_with(".partial");
+  if (partial) name.resize(name.size() - std::string(".partial").size());
+  const auto dot = name.rfind('.');
+  if (dot == 0 || dot == std::string::npos) return 0;
+  const std::string stem = name.substr(0, dot);
+  if (!partial && stem != ".gpsatt-write-test" && stem != ".data") return 0;
+  int pid = 0;
+  const char* end = name.data() + name.size();
+  const auto [at, error] = std::from_chars(name.data() + dot + 1, end, pid);
+  return error == std::errc() && at == end && pid > 0 ? pid : 0;
+}
+
+}  // namespace
+
+FolderKind folder_kind(const std::filesystem::path& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return FolderKind::none;
+  const auto has = [&](const char* name) { return fs::exists(folder / name, ec); };
+  if (has(".gpsatt-paper")) return FolderKind::paper;
+  if (has("campaign.json")) return FolderKind::campaign;
+  if (has("sweep.csv") || fs::is_directory(folder / "points", ec)) return FolderKind::sweep;
+  if (has("build.json")) return FolderKind::lut_build;
+  if (has("tuned.yaml")) return FolderKind::tune;
+  const std::string schema = summary_schema(folder);
+  if (schema == "gpsatt.summary.v1") return FolderKind::run;
+  if (schema == "gpsatt.lut_study.v1" || has("study.md")) return FolderKind::lut_study;
+  if (schema == "gpsatt.campaign_summary.v1") return FolderKind::campaign;
+  if (has("scenario.yaml")) return FolderKind::run;
+  return FolderKind::none;
+}
+
+std::string describe(FolderKind kind) {
+  switch (kind) {
+    case FolderKind::none:
+      return "no result";
+    case FolderKind::run:
+      return "a run's results (summary.json of gpsatt run)";
+    case FolderKind::campaign:
+      return "a campaign (campaign.json of gpsatt mc)";
+    case FolderKind::sweep:
+      return "a sweep (sweep.csv, points/ of gpsatt sweep)";
+    case FolderKind::lut_build:
+      return "look-up tables (build.json of gpsatt lut build)";
+    case FolderKind::lut_study:
+      return "a look-up-table study (summary.json of gpsatt lut study)";
+    case FolderKind::tune:
+      return "a tuning (tuned.yaml of gpsatt tune)";
+    case FolderKind::paper:
+      return "a reproduction of the paper (.gpsatt-paper of gpsatt paper)";
+  }
+  return "?";
+}
+
+void check_folder_kind(const std::filesystem::path& folder, FolderKind kind) {
+  const FolderKind found = folder_kind(folder);
+  if (found == FolderKind::none || found == kind) return;
+  const std::string wanted = describe(kind);
+  throw OutputError(folder.string() + " holds " + describe(found) + ", not " +
+                    wanted.substr(0, wanted.find(" (")) +
+                    ": it is left as it is; choose another --out");
+}
+
+void remove_stale_temporaries(const std::filesystem::path& folder) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const int pid = temporary_pid(entry.path().filename().string());
+    if (pid == 0 || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive, or not ours
+    std::error_code ignored;
+    std::filesystem::remove_all(entry.path(), ignored);
+  }
+}
+
+namespace {
+const std::filesystem::path& checked(const std::filesystem::path& folder, FolderKind kind) {
+  check_folder_kind(folder, kind);
+  return folder;
+}
+}  // namespace
+
+OutputFolder::OutputFolder(const std::filesystem::path& folder, FolderKind kind)
+    : OutputFolder(checked(folder, kind)) {}
+
 OutputFolder::OutputFolder(const std::filesystem::path& folder) : folder_(folder) {
   std::error_code error;
   for (std::filesystem::path p = std::filesystem::absolute(folder, error).lexically_normal();
@@ -75,6 +178,7 @@ OutputFolder::OutputFolder(const std::filesystem::path& folder) : folder_(folder
   }
   std::fclose(f);
   std::filesystem::remove(probe, error);
+  remove_stale_temporaries(folder);
 }
 
 OutputFolder::~OutputFolder() {

@@ -9,6 +9,7 @@
 
 #include "estimators/identification.hpp"
 #include "sim/io/csv_table.hpp"
+#include "sim/io/interrupt.hpp"
 #include "sim/io/output_files.hpp"
 #include "sim/io/yaml_reader.hpp"
 
@@ -21,6 +22,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions& options) {
   const std::filesystem::path csv = dir / "timeseries.csv";
+  check_folder_kind(dir, FolderKind::run);
   const CsvTable table = read_csv_table(csv);
   const int estimate = table.column(options.column);
   if (estimate < 0) {
@@ -137,6 +139,8 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
        << "stationarity: {segment_s: " << format_double(options.stationarity_segment_s)
        << ", segments: " << stat.segments.size()
        << ", max_octave_band_spread_db: " << format_double(stat.max_band_spread_db) << "}\n";
+  stop_if_interrupted();
+  remove_stale_temporaries(dir);
   OutputFile psd_file(dir, "psd.csv");
   psd_file.write(psd_csv.str());
   OutputFile yaml_file(dir, "identified.yaml");

@@ -140,6 +140,22 @@ nlohmann::ordered_json table_json(const MultipathTable& t) {
   return j;
 }
 
+// Removes what a build or study wrote into `folder`: its tables and, of a study, its files and
+// folders (the figures of gpsatt report too). Before a new one (a folder's tables replaced
+// whole, none of another cell size left beside), and after one that failed or was interrupted.
+void remove_tables_and_study(const std::filesystem::path& folder, bool study) {
+  std::error_code ignored;
+  std::vector<std::filesystem::path> old;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ignored)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with("lut_") && name.ends_with("deg.csv")) old.push_back(entry.path());
+  }
+  if (study)
+    for (const char* name : {"summary.json", "study.md", "apply", "apply_none", "figures"})
+      old.push_back(folder / name);
+  for (const auto& p : old) std::filesystem::remove_all(p, ignored);
+}
+
 void write_tables(const BuiltTables& built, int min_samples, const std::filesystem::path& folder) {
   for (std::size_t k = 0; k < built.tables.size(); ++k) {
     write_file_atomically(folder, table_name(built.cells[k]),
@@ -147,15 +163,17 @@ void write_tables(const BuiltTables& built, int min_samples, const std::filesyst
   }
 }
 
+std::string study_into(const LutCommandOptions& o, const LoadedScenario& base,
+                       const std::vector<double>& cells, OutputFolder& folder);
+
 }  // namespace
 
 std::string lut_build(const LutCommandOptions& o) {
   const LoadedScenario base = load(o, {});
   require_survey_scenario(base.scenario, o.scenario_path);
   const std::vector<double> cells = cells_of(o, base.scenario);
-  OutputFolder folder(folder_of(o, base.scenario, "build"));
+  OutputFolder folder(folder_of(o, base.scenario, "build"), FolderKind::lut_build);
   const BuiltTables built = build_tables(o, base, cells);
-  write_tables(built, base.scenario.lut.min_samples, folder.path());
   nlohmann::ordered_json j;
   j["schema"] = "gpsatt.lut_build.v1";
   j["scenario"] = base.scenario.name;
@@ -165,7 +183,14 @@ std::string lut_build(const LutCommandOptions& o) {
   j["samples"] = built.samples;
   j["dropped_samples"] = built.dropped;
   for (const MultipathTable& t : built.tables) j["tables"].push_back(table_json(t));
-  write_file_atomically(folder.path(), "build.json", j.dump(2) + "\n");
+  try {
+    remove_tables_and_study(folder.path(), false);
+    write_tables(built, base.scenario.lut.min_samples, folder.path());
+    write_file_atomically(folder.path(), "build.json", j.dump(2) + "\n");
+  } catch (...) {
+    remove_tables_and_study(folder.path(), false);
+    throw;
+  }
   folder.keep();
   std::ostringstream text;
   text << "survey: " << base.scenario.lut.survey_days << " days, " << built.passes << " passes, "
@@ -204,7 +229,21 @@ std::string lut_study(const LutCommandOptions& o) {
       if (MultipathTable::valid_cell_deg(m * b.lut.cell_deg)) cells.push_back(m * b.lut.cell_deg);
     }
   }
-  OutputFolder folder(folder_of(o, b, "study"));
+  OutputFolder folder(folder_of(o, b, "study"), FolderKind::lut_study);
+  remove_tables_and_study(folder.path(), true);  // an earlier study, replaced whole
+  try {
+    return study_into(o, base, cells, folder);
+  } catch (...) {
+    remove_tables_and_study(folder.path(), true);  // failed or interrupted: nothing half done
+    throw;
+  }
+}
+
+namespace {
+
+std::string study_into(const LutCommandOptions& o, const LoadedScenario& base,
+                       const std::vector<double>& cells, OutputFolder& folder) {
+  const Scenario& b = base.scenario;
   const BuiltTables built = build_tables(o, base, cells);
   write_tables(built, b.lut.min_samples, folder.path());
 
@@ -363,5 +402,7 @@ std::string lut_study(const LutCommandOptions& o) {
   folder.keep();
   return md.str();
 }
+
+}  // namespace
 
 }  // namespace gpsatt

@@ -25,6 +25,7 @@
 #include "sim/campaign/work_pool.hpp"
 #include "sim/engine/run.hpp"
 #include "sim/io/csv_table.hpp"
+#include "sim/io/interrupt.hpp"
 #include "sim/io/output_files.hpp"
 #include "sim/io/yaml_reader.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -74,24 +75,36 @@ void single_run(const std::filesystem::path& scenario, const std::vector<std::st
   report_run(folder);
 }
 
+// Removes a reproduction's studies and files from `out` (its marker stays).
+void remove_reproduction(const std::filesystem::path& out) {
+  std::error_code ec;
+  for (const char* d : {"ground", "leo", "lut", "kinematic_run", "kinematic", "dynamical",
+                        "snr_single", "snr_facility", "inertia"})
+    std::filesystem::remove_all(out / d, ec);
+  for (const char* f : {"report.md", "paper.json", "timing.json"})
+    std::filesystem::remove(out / f, ec);
+}
+
 // A folder for the reproduction: new, empty, or an earlier reproduction (then emptied of it).
-void prepare_folder(const std::filesystem::path& out) {
+// Whether this command made it.
+bool prepare_folder(const std::filesystem::path& out) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (fs::exists(out, ec) && !fs::is_empty(out, ec)) {
+    check_folder_kind(out, FolderKind::paper);
     if (!fs::exists(out / kMarker))
       throw InputError("gpsatt paper: error: " + out.string() +
                        " holds other files and no earlier reproduction (no " + kMarker +
                        "); choose another --out");
-    for (const char* d : {"ground", "leo", "lut", "kinematic_run", "kinematic", "dynamical",
-                          "snr_single", "snr_facility", "inertia"})
-      fs::remove_all(out / d);
-    for (const char* f : {"report.md", "paper.json", "timing.json"}) fs::remove(out / f, ec);
+    remove_reproduction(out);
   }
   OutputFolder folder(out);  // made and checked writable, before any work
   write_file_atomically(out, kMarker, "gpsatt paper\n");
   folder.keep();
+  return folder.created();
 }
+
+std::string reproduce_into(const PaperOptions& o);
 
 }  // namespace
 
@@ -113,7 +126,25 @@ std::string reproduce_paper(const PaperOptions& o) {
       throw InputError("gpsatt paper: error: " + (o.scenarios / f).string() +
                        " is missing: give the project's scenarios folder with --scenarios");
   }
-  prepare_folder(o.out);
+  const bool created = prepare_folder(o.out);
+  try {
+    return reproduce_into(o);
+  } catch (const Interrupted&) {
+    // What it had not finished is removed: the studies, and the folder if it made it.
+    std::error_code ignored;
+    if (created) {
+      std::filesystem::remove_all(o.out, ignored);
+    } else {
+      remove_reproduction(o.out);
+    }
+    throw;
+  }
+}
+
+namespace {
+
+std::string reproduce_into(const PaperOptions& o) {
+  namespace fs = std::filesystem;
   const auto start = std::chrono::steady_clock::now();
   const int threads = o.threads > 0
                           ? o.threads
@@ -166,8 +197,10 @@ std::string reproduce_paper(const PaperOptions& o) {
   // A campaign's own failure message names `gpsatt mc --resume`; here the remedy is a rerun.
   auto run_one = [](const CampaignOptions& c, const char* what) {
     try {
-      if (!run_campaign(c).complete)
+      if (!run_campaign(c).complete) {
+        stop_if_interrupted();
         throw std::runtime_error(std::string("the ") + what + " did not complete");
+      }
     } catch (const InputError&) {
       throw;
     } catch (const OutputError&) {
@@ -189,6 +222,7 @@ std::string reproduce_paper(const PaperOptions& o) {
          SweepOptions s;
          s.campaign = campaign("inertia_mismatch.yaml", out / "inertia");
          run_sweep(s);
+         stop_if_interrupted();  // a sweep stopped by a signal returns, its points resumable
        }},
   };
   run_studies(campaigns, 1, o.quiet);
@@ -217,5 +251,7 @@ std::string reproduce_paper(const PaperOptions& o) {
          "/: report.md paper.json timing.json and a folder per study; " + fixed(wall, 0) +
          " s wall time\n";
 }
+
+}  // namespace
 
 }  // namespace gpsatt

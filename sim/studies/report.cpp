@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include "estimators/snr_compensation.hpp"
 #include "sim/io/csv_table.hpp"
 #include "sim/io/gnuplot.hpp"
+#include "sim/io/interrupt.hpp"
 #include "sim/io/lut_file.hpp"
 #include "sim/io/output_files.hpp"
 #include "sim/io/statistics.hpp"
@@ -43,6 +45,44 @@ std::vector<double> error_of(const Table& t, const std::string& name) {
   }
   return out;
 }
+
+// RUN_DIR/figures/, drawn into a temporary folder beside it that replaces it whole once every
+// figure is drawn: a report that fails or is interrupted leaves the earlier figures as they
+// were and no temporary, and a new one leaves none of the earlier ones beside its own.
+class FiguresFolder {
+ public:
+  explicit FiguresFolder(const std::filesystem::path& dir)
+      : final_(dir / "figures"),
+        temporary_(dir / (".figures." + std::to_string(::getpid()) + ".partial")) {
+    remove_stale_temporaries(dir);
+    std::error_code error;
+    std::filesystem::create_directories(temporary_, error);
+    if (error) throw OutputError("cannot write into " + dir.string() + ": " + error.message());
+  }
+  ~FiguresFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(temporary_, ignored);
+  }
+  FiguresFolder(const FiguresFolder&) = delete;
+  FiguresFolder& operator=(const FiguresFolder&) = delete;
+  const std::filesystem::path& path() const { return temporary_; }
+
+  // Replaces figures/ with the figures drawn; the list printed, of those among `names`.
+  std::string publish(std::initializer_list<const char*> names) {
+    stop_if_interrupted();
+    std::string listing = "wrote " + final_.string() + "/:";
+    for (const char* f : names)
+      if (std::filesystem::exists(temporary_ / f)) listing += std::string(" ") + f;
+    std::error_code error;
+    std::filesystem::remove_all(final_, error);
+    std::filesystem::rename(temporary_, final_, error);
+    if (error) throw std::runtime_error("cannot rename into " + final_.string());
+    return listing + "\n";
+  }
+
+ private:
+  std::filesystem::path final_, temporary_;
+};
 
 }  // namespace
 
@@ -216,8 +256,8 @@ bool phase_figure(const std::filesystem::path& dir, const std::filesystem::path&
 // the error against the cell size.
 std::string report_lut_study(const std::filesystem::path& dir, const nlohmann::json& summary) {
   const int prn = summary["grid"]["prn"].get<int>();
-  const std::filesystem::path figures = dir / "figures";
-  OutputFolder folder(figures);
+  FiguresFolder folder(dir);
+  const std::filesystem::path& figures = folder.path();
   const std::filesystem::path data = figures / (".data." + std::to_string(::getpid()));
   std::filesystem::create_directories(data);
   const std::filesystem::path observations = dir / "apply" / "observations.csv";
@@ -286,12 +326,7 @@ std::string report_lut_study(const std::filesystem::path& dir, const nlohmann::j
      << "', " << format_double(none) << " with lines dt 2 title 'all, none', "
      << format_double(none_prn) << " with lines dt 2 title 'PRN, none'\n";
   run_gnuplot(gp.str(), data);
-  folder.keep();
-  std::string listing = "wrote " + figures.string() + "/:";
-  for (const char* f : {"fig7_lut_before_after.png", "lut_sky_map.png", "lut_error_vs_cell.png"}) {
-    if (std::filesystem::exists(figures / f)) listing += std::string(" ") + f;
-  }
-  return listing + "\n";
+  return folder.publish({"fig7_lut_before_after.png", "lut_sky_map.png", "lut_error_vs_cell.png"});
 }
 
 }  // namespace
@@ -311,8 +346,8 @@ std::string report_run(const std::filesystem::path& dir,
   if (t.rows.size() < 16)
     throw InputError((dir / "timeseries.csv").string() + ": error: too short to plot");
   const int time = t.column("t_s");
-  const std::filesystem::path figures = dir / "figures";
-  OutputFolder folder(figures);
+  FiguresFolder folder(dir);
+  const std::filesystem::path& figures = folder.path();
   const std::filesystem::path data = figures / (".data." + std::to_string(::getpid()));
   std::filesystem::create_directories(data);
 
@@ -440,15 +475,10 @@ std::string report_run(const std::filesystem::path& dir,
   phase_figure(dir, data, figures, gp);
   snr_figures(dir, data, figures, gp);
   run_gnuplot(gp.str(), data);
-  folder.keep();
-  std::string listing = "wrote " + figures.string() + "/:";
-  for (const char* f :
-       {"fig2_differential_phase_error.png", "fig10_raw_attitude_error.png",
-        "fig11_psd_segments.png", "fig12_psd_fit.png", "fig15_estimation_errors.png",
-        "error_vs_process_noise.png", "fig17_snr_derivative.png", "snr_per_satellite.png"}) {
-    if (std::filesystem::exists(figures / f)) listing += std::string(" ") + f;
-  }
-  return listing + "\n";
+  return folder.publish({"fig2_differential_phase_error.png", "fig10_raw_attitude_error.png",
+                         "fig11_psd_segments.png", "fig12_psd_fit.png",
+                         "fig15_estimation_errors.png", "error_vs_process_noise.png",
+                         "fig17_snr_derivative.png", "snr_per_satellite.png"});
 }
 
 }  // namespace gpsatt
