@@ -134,7 +134,7 @@ void check_folder_kind(const std::filesystem::path& folder, FolderKind kind) {
   const std::string wanted = describe(kind);
   throw OutputError(folder.string() + " holds " + describe(found) + ", not " +
                     wanted.substr(0, wanted.find(" (")) +
-                    ": it is left as it is; choose another --out");
+                    "; it is left as it is (give another folder)");
 }
 
 void remove_stale_temporaries(const std::filesystem::path& folder) {
