@@ -94,6 +94,7 @@ add_library(gpsatt_sim STATIC
   sim/io/csv_table.cpp
   sim/io/gnuplot.cpp
   sim/io/key_table.cpp
+  sim/io/interrupt.cpp
   sim/io/lut_file.cpp
   sim/io/output_files.cpp
   sim/io/statistics.cpp
