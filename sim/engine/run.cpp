@@ -19,8 +19,6 @@
 namespace gpsatt {
 namespace {
 
-constexpr double kToDeg = 180.0 / std::numbers::pi;
-
 // Streams timeseries.csv (and observations.csv) and accumulates the statistics of summary.json.
 class RunRecorder final : public EpochObserver {
  public:
@@ -84,6 +82,22 @@ std::filesystem::path default_output_folder(const Scenario& scenario) {
 }
 
 namespace {
+
+// A run whose files would take more than output.max_size_gb is refused before it starts.
+void refuse_runaway_output(const Scenario& s) {
+  const CsvSizeEstimate size = RunCsvWriter::estimate(s);
+  const double total = size.timeseries_bytes + size.observations_bytes;
+  if (total <= s.output.max_size_gb * 1e9) return;
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "error: the run would write about %.3g GB (timeseries.csv %.3g GB, "
+                "observations.csv %.3g GB), more than output.max_size_gb = %s: raise it, write "
+                "every n-th epoch (output.timeseries_every), or turn a file off "
+                "(output.timeseries, output.observations: false)",
+                total / 1e9, size.timeseries_bytes / 1e9, size.observations_bytes / 1e9,
+                format_double(s.output.max_size_gb).c_str());
+  throw InputError(s.name + ": " + text);
+}
 
 // The summary of the output contract, from the finished loop and its recorder.
 nlohmann::ordered_json make_summary(const Scenario& s, const LoopResult& loop,
@@ -186,6 +200,7 @@ nlohmann::ordered_json run_summary(const LoadedScenario& loaded) {
 
 RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path& folder) {
   const Scenario& s = loaded.scenario;
+  refuse_runaway_output(s);
   OutputFolder output(folder, FolderKind::run);
 
   std::optional<OutputFile> timeseries;

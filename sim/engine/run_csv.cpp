@@ -1,5 +1,6 @@
 #include "sim/engine/run_csv.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -22,39 +23,60 @@ RunCsvWriter::RunCsvWriter(const Scenario& scenario, std::optional<OutputFile>& 
       snr_(scenario.gps.enabled && scenario.gps.software.snr.enabled),
       directions_(lut_ || (scenario.gps.enabled && scenario.gps.software.attitude_known)),
       statistical_raw_(scenario.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
-  if (timeseries_) {
-    timeseries_->write(
-        "t_s,truth_theta_deg,truth_omega_dps,reference_theta_deg,feedback_theta_deg,"
-        "feedback_omega_dps,control_torque_nm,disturbance_torque_nm");
-    if (gps_) {
-      timeseries_->write(
-          ",truth_antenna_theta_deg,raw_theta_deg,raw_valid,raw_status,adop,gps_tracked,"
-          "gps_used,line_bias_mm");
-      if (lut_)
-        timeseries_->write(",lut_bound,lut_eigenvalue,lut_passes,lut_iterated,lut_corrected");
-      if (snr_) timeseries_->write(",snr_corrected");
-    }
-    if (statistical_raw_) timeseries_->write(",raw_theta_deg,truth_raw_multipath_deg");
-    for (const AttitudeFilterConfig& c : scenario.estimators) {
-      timeseries_->write("," + c.name + "_theta_deg," + c.name + "_innovation_deg," + c.name +
-                         "_innovation_std_deg");
-    }
-    timeseries_->write("\n");
+  if (timeseries_) timeseries_->write(timeseries_header(scenario));
+  if (observations_) observations_->write(observations_header(scenario));
+}
+
+std::string RunCsvWriter::timeseries_header(const Scenario& scenario) {
+  const bool gps = scenario.gps.enabled;
+  std::string h =
+      "t_s,truth_theta_deg,truth_omega_dps,reference_theta_deg,feedback_theta_deg,"
+      "feedback_omega_dps,control_torque_nm,disturbance_torque_nm";
+  if (gps) {
+    h += ",truth_antenna_theta_deg,raw_theta_deg,raw_valid,raw_status,adop,gps_tracked,"
+         "gps_used,line_bias_mm";
+    if (scenario.gps.software.lut.table != nullptr)
+      h += ",lut_bound,lut_eigenvalue,lut_passes,lut_iterated,lut_corrected";
+    if (scenario.gps.software.snr.enabled) h += ",snr_corrected";
   }
-  if (observations_) {
-    observations_->write(
-        "t_s,prn,azimuth_deg,elevation_deg,differential_phase_cycles,cn0_antenna1_dbhz,"
-        "cn0_antenna2_dbhz,fixed,software_integer,truth_geometric_cycles,truth_multipath_deg,"
-        "truth_noise_deg,truth_integer,truth_phase_error_deg,antenna_azimuth_deg,"
-        "antenna_elevation_deg,reference_residual_deg,lut_correction_deg");
-    if (snr_) {
-      observations_->write(
-          ",differential_amplitude,amplitude_rate,snr_region,snr_correlation,snr_k,"
-          "snr_offset_deg,snr_correction_deg,truth_direct_amplitude,truth_dominant_coefficient,"
-          "truth_fringe_rate_rad_s,snr_residual_deg");
-    }
-    observations_->write("\n");
+  if (scenario.raw_attitude.source == RawAttitudeConfig::Source::statistical)
+    h += ",raw_theta_deg,truth_raw_multipath_deg";
+  for (const AttitudeFilterConfig& c : scenario.estimators) {
+    h +=
+        "," + c.name + "_theta_deg," + c.name + "_innovation_deg," + c.name + "_innovation_std_deg";
   }
+  return h + "\n";
+}
+
+std::string RunCsvWriter::observations_header(const Scenario& scenario) {
+  std::string h =
+      "t_s,prn,azimuth_deg,elevation_deg,differential_phase_cycles,cn0_antenna1_dbhz,"
+      "cn0_antenna2_dbhz,fixed,software_integer,truth_geometric_cycles,truth_multipath_deg,"
+      "truth_noise_deg,truth_integer,truth_phase_error_deg,antenna_azimuth_deg,"
+      "antenna_elevation_deg,reference_residual_deg,lut_correction_deg";
+  if (scenario.gps.enabled && scenario.gps.software.snr.enabled) {
+    h += ",differential_amplitude,amplitude_rate,snr_region,snr_correlation,snr_k,"
+         "snr_offset_deg,snr_correction_deg,truth_direct_amplitude,truth_dominant_coefficient,"
+         "truth_fringe_rate_rad_s,snr_residual_deg";
+  }
+  return h + "\n";
+}
+
+CsvSizeEstimate RunCsvWriter::estimate(const Scenario& scenario) {
+  const auto columns = [](const std::string& header) {
+    return static_cast<double>(std::count(header.begin(), header.end(), ',') + 1);
+  };
+  const double every = static_cast<double>(scenario.output.timeseries_every);
+  const double rows =
+      std::ceil(static_cast<double>(scenario.duration_ns / scenario.sample_time_ns + 1) / every);
+  CsvSizeEstimate e;
+  // Measured: about 16 bytes a field in timeseries.csv, 9 in observations.csv (empty fields
+  // where a satellite is not fixed), with 7 to 10 satellites tracked: 10 bytes and 10 taken.
+  if (scenario.output.timeseries)
+    e.timeseries_bytes = rows * columns(timeseries_header(scenario)) * 16.0;
+  if (scenario.gps.enabled && scenario.output.observations)
+    e.observations_bytes = rows * 10.0 * columns(observations_header(scenario)) * 10.0;
+  return e;
 }
 
 void RunCsvWriter::on_epoch(const EpochRecord& e) {

@@ -13,8 +13,19 @@
 
 namespace gpsatt {
 
+// What a run's CSV files would take on disk, about, before it runs.
+struct CsvSizeEstimate {
+  double timeseries_bytes = 0.0;
+  double observations_bytes = 0.0;
+};
+
 class RunCsvWriter {
  public:
+  // The header lines, and the files' size for the scenario's duration, rows and columns.
+  static std::string timeseries_header(const Scenario& scenario);
+  static std::string observations_header(const Scenario& scenario);
+  static CsvSizeEstimate estimate(const Scenario& scenario);
+
   // Writes the header lines into the files given (either may be empty: not written).
   RunCsvWriter(const Scenario& scenario, std::optional<OutputFile>& timeseries,
                std::optional<OutputFile>& observations);

@@ -146,6 +146,8 @@ KeyGroup general_keys() {
                    "write every n-th epoch"),
       key::flag("output.observations", output.observations,
                 "write `observations.csv` (with a `gps` section)"),
+      key::number("output.max_size_gb", "GB", output.max_size_gb, Bounds::positive(),
+                  "a run whose files would take more (estimated before it starts) is refused"),
   };
   return g;
 }

@@ -163,7 +163,15 @@ FeedbackConfig read_feedback(MapReader& r, std::string& source) {
 
 DisturbanceParams read_disturbances(MapReader& top) {
   DisturbanceParams d;
-  for (MapReader& item : top.list("disturbances")) {
+  // Each torque is summed at every right-hand-side evaluation: a bounded list.
+  constexpr std::size_t kMaxDisturbances = 1000;
+  std::vector<MapReader> items = top.list("disturbances");
+  if (items.size() > kMaxDisturbances) {
+    top.fail("disturbances", "at most " + std::to_string(kMaxDisturbances) +
+                                 " disturbances in one scenario, got " +
+                                 std::to_string(items.size()));
+  }
+  for (MapReader& item : items) {
     const std::string type = item.required_choice("type");
     item.variant(type);
     if (type == "sinusoid") {
@@ -238,6 +246,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   s.duration_ns = whole_nanoseconds(top, "duration_s", duration_s);
   s.sample_time_ns = whole_nanoseconds(top, "sample_time_s", sample_time_s);
   if (s.sample_time_ns == 0) top.fail("sample_time_s", "must be at least 1 ns");
+  if (s.duration_ns == 0) top.fail("duration_s", "must be at least 1 ns");
   if (s.duration_ns % s.sample_time_ns != 0) {
     top.fail("duration_s", "must be a whole number of samples (sample_time_s = " +
                                format_double(sample_time_s) + ")");
@@ -312,6 +321,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
     s.output.timeseries = r.flag("timeseries");
     s.output.timeseries_every = static_cast<int>(r.integer("timeseries_every"));
     if (s.gps.enabled) s.output.observations = r.flag("observations");
+    s.output.max_size_gb = r.number("max_size_gb");
     r.finish();
   }
   top.finish();

@@ -173,3 +173,63 @@ TEST_CASE("a look-up table cut short, or a scenario without a GPS chain, is refu
     CHECK_FALSE(fs::exists(box.path("nogps")));
   }
 }
+
+TEST_CASE("a run whose files would be too large is refused before it starts, with its estimate") {
+  Sandbox box;
+  const std::string ground = "run " + kScenarios + "/ground_facility.yaml --set duration_s=600 ";
+  // Estimated 0.15 MB of time series and 1.1 MB of observations (16 and 10 bytes a field).
+  for (const std::string files :
+       {"", "--set output.observations=false ", "--set output.timeseries=false "}) {
+    CAPTURE(files);
+    const Result r = box.gpsatt(ground + files + "--set output.max_size_gb=1e-4 --out " +
+                                box.path("out").string());
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("more than output.max_size_gb = 1e-04: raise it") != std::string::npos);
+    CHECK_FALSE(fs::exists(box.path("out")));
+  }
+  const Result none = box.gpsatt(ground +
+                                 "--set output.observations=false --set output.timeseries=false "
+                                 "--set output.max_size_gb=1e-4 --quiet --out " +
+                                 box.path("out").string());
+  CHECK(none.exit_code == 0);  // nothing but the summary to write
+  // A month at the facility: about 5 GB, over the default 2 GB.
+  const Result month =
+      box.gpsatt("run " + kScenarios + "/ground_facility.yaml --set duration_s=2592000 --out " +
+                 box.path("month").string());
+  CHECK(month.exit_code == 2);
+  CHECK(month.err.find("more than output.max_size_gb = 2") != std::string::npos);
+  CHECK_FALSE(fs::exists(box.path("month")));
+}
+
+TEST_CASE("lists a scenario may hold are bounded, and a duration rounds to no less than 1 ns") {
+  Sandbox box;
+  std::string disturbances = "disturbances:\n";
+  for (int k = 0; k < 1001; ++k) disturbances += "  - {type: constant, torque_nm: 0}\n";
+  const fs::path many = box.write("many.yaml", "name: many\nduration_s: 10\n" + disturbances);
+  const Result r = box.gpsatt("validate " + many.string());
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("at most 1000 disturbances in one scenario, got 1001") != std::string::npos);
+  for (const std::string duration : {"1e-300", "1e-15"}) {
+    CAPTURE(duration);
+    const Result tiny =
+        box.gpsatt("validate " + kScenarios + "/paper_kinematic.yaml --set duration_s=" + duration);
+    CHECK(tiny.exit_code == 2);
+    CHECK(tiny.err.find("duration_s: must be at least 1 ns") != std::string::npos);
+  }
+}
+
+TEST_CASE("options' ranges are stated plainly") {
+  Sandbox box;
+  for (const auto& [args, said] : {std::pair{std::string("identify . --rescale 0"),
+                                             std::string("must be a number > 0, got 0")},
+                                   std::pair{std::string("identify . --stationarity-s -1"),
+                                             std::string("must be a number > 0, got -1")},
+                                   std::pair{std::string("mc x.yaml --runs 2 --max-runs -1"),
+                                             std::string("must be a number >= 0, got -1")}}) {
+    CAPTURE(args);
+    const Result r = box.gpsatt(args);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(said) != std::string::npos);
+    CHECK(r.err.size() < 200);  // no range written out in 300 digits
+  }
+}
