@@ -108,7 +108,9 @@ add_library(gpsatt_sim STATIC
   sim/campaign/campaign.cpp
   sim/campaign/definition.cpp
   sim/campaign/executor.cpp
+  sim/campaign/folder_lock.cpp
   sim/campaign/final_files.cpp
+  sim/campaign/journal.cpp
   sim/campaign/mpi_world.cpp
   sim/campaign/sweep.cpp
   sim/campaign/work_pool.cpp

@@ -1,11 +1,13 @@
 #include "sim/campaign/campaign.hpp"
 
 #include <map>
+#include <optional>
 #include <utility>
 
 #include "sim/campaign/definition.hpp"
 #include "sim/campaign/executor.hpp"
 #include "sim/campaign/final_files.hpp"
+#include "sim/campaign/folder_lock.hpp"
 #include "sim/campaign/journal.hpp"
 #include "sim/io/output_files.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -16,14 +18,20 @@ using namespace campaign;
 
 namespace {
 
+struct Created {
+  Definition definition;
+  std::filesystem::path folder;
+  FolderLock lock;  // held until the campaign's execution ends
+};
+
 // Checks the options, defines the campaign and writes its folder's campaign.yaml and
 // campaign.json: what starting a campaign does on one process, or on MPI's rank 0.
-std::pair<Definition, std::filesystem::path> create_campaign(const CampaignOptions& options) {
+Created create_campaign(const CampaignOptions& options) {
   if (options.runs < 1) throw InputError("--runs: error: a campaign needs at least 1 run");
   if (options.shard_count < 1 || options.shard_index < 0 ||
       options.shard_index >= options.shard_count)
     throw InputError("--shard: error: expected I/N with 0 <= I < N");
-  check_keep(options.keep);
+  check_keep(options.keep, options.runs);
   Definition d = define(options.scenario_path, read_scenario_file_text(options.scenario_path),
                         options.overrides);
   d.runs = options.runs;
@@ -32,22 +40,27 @@ std::pair<Definition, std::filesystem::path> create_campaign(const CampaignOptio
   d.shard_count = options.shard_count;
   const std::filesystem::path folder =
       options.out.empty() ? std::filesystem::path("results") / (d.name + "-mc") : options.out;
-  if (std::filesystem::exists(folder / "campaign.json"))
-    throw OutputError(folder.string() +
-                      " holds a campaign already: complete it with gpsatt mc --resume " +
-                      folder.string() + " (as one process), or choose another --out");
+  const auto refuse_if_taken = [&] {
+    if (std::filesystem::exists(folder / "campaign.json"))
+      throw OutputError(folder.string() +
+                        " holds a campaign already: complete it with gpsatt mc --resume " +
+                        folder.string() + " (as one process), or choose another --out");
+  };
+  refuse_if_taken();
   OutputFolder output(folder);
+  FolderLock lock(folder);
+  refuse_if_taken();  // again, now that no other gpsatt can start one there
   write_file_atomically(folder, "campaign.yaml", d.scenario_text);
   write_file_atomically(folder, "campaign.json", d.to_json().dump(2) + "\n");
   output.keep();
-  return {d, folder};
+  return {d, folder, std::move(lock)};
 }
 
 }  // namespace
 
 CampaignOutcome run_campaign(const CampaignOptions& options) {
-  const auto [d, folder] = create_campaign(options);
-  return execute(d, folder, options.threads, options.max_runs, options.quiet);
+  const Created c = create_campaign(options);
+  return execute(c.definition, c.folder, options.threads, options.max_runs, options.quiet);
 }
 
 CampaignOutcome run_campaign(const CampaignOptions& options, const MpiWorld& world) {
@@ -59,12 +72,14 @@ CampaignOutcome run_campaign(const CampaignOptions& options, const MpiWorld& wor
   // its folder; every rank then takes rank 0's definition, so all draw from one seed.
   std::string json_text, yaml_text;
   std::filesystem::path folder;
+  std::optional<FolderLock> lock;  // rank 0's, for the whole execution
   on_all_ranks(world, "reading the scenario", [&] {
     if (world.rank() != 0) return;
-    const auto [d, made] = create_campaign(options);
-    folder = made;
-    json_text = d.to_json().dump();
-    yaml_text = d.scenario_text;
+    Created c = create_campaign(options);
+    folder = c.folder;
+    json_text = c.definition.to_json().dump();
+    yaml_text = c.definition.scenario_text;
+    lock.emplace(std::move(c.lock));
   });
   json_text = world.broadcast(json_text);
   yaml_text = world.broadcast(yaml_text);
@@ -81,6 +96,7 @@ CampaignOutcome run_campaign(const CampaignOptions& options, const MpiWorld& wor
 
 CampaignOutcome resume_campaign(const std::filesystem::path& folder, const CampaignOptions& here) {
   const Definition d = read_definition(folder);
+  const FolderLock lock(folder);
   return execute(d, folder, here.threads, here.max_runs, here.quiet);
 }
 
@@ -90,6 +106,7 @@ std::string replay_campaign_run(const std::filesystem::path& folder, std::int64_
     throw InputError("--replay " + std::to_string(index) + ": error: the campaign has runs 0 to " +
                      std::to_string(d.runs - 1));
   d.keep = "all";
+  const FolderLock lock(folder);
   const std::string line = execute_run(d, index, folder);
   const Json j = Json::parse(line);
   if (j["status"] != "ok")
@@ -113,7 +130,7 @@ std::string merge_campaigns(const std::vector<std::filesystem::path>& shards,
     if (a != b || d.scenario_text != first.scenario_text)
       throw InputError(shard.string() + ": error: a shard of another campaign than " +
                        shards.front().string());
-    journals.emplace_back(shard, "");
+    journals.emplace_back(shard, "", d);
     for (const std::int64_t i : journals.back().runs()) {
       if (owner.contains(i))
         throw InputError(shard.string() + ": error: run " + std::to_string(i) +
@@ -128,9 +145,14 @@ std::string merge_campaigns(const std::vector<std::filesystem::path>& shards,
     throw InputError("gpsatt merge: error: runs missing from the shards: " + missing);
   first.shard_index = 0;
   first.shard_count = 1;
-  if (std::filesystem::exists(out / "campaign.json"))
-    throw OutputError(out.string() + " holds a campaign already; choose another --out");
+  const auto refuse_if_taken = [&] {
+    if (std::filesystem::exists(out / "campaign.json"))
+      throw OutputError(out.string() + " holds a campaign already; choose another --out");
+  };
+  refuse_if_taken();
   OutputFolder output(out);
+  const FolderLock lock(out);
+  refuse_if_taken();
   // campaign.json last: a merge that fails leaves none (and removes what it wrote), so that
   // it can simply be run again.
   const std::vector<std::string> written = {"runs.jsonl",   "runs.csv",      "failures.csv",
@@ -141,7 +163,7 @@ std::string merge_campaigns(const std::vector<std::filesystem::path>& shards,
       for (const auto& [i, shard] : owner) merged.write(journals[shard].line(i).dump() + "\n");
       merged.commit();
     }
-    const std::string report = write_final_files(first, Journal(out, ""), out);
+    const std::string report = write_final_files(first, Journal(out, "", first), out);
     write_file_atomically(out, "campaign.yaml", first.scenario_text);
     write_file_atomically(out, "campaign.json", first.to_json().dump(2) + "\n");
     output.keep();

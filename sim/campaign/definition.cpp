@@ -15,7 +15,7 @@ std::string read_text(const std::filesystem::path& path) {
   return buffer.str();
 }
 
-void check_keep(const std::string& keep) {
+void check_keep(const std::string& keep, std::int64_t runs) {
   if (keep == "all" || keep == "none") return;
   std::stringstream list(keep);
   for (std::string item; std::getline(list, item, ',');) {
@@ -23,6 +23,10 @@ void check_keep(const std::string& keep) {
     const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), k);
     if (item.empty() || ec != std::errc() || end != item.data() + item.size() || k < 0)
       throw InputError("--keep '" + keep + "': error: expected all, none or run indices '0,5,7'");
+    if (k >= runs)
+      throw InputError("--keep '" + keep + "': error: run " + std::to_string(k) +
+                       " is not a run of the campaign (runs 0 to " + std::to_string(runs - 1) +
+                       ")");
   }
 }
 

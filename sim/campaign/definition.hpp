@@ -63,8 +63,8 @@ struct Definition {
   }
 };
 
-// Refuses a --keep that is not all, none or a list of run indices.
-void check_keep(const std::string& keep);
+// Refuses a --keep that is not all, none or a list of run indices of the campaign's `runs`.
+void check_keep(const std::string& keep, std::int64_t runs);
 // Reads and checks the scenario and its dispersions, and validates the scenario at every
 // dispersion's nominal value (and at each of a choice's values), before any run.
 Definition define(const std::string& path, const std::string& text,

@@ -80,10 +80,11 @@ struct Part {
 };
 
 // Runs this process's missing runs of the campaign (d.mine) on `threads` workers, appending each
-// to the journal `journal_name` as it ends.
-Part run_part(const Definition& d, const std::filesystem::path& folder,
+// to the journal `journal_name` as it ends. The journal is checked against `campaign` (d but
+// for an MPI rank's share of it).
+Part run_part(const Definition& d, const Definition& campaign, const std::filesystem::path& folder,
               const std::string& journal_name, int threads, std::int64_t max_runs, bool show) {
-  const Journal done(folder, journal_name);
+  const Journal done(folder, journal_name, campaign);
   std::vector<std::int64_t> todo;
   for (std::int64_t i = 0; i < d.runs; ++i)
     if (d.mine(i) && !done.contains(i)) todo.push_back(i);
@@ -145,7 +146,7 @@ Part run_part(const Definition& d, const std::filesystem::path& folder,
 // After the runs: the timing, and the final files if the journal holds every run of the part.
 CampaignOutcome conclude(const Definition& d, const std::filesystem::path& folder, const Part& part,
                          int ranks) {
-  const Journal done(folder, "");
+  const Journal done(folder, "", d);
   std::int64_t mine_done = 0;
   for (const std::int64_t i : done.runs()) mine_done += d.mine(i) ? 1 : 0;
   CampaignOutcome outcome;
@@ -186,12 +187,26 @@ CampaignOutcome conclude(const Definition& d, const std::filesystem::path& folde
   return outcome;
 }
 
+// A rank's journal as gathered: whole lines of the campaign, each an InputError otherwise.
+void check_gathered(const std::string& text, const Definition& d,
+                    const std::filesystem::path& from) {
+  std::size_t start = 0, number = 1;
+  for (; start < text.size(); ++number) {
+    const std::size_t end = text.find('\n', start);
+    const std::string place = "rank's journal " + from.string() + ":" + std::to_string(number);
+    if (end == std::string::npos) throw InputError(place + ": error: a line cut short");
+    const std::string problem = journal_line_problem(text.substr(start, end - start), d);
+    if (!problem.empty()) throw InputError(place + ": error: " + problem);
+    start = end + 1;
+  }
+}
+
 }  // namespace
 
 CampaignOutcome execute(const Definition& d, const std::filesystem::path& folder, int threads,
                         std::int64_t max_runs, bool quiet) {
-  const Part part =
-      run_part(d, folder, "runs.jsonl", threads, max_runs, !quiet && ::isatty(STDERR_FILENO) == 1);
+  const Part part = run_part(d, d, folder, "runs.jsonl", threads, max_runs,
+                             !quiet && ::isatty(STDERR_FILENO) == 1);
   return conclude(d, folder, part, 1);
 }
 
@@ -258,13 +273,17 @@ CampaignOutcome execute_mpi(const Definition& d, const std::filesystem::path& fo
   Part part;
   std::string text;
   on_all_ranks(world, "running its runs", [&] {
-    part = run_part(mine, folder, journal, threads, options.max_runs,
+    part = run_part(mine, d, folder, journal, threads, options.max_runs,
                     world.rank() == 0 && !options.quiet && ::isatty(STDERR_FILENO) == 1);
     if (world.rank() != 0) text = read_text(folder / journal);
   });
   const std::vector<std::string> texts = world.gather(text);
   on_all_ranks(world, "gathering the journals", [&] {
     if (world.rank() != 0) return;
+    // Each rank checked its journal as it began; what it sends is checked again here, so that
+    // nothing foreign reaches runs.jsonl.
+    for (std::size_t r = 1; r < texts.size(); ++r)
+      check_gathered(texts[r], d, folder / rank_journal_name(static_cast<int>(r)));
     std::FILE* all = std::fopen((folder / "runs.jsonl").c_str(), "ab");
     if (all == nullptr) throw OutputError("cannot append to " + (folder / "runs.jsonl").string());
     bool ok = true;

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "sim/io/output_files.hpp"
 #include "sim/io/statistics.hpp"
 #include "sim/io/yaml_reader.hpp"
 
@@ -106,8 +107,13 @@ std::string write_final_files(const Definition& d, const Journal& journal,
     csv.clear();
     if (ok) {
       for (std::size_t p = 0; p < pairs.size(); ++p) {
-        paired[p][0].push_back(line["metrics"][pairs[p][1] + ".sigma_deg"].get<double>());
-        paired[p][1].push_back(line["metrics"][pairs[p][2] + ".sigma_deg"].get<double>());
+        for (std::size_t f = 0; f < 2; ++f) {
+          const std::string metric = pairs[p][f + 1] + ".sigma_deg";
+          if (!line["metrics"].contains(metric))
+            throw InputError(journal.place(i) + ": error: run " + std::to_string(i) + " has no " +
+                             metric + ", which other runs of the campaign have");
+          paired[p][f].push_back(line["metrics"][metric].get<double>());
+        }
       }
     } else {
       failures += std::to_string(i) + "," + std::to_string(d.seed) + "," +

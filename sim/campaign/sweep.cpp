@@ -7,6 +7,7 @@
 #include "sim/campaign/campaign.hpp"
 #include "sim/campaign/definition.hpp"
 #include "sim/campaign/final_files.hpp"
+#include "sim/campaign/folder_lock.hpp"
 #include "sim/io/gnuplot.hpp"
 #include "sim/io/output_files.hpp"
 #include "sim/io/statistics.hpp"
@@ -214,6 +215,7 @@ std::string run_sweep(const SweepOptions& options) {
   }
   OutputFolder output(folder);
   output.keep();
+  const FolderLock lock(folder);  // each point's campaign holds its own as it runs
   std::vector<Json> summaries;
   for (std::size_t p = 0; p < points; ++p) {
     const CampaignOptions& o = campaigns[p];

@@ -2,12 +2,15 @@
 // reproducibility is in test_cli_campaign.cpp.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fstream>
 #include <map>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "../temp_dir.hpp"
 #include "sim/campaign/campaign.hpp"
+#include "sim/campaign/journal.hpp"
 #include "sim/io/statistics.hpp"
 #include "sim/scenario/dispersion.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -189,4 +192,87 @@ TEST_CASE("bad dispersions are refused with file, line, column and the nearest k
     CHECK_THAT(std::string(e.what()), Contains("d.yaml:3:28:") && Contains("gpsatt mc") &&
                                           Contains("--set spacecraft.inertia_kgm2=VALUE"));
   }
+}
+
+namespace {
+
+// 4 runs, master seed 7, one dispersed key, shard 1 of 2.
+gpsatt::campaign::Definition journal_campaign() {
+  gpsatt::campaign::Definition d;
+  d.seed = 7;
+  d.runs = 4;
+  d.shard_index = 1;
+  d.shard_count = 2;
+  gpsatt::Dispersion x;
+  x.path = "k";
+  d.dispersions.push_back(x);
+  return d;
+}
+
+const std::string kOk =
+    R"({"run":1,"seed":7,"drawn":{"k":"2"},"status":"ok","metrics":{"f.sigma_deg":0.1},)"
+    R"("types":{"f":"simple_kinematic"}})";
+
+}  // namespace
+
+TEST_CASE("a journal line is one run of its campaign, or the reason it is not") {
+  const auto d = journal_campaign();
+  const auto problem = [&](const std::string& line) {
+    return gpsatt::campaign::journal_line_problem(line, d);
+  };
+  CHECK(problem(kOk).empty());
+  CHECK(problem(R"({"run":3,"seed":7,"drawn":{},"status":"failed","error":"x"})").empty());
+  CHECK_THAT(problem("[1]"), Contains("not a JSON object"));
+  CHECK_THAT(problem("{\"run\":1"), Contains("not a JSON line"));
+  CHECK_THAT(problem(R"({"run":1,"seed":7,"drawn":{},"status":"failed","error":"x","z":1})"),
+             Contains("unknown field 'z'"));
+  for (const char* run : {"\"1\"", "1.5", "18446744073709551615", "null"})
+    CHECK_THAT(problem(std::string(R"({"run":)") + run +
+                       R"(,"seed":7,"drawn":{},"status":"failed","error":"x"})"),
+               Contains("run: expected a run index"));
+  CHECK_THAT(problem(R"({"run":2,"seed":7,"drawn":{},"status":"failed","error":"x"})"),
+             Contains("run 2 is not in this shard (1/2)"));
+  CHECK_THAT(problem(R"({"run":5,"seed":7,"drawn":{},"status":"failed","error":"x"})"),
+             Contains("run 5 is not a run of this campaign (0 to 3)"));
+  CHECK_THAT(problem(R"({"run":1,"seed":-7,"drawn":{},"status":"failed","error":"x"})"),
+             Contains("seed -7 is not the campaign's master seed 7"));
+  CHECK_THAT(problem(R"({"run":1,"seed":7,"drawn":{"k":2},"status":"failed","error":"x"})"),
+             Contains("drawn.k: expected a string"));
+  CHECK_THAT(problem(R"({"run":1,"seed":7,"drawn":{"q":"2"},"status":"failed","error":"x"})"),
+             Contains("drawn.q: not a dispersed key"));
+  CHECK_THAT(problem(R"({"run":1,"seed":7,"drawn":{},"status":"failed"})"),
+             Contains("needs its error"));
+  CHECK_THAT(problem(R"({"run":1,"seed":7,"drawn":{},"status":"ok","metrics":{},"types":{}})"),
+             Contains("drawn: expected every dispersed key"));
+  CHECK_THAT(problem(R"({"run":1,"seed":7,"drawn":{"k":"2"},"status":"ok","metrics":{}})"),
+             Contains("types: expected an object"));
+  CHECK_THAT(
+      problem(
+          R"({"run":1,"seed":7,"drawn":{"k":"2"},"status":"ok","metrics":{"a":true},"types":{}})"),
+      Contains("metrics.a: expected a number"));
+  CHECK_THAT(
+      problem(
+          R"({"run":1,"seed":7,"drawn":{"k":"2"},"status":"ok","metrics":{},"types":{"f":"x"}})"),
+      Contains("no f.sigma_deg"));
+}
+
+TEST_CASE("a journal refused is left as it was, and one accepted loses only its cut last line") {
+  const gpsatt::test::TempDir dir;
+  const auto d = journal_campaign();
+  const std::string good = kOk + "\n" + kOk + "\n";  // the same run twice alike: one run
+  const std::string cut = R"({"run":3,"seed":7,"dr)";
+  std::ofstream(dir / "runs.jsonl", std::ios::binary) << good << "{}\n" << cut;
+  try {
+    const gpsatt::campaign::Journal j(dir.path(), "runs.jsonl", d);
+    FAIL("accepted");
+  } catch (const gpsatt::InputError& e) {
+    CHECK_THAT(e.what(),
+               Contains((dir / "runs.jsonl").string() + ":3: error: missing field 'run'"));
+  }
+  CHECK(std::filesystem::file_size(dir / "runs.jsonl") == good.size() + 3 + cut.size());
+  std::ofstream(dir / "runs.jsonl", std::ios::binary | std::ios::trunc) << good << cut;
+  const gpsatt::campaign::Journal j(dir.path(), "runs.jsonl", d);
+  CHECK(j.runs() == std::vector<std::int64_t>{1});
+  CHECK(j.place(1) == (dir / "runs.jsonl").string() + ":1");
+  CHECK(std::filesystem::file_size(dir / "runs.jsonl") == good.size());
 }
