@@ -59,6 +59,17 @@ void add_set_and_seed(CLI::App* c, ScenarioOptions& o, const char* seed_help) {
   c->add_option("--seed", o.seed, seed_help);
 }
 
+// --out, for every command that has it: an empty name is refused (it would be the current
+// folder), as bad input before any work.
+template <class Folder>
+CLI::Option* add_out(CLI::App* c, Folder& out, const std::string& help) {
+  const auto named = [](const std::string& value) -> std::string {
+    if (!value.empty()) return "";
+    return "an empty folder name: give a folder, or leave --out out for the default";
+  };
+  return c->add_option("--out", out, help)->check(CLI::Validator(named, ""));
+}
+
 // Under an MPI launcher only a new campaign is spread over the ranks; anything else run by
 // every rank at once would do its work P times into one folder.
 void refuse_under_mpi() {
@@ -74,7 +85,7 @@ Command add_run(CLI::App& app) {
   auto quiet = std::make_shared<bool>(false);
   CLI::App* c = app.add_subcommand("run", "Run one scenario and write its output folder");
   c->add_option("scenario", o->scenario, "Scenario YAML file")->required();
-  c->add_option("--out", o->out, "Output folder (default: results/<scenario name>)");
+  add_out(c, o->out, "Output folder (default: results/<scenario name>)");
   c->add_option("--seed", o->seed, "Seed, overriding the scenario's");
   c->add_option("--set", o->overrides, "Override a key: path.to.key=value (repeatable)")
       ->allow_extra_args(false);
@@ -158,7 +169,7 @@ Command add_tune(CLI::App& app) {
   c->add_option("scenario", o->scenario, "Scenario YAML file")->required();
   c->add_option("--protocol", *protocol, "paper | best_each | from_data")
       ->check(CLI::IsMember({"paper", "best_each", "from_data"}));
-  c->add_option("--out", o->out, "Output folder (default: results/<name>-tune-<protocol>)");
+  add_out(c, o->out, "Output folder (default: results/<name>-tune-<protocol>)");
   add_set_and_seed(c, *o, "Seed, overriding the scenario's");
   return {c, [o, protocol] {
             const gpsatt::LoadedScenario loaded =
@@ -187,8 +198,7 @@ Command add_lut(CLI::App& app) {
   CLI::App* c = app.add_subcommand("lut", "The multipath look-up table: build, apply, study");
   c->require_subcommand(1);
   const auto common = [&](CLI::App* s) {
-    s->add_option("--out", o->scenario.out,
-                  "Output folder (default: results/<name>-lut-<command>)");
+    add_out(s, o->scenario.out, "Output folder (default: results/<name>-lut-<command>)");
     add_set_and_seed(s, o->scenario, "Seed, overriding the scenario's");
   };
   CLI::App* build = c->add_subcommand("build", "Survey at the known attitude and write the tables");
@@ -254,7 +264,7 @@ Command add_mc(CLI::App& app) {
   c->add_option("--runs", o->campaign.runs, "Number of runs")->check(CLI::Range(1, 100000000));
   c->add_option("--threads", o->campaign.threads, "Worker threads (default: one per core)")
       ->check(CLI::Range(1, 1024));
-  c->add_option("--out", o->scenario.out, "Campaign folder (default: results/<name>-mc)");
+  add_out(c, o->scenario.out, "Campaign folder (default: results/<name>-mc)");
   add_set_and_seed(c, o->scenario, "Master seed, overriding the scenario's");
   c->add_option("--keep", o->campaign.keep,
                 "Runs that keep their files in runs/IDX: none, all, or indices 0,5,7");
@@ -312,7 +322,7 @@ Command add_sweep(CLI::App& app) {
                 "replaces the scenario's sweep section)");
   c->add_option("--threads", o->sweep.campaign.threads, "Worker threads")
       ->check(CLI::Range(1, 1024));
-  c->add_option("--out", o->scenario.out, "Sweep folder (default: results/<name>-sweep)");
+  add_out(c, o->scenario.out, "Sweep folder (default: results/<name>-sweep)");
   add_set_and_seed(c, o->scenario, "Master seed, overriding the scenario's");
   c->add_flag("--quiet,-q", o->sweep.campaign.quiet, "No progress line");
   return {c, [o] {
@@ -330,7 +340,7 @@ Command add_merge(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   CLI::App* c = app.add_subcommand("merge", "Merge the shards of a campaign into one");
   c->add_option("shards", *shards, "The shards' campaign folders")->required();
-  c->add_option("--out", *out, "Merged campaign folder")->required();
+  add_out(c, *out, "Merged campaign folder")->required();
   return {c, [shards, out] {
             refuse_under_mpi();
             const std::vector<std::filesystem::path> folders(shards->begin(), shards->end());
@@ -344,7 +354,7 @@ Command add_paper(CLI::App& app) {
   o->scenarios = GPSATT_SCENARIO_DIR;
   CLI::App* c = app.add_subcommand(
       "paper", "Reproduce the paper: every table and figure, the paper's numbers beside ours");
-  c->add_option("--out", o->out, "Output folder (default: results/paper)");
+  add_out(c, o->out, "Output folder (default: results/paper)");
   c->add_option("--runs", o->runs,
                 "Runs per campaign and per sweep point (default 20; 200 for the full study)");
   c->add_option("--threads", o->threads, "Worker threads (default: one per core)");

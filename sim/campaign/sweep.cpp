@@ -21,6 +21,9 @@ using namespace campaign;
 
 namespace {
 
+// The most values a range axis has (FROM:TO:COUNT, or {from, to, count} in the section).
+constexpr std::int64_t kMaxRangeCount = 10000;
+
 struct Axis {
   std::string name;
   std::vector<std::string> keys;
@@ -59,8 +62,8 @@ Axis axis_from_grid(const std::string& argument) {
     long long count = 0;
     char extra = 0;
     if (std::sscanf(values.c_str(), "%lf:%lf:%lld%c", &from, &to, &count, &extra) != 3 ||
-        count < 1 || !std::isfinite(from) || !std::isfinite(to))
-      fail("a range is FROM:TO:COUNT with COUNT >= 1");
+        count < 1 || count > kMaxRangeCount || !std::isfinite(from) || !std::isfinite(to))
+      fail("a range is FROM:TO:COUNT with COUNT from 1 to " + std::to_string(kMaxRangeCount));
     list = range_values(from, to, count);
   } else {
     std::stringstream items(values);
@@ -114,7 +117,8 @@ std::vector<Axis> axes_from_section(const YAML::Node& section, const SourceMap& 
     if (values.IsMap()) {
       MapReader r(values, path + ".values", sources, YAML::Node(YAML::NodeType::Map));
       const double from = r.required_number("from"), to = r.required_number("to");
-      const auto count = r.integer("count", 2, Bounds::closed(1, 10000));
+      const auto count =
+          r.integer("count", 2, Bounds::closed(1, static_cast<double>(kMaxRangeCount)));
       r.finish();
       for (const auto& v : range_values(from, to, count)) {
         a.values.emplace_back(a.keys.size(), v);
