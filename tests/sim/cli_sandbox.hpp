@@ -38,6 +38,10 @@ class Sandbox {
   fs::path path(const std::string& name) const { return dir_ / name; }
 
   Result gpsatt(const std::string& args) const { return run(std::string(GPSATT_EXE) + " " + args); }
+  // The same with the sandbox as the current folder (for what a command writes there).
+  Result gpsatt_inside(const std::string& args) const {
+    return run("cd " + dir_.string() + " && " + std::string(GPSATT_EXE) + " " + args);
+  }
 
   // The same with the file-size limit (ulimit -f, KiB) standing for a disk that fills: writes
   // past it fail with EFBIG as they would with ENOSPC (SIGXFSZ ignored, as the shell's trap
