@@ -47,8 +47,9 @@ std::string problem_of(const Json& j, const Definition& d) {
            " (a line of another campaign)";
   const Json& drawn = j["drawn"];
   if (!drawn.is_object()) return "drawn: expected an object";
-  for (const auto& [key, value] : drawn.items()) {
-    if (!value.is_string()) return "drawn." + key + ": expected a string";
+  for (const auto& item : drawn.items()) {
+    const std::string& key = item.key();  // not a structured binding: the lambda below takes it
+    if (!item.value().is_string()) return "drawn." + key + ": expected a string";
     if (std::none_of(d.dispersions.begin(), d.dispersions.end(),
                      [&](const Dispersion& x) { return x.path == key; }))
       return "drawn." + key + ": not a dispersed key of this campaign";
