@@ -76,18 +76,21 @@ if(GPSATT_MPI)
 endif()
 
 # libFuzzer targets (clang's -fsanitize=fuzzer, in the sanitizer build only): one program per
-# reader of user input, a bounded run each as a test, with the regressions found so far.
+# reader of user input, a bounded run each as a test, with the regressions found so far. (The
+# --set parser's target, fuzz_set, goes in the list beside journal.)
 if(GPSATT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   set(fuzz_seeds_scenario ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/scenario
                           ${PROJECT_SOURCE_DIR}/scenarios)
   set(fuzz_seeds_almanac ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/almanac)
   set(fuzz_seeds_recorded ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/recorded)
   set(fuzz_seeds_lut ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/lut)
+  set(fuzz_seeds_journal ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/journal)
   set(fuzz_runs_scenario 6000)
   set(fuzz_runs_almanac 20000)
   set(fuzz_runs_recorded 20000)
   set(fuzz_runs_lut 20000)
-  foreach(target scenario almanac recorded lut)
+  set(fuzz_runs_journal 20000)
+  foreach(target scenario almanac recorded lut journal)
     add_executable(fuzz_${target} fuzz/fuzz_inputs.cpp)
     target_compile_definitions(fuzz_${target} PRIVATE FUZZ_FUNCTION=fuzz_${target})
     target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

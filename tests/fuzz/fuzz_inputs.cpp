@@ -1,24 +1,32 @@
 // libFuzzer targets for every reader of user input. One program, the target chosen by the
-// FUZZ_TARGET compile definition (scenario, almanac, recorded, lut). Each reader must either
-// accept its input or throw its documented error (InputError, DataFileError); anything else
-// (a crash, a sanitizer report, another exception escaping, a hang) is a finding.
+// FUZZ_FUNCTION compile definition (scenario, almanac, recorded, lut, journal). Each reader
+// must either accept its input or throw its documented error (InputError, DataFileError);
+// anything else (a crash, a sanitizer report, another exception escaping, a hang) is a finding.
 //
 // scenario: the input is a scenario's YAML; lines "#set KEY=VALUE" in it are also passed as
 //   --set overrides, and its dispersions are read and drawn as a campaign does.
 // almanac: YUMA and SEM parsers on the same text.
 // recorded: the recorded error-stream reader.
 // lut: the look-up-table reader.
+// journal: the input as a campaign's runs.jsonl in a folder of its own: the journal indexed and
+//   checked as --resume does (its cut last line cut off), every run's line read back, and the
+//   final files written from it; the repaired journal then reads back to the same runs.
+// (The --set parser's target goes here: fuzz_set.)
 #include <cstddef>
 #include <cstdint>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "models/gps/almanac.hpp"
 #include "models/multipath.hpp"
+#include "sim/campaign/final_files.hpp"
+#include "sim/campaign/journal.hpp"
 #include "sim/io/lut_file.hpp"
 #include "sim/scenario/dispersion.hpp"
 #include "sim/scenario/scenario_loader.hpp"
+#include "tests/temp_dir.hpp"
 
 namespace {
 
@@ -70,6 +78,30 @@ namespace {
   } catch (const gpsatt::InputError&) {
   }
 }
+
+[[maybe_unused]] void fuzz_journal(const std::string& text) {
+  const gpsatt::test::TempDir dir("gpsatt-fuzz-journal");
+  std::ofstream(dir / "runs.jsonl", std::ios::binary) << text;
+  gpsatt::campaign::Definition d;  // 8 runs, master seed 7, one dispersed key
+  d.name = "fuzz";
+  d.seed = 7;
+  d.runs = 8;
+  gpsatt::Dispersion inertia;
+  inertia.path = "spacecraft.inertia_kgm2";
+  inertia.mean = 200.0;
+  inertia.std = 10.0;
+  d.dispersions.push_back(inertia);
+  try {
+    const gpsatt::campaign::Journal journal(dir.path(), "runs.jsonl", d);
+    for (const std::int64_t i : journal.runs()) (void)journal.line(i);
+    (void)gpsatt::campaign::write_final_files(d, journal, dir.path());
+    const gpsatt::campaign::Journal repaired(dir.path(), "", d);
+    if (repaired.runs() != journal.runs()) __builtin_trap();
+  } catch (const gpsatt::InputError&) {
+  }
+}
+
+// fuzz_set: to come (the --set parser).
 
 }  // namespace
 
