@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <fstream>
 
+#include "sim/io/input_file.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace gpsatt::campaign {
 
 std::string read_text(const std::filesystem::path& path) {
+  check_input_file(path, kMaxJsonBytes, "campaign file");
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path.string() + ": error: cannot open");
   std::stringstream buffer;

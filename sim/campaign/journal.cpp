@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "sim/io/errors.hpp"
+#include "sim/io/input_file.hpp"
 
 namespace gpsatt::campaign {
 namespace {
@@ -144,6 +145,7 @@ std::string Journal::place(std::int64_t run) const { return place_of(where_.at(r
 Json Journal::line(std::int64_t run) const { return Json::parse(text_at(where_.at(run))); }
 
 std::uint64_t Journal::scan(const std::filesystem::path& path, const Definition& d) {
+  check_input_file(path, kUnbounded, "campaign journal");  // read a line at a time
   std::ifstream f(path, std::ios::binary);
   if (!f) return 0;
   const std::size_t id = files_.size();

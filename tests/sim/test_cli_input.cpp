@@ -233,3 +233,25 @@ TEST_CASE("options' ranges are stated plainly") {
     CHECK(r.err.size() < 200);  // no range written out in 300 digits
   }
 }
+
+TEST_CASE("a campaign folder whose journal or definition is a device is refused by --resume") {
+  Sandbox box;
+  const fs::path campaign = box.path("mc");
+  box.gpsatt("mc " + kScenarios +
+             "/paper_kinematic.yaml --runs 2 --max-runs 1 -q "
+             "--set duration_s=60 --out " +
+             campaign.string());
+  REQUIRE(fs::exists(campaign / "runs.jsonl"));
+  for (const std::string file : {"runs.jsonl", "campaign.json", "campaign.yaml"}) {
+    CAPTURE(file);
+    const fs::path kept = box.path("kept");
+    fs::rename(campaign / file, kept);
+    fs::create_symlink("/dev/zero", campaign / file);
+    const Result r = box.gpsatt("mc --resume " + campaign.string());
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(file + ": error: not a regular file") != std::string::npos);
+    fs::remove(campaign / file);
+    fs::rename(kept, campaign / file);
+  }
+  CHECK(box.gpsatt("mc --resume " + campaign.string() + " -q").exit_code == 0);
+}
