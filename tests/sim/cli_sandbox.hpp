@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -26,6 +27,12 @@ inline std::string slurp(const fs::path& p) {
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
+}
+
+// One statistic of a metric in a summary.json's text: metrics.<metric>.<field>.
+inline double metric_of(const std::string& summary_json, const std::string& metric,
+                        const std::string& field) {
+  return nlohmann::json::parse(summary_json).at("metrics").at(metric).at(field).get<double>();
 }
 
 class Sandbox {
