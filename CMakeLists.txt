@@ -95,6 +95,7 @@ add_library(gpsatt_sim STATIC
   sim/io/key_table.cpp
   sim/io/lut_file.cpp
   sim/io/output_files.cpp
+  sim/io/source_map.cpp
   sim/io/statistics.cpp
   sim/io/yaml_reader.cpp
   sim/scenario/dispersion.cpp

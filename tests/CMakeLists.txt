@@ -38,6 +38,7 @@ add_executable(test_sim
   sim/test_keys.cpp
   sim/test_lut_file.cpp
   sim/test_lut_loop.cpp
+  sim/test_scenario_aliases.cpp
   sim/test_scenario_loader.cpp
   sim/test_scenarios.cpp
   sim/test_snr_loop.cpp
@@ -46,7 +47,8 @@ target_link_libraries(test_sim PRIVATE gpsatt_test_main gpsatt_sim gpsatt_warnin
 target_compile_definitions(test_sim PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The command line, run as a user would: exit codes, messages, files.
-add_executable(test_cli sim/test_cli.cpp sim/test_cli_campaign.cpp sim/test_cli_paper.cpp)
+add_executable(test_cli sim/test_cli.cpp sim/test_cli_campaign.cpp sim/test_cli_paper.cpp
+                        sim/test_cli_overrides.cpp)
 target_link_libraries(test_cli PRIVATE gpsatt_test_main gpsatt_warnings)
 target_compile_definitions(test_cli PRIVATE GPSATT_EXE="$<TARGET_FILE:gpsatt>"
                                             GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

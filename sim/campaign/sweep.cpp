@@ -76,16 +76,23 @@ Axis axis_from_grid(const std::string& argument) {
   return a;
 }
 
-std::vector<Axis> axes_from_section(const YAML::Node& section, const SourceMap& sources) {
+// The axes of a document's `sweep:` section. Each node is visited once (the loader refuses an
+// alias of a map or list); a value through an alias of a single value is blamed at the key
+// that refers to it, with the anchor's line.
+std::vector<Axis> axes_from_section(const YAML::Node& document, const SourceMap& sources) {
   std::vector<Axis> axes;
+  const YAML::Node section = document["sweep"];
   if (!section.IsDefined() || section.IsNull()) return axes;
+  YAML::Mark referrer = key_mark(document, "sweep");
   const auto fail = [&](const std::string& path, const YAML::Node& at, const std::string& why) {
-    throw InputError(sources.locate(path, at.Mark()) + ": error: " + path + ": " + why);
+    const SourceMap::Place place = sources.locate_value(path, referrer, at.Mark());
+    throw InputError(place.where + ": error: " + path + ": " + why + place.note);
   };
   if (!section.IsSequence()) fail("sweep", section, "expected a list of axes");
   for (std::size_t i = 0; i < section.size(); ++i) {
     const std::string path = "sweep[" + std::to_string(i) + "]";
     const YAML::Node item = section[i];
+    referrer = section.Mark();
     if (!item.IsMap()) fail(path, item, "expected a map {keys, values, labels}");
     for (auto it = item.begin(); it != item.end(); ++it) {
       const std::string k = it->first.Scalar();
@@ -98,8 +105,10 @@ std::vector<Axis> axes_from_section(const YAML::Node& section, const SourceMap& 
                        "'? (valid keys: keys, labels, name, values)");
     }
     Axis a;
+    referrer = YAML::Mark::null_mark();  // an axis is a map of its own (no alias of one)
     const YAML::Node keys = item["keys"];
     if (!keys.IsDefined()) fail(path, item, "missing required key 'keys' (a list of keys)");
+    referrer = key_mark(item, "keys");
     if (keys.IsScalar()) {
       a.keys.push_back(keys.Scalar());
     } else if (keys.IsSequence() && keys.size() > 0) {
@@ -109,7 +118,9 @@ std::vector<Axis> axes_from_section(const YAML::Node& section, const SourceMap& 
     }
     a.name = item["name"].IsDefined() ? item["name"].Scalar() : a.keys.front();
     const YAML::Node values = item["values"];
+    referrer = YAML::Mark::null_mark();
     if (!values.IsDefined()) fail(path, item, "missing required key 'values'");
+    referrer = key_mark(item, "values");
     if (values.IsMap()) {
       MapReader r(values, path + ".values", sources, YAML::Node(YAML::NodeType::Map));
       const double from = r.required_number("from"), to = r.required_number("to");
@@ -135,6 +146,7 @@ std::vector<Axis> axes_from_section(const YAML::Node& section, const SourceMap& 
           a.values.push_back(one);
           a.labels.push_back(label);
         } else {
+          referrer = values.Mark();
           fail(path + ".values", v,
                "each value is a single value or a list of one per key (" +
                    std::to_string(a.keys.size()) + ")");
@@ -145,6 +157,7 @@ std::vector<Axis> axes_from_section(const YAML::Node& section, const SourceMap& 
     }
     if (item["labels"].IsDefined()) {
       const YAML::Node labels = item["labels"];
+      referrer = key_mark(item, "labels");
       if (!labels.IsSequence() || labels.size() != a.values.size())
         fail(path + ".labels", labels,
              "expected one label per value (" + std::to_string(a.values.size()) + ")");
@@ -169,7 +182,7 @@ std::string run_sweep(const SweepOptions& options) {
       define(base.scenario_path, text, base.overrides).overrides;
   {
     ScenarioDocument doc = parse_scenario_document(text, base.scenario_path, base.overrides);
-    if (axes.empty()) axes = axes_from_section(doc.document["sweep"], doc.sources);
+    if (axes.empty()) axes = axes_from_section(doc.document, doc.sources);
     name = doc.document["name"].IsScalar() ? doc.document["name"].Scalar() : "sweep";
   }
   if (axes.empty())

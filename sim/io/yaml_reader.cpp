@@ -34,37 +34,6 @@ std::string node_kind(const YAML::Node& node) {
 
 }  // namespace
 
-std::string SourceMap::locate(const std::string& path, const YAML::Mark& mark) const {
-  // A --set names its own origin: it overrides the path itself or an ancestor of it.
-  for (const auto& [overridden, argument] : overrides_) {
-    if (path == overridden || path.starts_with(overridden + ".") ||
-        path.starts_with(overridden + "[")) {
-      return "--set '" + argument + "'";
-    }
-  }
-  if (mark.is_null()) {
-    // A node made by a --set (or a default next to one) has no mark: name the --set whose
-    // parent section holds it.
-    for (const auto& [overridden, argument] : overrides_) {
-      const auto cut = overridden.find_last_of(".[");
-      const std::string parent = cut == std::string::npos ? "" : overridden.substr(0, cut);
-      if (parent.empty() || path.starts_with(parent + ".") || path.starts_with(parent + "[")) {
-        return "--set '" + argument + "'";
-      }
-    }
-    return file_ + ":1:1";
-  }
-  return file_ + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
-}
-
-std::string SourceMap::base_directory() const {
-  const std::filesystem::path file(file_);
-  if (file_.empty() || file_.front() == '<' || !file.has_parent_path()) {
-    return std::filesystem::current_path().string();
-  }
-  return std::filesystem::absolute(file.parent_path()).string();
-}
-
 bool Bounds::contains(double v) const {
   const bool above = lo_open ? v > lo : v >= lo;
   const bool below = hi_open ? v < hi : v <= hi;
@@ -131,15 +100,24 @@ bool MapReader::has(std::string_view key) const {
 }
 
 void MapReader::fail(std::string_view key, const std::string& message) const {
-  YAML::Mark mark = YAML::Mark::null_mark();
   if (has(key)) {
     const YAML::Node& n = node_;
-    mark = n[std::string(key)].Mark();
-  } else if (node_.IsDefined()) {
-    mark = node_.Mark();
+    fail_value(key, n[std::string(key)], message);
   }
+  const YAML::Mark mark = node_.IsDefined() ? node_.Mark() : YAML::Mark::null_mark();
   throw InputError(sources_->locate(key_path(key), mark) + ": error: " + key_path(key) + ": " +
                    message);
+}
+
+void MapReader::fail_value(std::string_view key, const YAML::Node& value,
+                           const std::string& message) const {
+  const YAML::Node& n = node_;
+  const YAML::Mark given = n[std::string(key)].Mark();
+  const YAML::Mark referrer = key_mark(node_, key);
+  SourceMap::Place place = sources_->locate_value(key_path(key), referrer, value.Mark());
+  // A value (or an entry of it) not through an alias is blamed where the key's value starts.
+  if (place.note.empty()) place.where = sources_->locate(key_path(key), given);
+  throw InputError(place.where + ": error: " + key_path(key) + ": " + message + place.note);
 }
 
 void MapReader::fail_here(const std::string& message) const {
@@ -172,25 +150,26 @@ void MapReader::record(std::string_view key, const std::string& value) {
 
 double MapReader::parse_number(std::string_view key, const YAML::Node& node, Bounds bounds) const {
   if (node.Tag() == "!")
-    fail(key, "expected a number, got the quoted text '" + node.Scalar() + "'");
+    fail_value(key, node, "expected a number, got the quoted text '" + node.Scalar() + "'");
   std::string text = node.Scalar();
   const std::string folded = lower(text);
   if (folded == ".nan" || folded == "nan" || folded.find(".inf") != std::string::npos ||
       folded == "inf" || folded == "-inf" || folded == "+inf") {
-    fail(key, "must be a finite number, got '" + text + "'");
+    fail_value(key, node, "must be a finite number, got '" + text + "'");
   }
   if (!text.empty() && text[0] == '+') text.erase(0, 1);
   double value = 0.0;
   const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
   if (result.ec == std::errc::result_out_of_range) {
-    fail(key, "the number " + node.Scalar() + " is out of the range of a double");
+    fail_value(key, node, "the number " + node.Scalar() + " is out of the range of a double");
   }
   if (result.ec != std::errc() || result.ptr != text.data() + text.size()) {
-    fail(key, "expected a number, got '" + node.Scalar() + "'");
+    fail_value(key, node, "expected a number, got '" + node.Scalar() + "'");
   }
-  if (!std::isfinite(value)) fail(key, "must be a finite number, got '" + node.Scalar() + "'");
+  if (!std::isfinite(value))
+    fail_value(key, node, "must be a finite number, got '" + node.Scalar() + "'");
   if (!bounds.contains(value)) {
-    fail(key, "must be " + bounds.describe() + ", got " + node.Scalar());
+    fail_value(key, node, "must be " + bounds.describe() + ", got " + node.Scalar());
   }
   return value;
 }
@@ -265,7 +244,7 @@ std::array<double, 3> MapReader::vector3(std::string_view key,
       fail(key, "expected a list of three numbers [x, y, z], got " + node_kind(list));
     }
     for (std::size_t i = 0; i < 3; ++i) {
-      if (!list[i].IsScalar()) fail(key, "expected a list of three numbers");
+      if (!list[i].IsScalar()) fail_value(key, list[i], "expected a list of three numbers");
       value[i] = parse_number(key, list[i], Bounds::any());
     }
   }
@@ -403,8 +382,10 @@ std::vector<MapReader> MapReader::list(std::string_view key) {
   for (std::size_t i = 0; i < given.size(); ++i) {
     const std::string item_path = key_path(key) + "[" + std::to_string(i) + "]";
     if (!given[i].IsMap()) {
-      throw InputError(sources_->locate(item_path, given[i].Mark()) + ": error: " + item_path +
-                       ": expected a map of keys, got " + node_kind(given[i]));
+      const SourceMap::Place place =
+          sources_->locate_value(item_path, key_mark(node_, key), given[i].Mark());
+      throw InputError(place.where + ": error: " + item_path + ": expected a map of keys, got " +
+                       node_kind(given[i]) + place.note);
     }
     YAML::Node item(YAML::NodeType::Map);
     resolved_sequence.push_back(item);

@@ -23,26 +23,9 @@
 
 #include "estimators/enum_names.hpp"
 #include "sim/io/errors.hpp"
+#include "sim/io/source_map.hpp"
 
 namespace gpsatt {
-
-// Where each node of the document came from: the file, or a --set on the command line.
-class SourceMap {
- public:
-  explicit SourceMap(std::string file) : file_(std::move(file)) {}
-  void add_override(const std::string& path, const std::string& argument) {
-    overrides_[path] = argument;
-  }
-  // "file:line:column" or "--set 'key=value'".
-  std::string locate(const std::string& path, const YAML::Mark& mark) const;
-  const std::string& file() const { return file_; }
-  // The folder relative file names in the scenario are taken from.
-  std::string base_directory() const;
-
- private:
-  std::string file_;
-  std::map<std::string, std::string> overrides_;
-};
 
 struct Bounds {
   double lo = -std::numeric_limits<double>::infinity();
@@ -154,6 +137,10 @@ class MapReader {
 
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
   [[noreturn]] void fail_here(const std::string& message) const;
+  // The same for `value`, the key's node or an entry of it: one that came through an alias
+  // is blamed at the key, with the line of the alias's anchor too.
+  [[noreturn]] void fail_value(std::string_view key, const YAML::Node& value,
+                               const std::string& message) const;
 
   const std::string& path() const { return path_; }
 

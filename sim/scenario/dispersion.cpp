@@ -13,7 +13,9 @@ namespace {
 // Φ(x), the standard normal distribution function.
 double normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
 
-// Visits every node of the document with its path in the loader's form (a.b, a[0].b).
+// Visits every node of the document with its path in the loader's form (a.b, a[0].b). Linear
+// in the document's size: the loader refuses an alias of a map or list (find_collection_alias),
+// the one way a node would be reached twice, and a walk never enters a distribution.
 void walk(const YAML::Node& node, const std::string& path,
           const std::function<void(const YAML::Node&, const std::string&)>& visit) {
   visit(node, path);
@@ -74,11 +76,14 @@ Dispersion read_dispersion(const YAML::Node& node, const std::string& path,
             x = w[i].as<double>();
           } catch (const YAML::Exception&) {
           }
-          if (!(x >= 0.0) || !std::isfinite(x))
-            throw InputError(sources.locate(path + ".weights", w[i].Mark()) + ": error: " + path +
+          if (!(x >= 0.0) || !std::isfinite(x)) {
+            const SourceMap::Place at =
+                sources.locate_value(path + ".weights", w.Mark(), w[i].Mark());
+            throw InputError(at.where + ": error: " + path +
                              ".weights: each weight must be a finite number >= 0, got '" +
                              (w[i].IsScalar() ? w[i].Scalar() : std::string("a list or map")) +
-                             "'");
+                             "'" + at.note);
+          }
           weights.push_back(x);
         }
       }

@@ -3,9 +3,11 @@
 #include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <random>
@@ -47,6 +49,24 @@ std::optional<ControlCharacter> control_character(const std::string& text) {
   return std::nullopt;
 }
 
+// An index in a --set's dotted path: a plain decimal number, "0" or without leading zeros (no
+// sign, space, exponent or anything after it).
+std::optional<std::size_t> path_index(const std::string& part) {
+  if (part.empty() || part.find_first_not_of("0123456789") != std::string::npos) return {};
+  if (part.size() > 1 && part.front() == '0') return {};
+  std::size_t index = 0;
+  const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), index);
+  if (ec == std::errc::result_out_of_range) return std::numeric_limits<std::size_t>::max();
+  return index;
+}
+
+// Where an alias of a map or list in a scenario is refused (see find_collection_alias).
+std::string collection_alias_message(const CollectionAlias& a) {
+  return (a.name.empty() ? std::string("an alias") : "*" + a.name) + " is an alias of " + a.kind +
+         ": a scenario takes aliases (*name) of single values only; write the " +
+         a.kind.substr(a.kind.find(' ') + 1) + " out where it is used";
+}
+
 // Applies one --set: walks (and creates) the maps along the dotted path, indexes lists by a
 // number, and puts the value (parsed as YAML, so lists and maps work too) at the end.
 void apply_override(YAML::Node& root, const std::string& argument, SourceMap& sources) {
@@ -62,6 +82,7 @@ void apply_override(YAML::Node& root, const std::string& argument, SourceMap& so
   YAML::Node value;
   try {
     value = YAML::Load(text);
+    if (const auto alias = find_collection_alias(text)) fail(collection_alias_message(*alias));
   } catch (const YAML::Exception& e) {
     fail("the value is not valid YAML: " + e.msg);
   }
@@ -77,27 +98,24 @@ void apply_override(YAML::Node& root, const std::string& argument, SourceMap& so
   YAML::Node current;
   current.reset(root);
   std::string canonical;
+  std::vector<std::string> created;  // the maps this --set makes on its way
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const std::string& part = parts[i];
     const bool last = i + 1 == parts.size();
     YAML::Node next;
     if (current.IsSequence()) {
-      std::size_t index = 0;
-      try {
-        index = std::stoul(part);
-      } catch (const std::exception&) {
-        fail("'" + canonical + "' is a list: expected an index, got '" + part + "'");
-      }
-      if (index >= current.size()) {
+      const std::optional<std::size_t> index = path_index(part);
+      if (!index) fail("'" + canonical + "' is a list: expected an index, got '" + part + "'");
+      if (*index >= current.size()) {
         fail("'" + canonical + "' has " + std::to_string(current.size()) + " entries, no [" + part +
              "]");
       }
       canonical += "[" + part + "]";
       if (last) {
-        current[index] = value;
+        current[*index] = value;
         break;
       }
-      next.reset(current[index]);
+      next.reset(current[*index]);
     } else {
       if (current.IsDefined() && !current.IsNull() && !current.IsMap()) {
         fail("'" + canonical + "' is a single value, it has no key '" + part + "'");
@@ -108,13 +126,21 @@ void apply_override(YAML::Node& root, const std::string& argument, SourceMap& so
         break;
       }
       if (!current[part].IsDefined() || current[part].IsNull()) {
+        // A list is given whole: an index into one that is not there makes no map of it.
+        if (path_index(parts[i + 1])) {
+          std::string written;
+          for (std::size_t k = 0; k <= i; ++k) written += (k ? "." : "") + parts[k];
+          fail("'" + canonical + "' is not given, so it has no entry [" + parts[i + 1] +
+               "]; give the whole list (--set '" + written + "=[...]')");
+        }
         current[part] = YAML::Node(YAML::NodeType::Map);
+        created.push_back(canonical);
       }
       next.reset(current[part]);
     }
     current.reset(next);
   }
-  sources.add_override(canonical, argument);
+  sources.add_override(canonical, argument, created);
 }
 
 ReferenceParams read_reference(MapReader r) {
@@ -376,6 +402,13 @@ YAML::Node parse(const std::string& text, const std::string& origin) {
   }
   try {
     check_one_document(text, origin);
+    if (const auto alias = find_collection_alias(text)) {
+      throw InputError(origin + ":" + std::to_string(alias->alias.line + 1) + ":" +
+                       std::to_string(alias->alias.column + 1) +
+                       ": error: " + collection_alias_message(*alias) + " (its anchor is at line " +
+                       std::to_string(alias->anchor.line + 1) + ":" +
+                       std::to_string(alias->anchor.column + 1) + ")");
+    }
     return YAML::Load(text);  // the first document alone: no loop over documents
   } catch (const YAML::ParserException& e) {
     throw InputError(origin + ":" + std::to_string(e.mark.line + 1) + ":" +
