@@ -102,6 +102,20 @@ if(GPSATT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   endforeach()
 endif()
 
+# fuzz_set: --set arguments, the input's lines, applied to a small valid scenario and loaded
+# (tests/fuzz/corpus/set/, tests/fuzz/regressions/set/).
+if(GPSATT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_executable(fuzz_set fuzz/fuzz_inputs.cpp)
+  target_compile_definitions(fuzz_set PRIVATE FUZZ_FUNCTION=fuzz_set)
+  target_compile_options(fuzz_set PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_set PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_set PRIVATE gpsatt_sim gpsatt_warnings)
+  add_test(NAME fuzz_set
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/fuzz/run_fuzz.sh $<TARGET_FILE:fuzz_set> set
+                   20000 ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/set)
+  set_tests_properties(fuzz_set PROPERTIES TIMEOUT ${GPSATT_TEST_TIMEOUT})
+endif()
+
 # scenarios/REFERENCE.md is the key table as `gpsatt keys` prints it.
 add_test(NAME scenario_reference_is_current
          COMMAND ${CMAKE_COMMAND} -DGPSATT=$<TARGET_FILE:gpsatt>

@@ -1,5 +1,5 @@
 // libFuzzer targets for every reader of user input. One program, the target chosen by the
-// FUZZ_TARGET compile definition (scenario, almanac, recorded, lut). Each reader must either
+// FUZZ_TARGET compile definition (scenario, almanac, recorded, lut, set). Each reader must either
 // accept its input or throw its documented error (InputError, DataFileError); anything else
 // (a crash, a sanitizer report, another exception escaping, a hang) is a finding.
 //
@@ -8,6 +8,7 @@
 // almanac: YUMA and SEM parsers on the same text.
 // recorded: the recorded error-stream reader.
 // lut: the look-up-table reader.
+// set: --set arguments (the input's lines) on a small valid scenario.
 #include <cstddef>
 #include <cstdint>
 #include <sstream>
@@ -68,6 +69,35 @@ namespace {
   try {
     (void)gpsatt::parse_table(text, "<fuzz>");
   } catch (const gpsatt::InputError&) {
+  }
+}
+
+// set: the input's lines, each a --set argument (KEY=VALUE), applied to a small valid
+// scenario with lists, sections and a distribution, then loaded as fuzz_scenario loads.
+[[maybe_unused]] void fuzz_set(const std::string& text) {
+  static constexpr const char* kScenario =
+      "name: fuzz\nseed: 1\nduration_s: 10\n"
+      "spacecraft: {inertia_kgm2: &i 200, initial_theta_deg: 0.5}\n"
+      "controller: {reference: {type: step, final_deg: 1, time_s: 5}, kd_nms_per_rad: *i}\n"
+      "disturbances: [{type: sinusoid}, {type: constant, torque_nm: 0.001}]\n"
+      "raw_attitude: {source: statistical}\n"
+      "estimators: [{name: k, type: simple_kinematic}]\n"
+      "integrator: {rtol: !uniform {min: 1e-10, max: 1e-9}}\n"
+      "sweep: [{keys: spacecraft.inertia_kgm2, values: [190, 210]}]\n";
+  std::vector<std::string> overrides;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line) && overrides.size() < 64;)
+    overrides.push_back(line);
+  try {
+    gpsatt::ScenarioDocument doc = gpsatt::parse_scenario_document(kScenario, "<fuzz>", overrides);
+    const auto dispersions = gpsatt::find_dispersions(doc.document, doc.sources);
+    std::vector<std::string> values;
+    for (const auto& d : dispersions) values.push_back(d.draw(1, 0));
+    gpsatt::substitute_dispersions(doc.document, values);
+    const gpsatt::LoadedScenario loaded = gpsatt::read_scenario_document(doc);
+    (void)gpsatt::resolved_scenario_text(loaded.resolved);
+  } catch (const gpsatt::InputError&) {
+  } catch (const gpsatt::DataFileError&) {
   }
 }
 
