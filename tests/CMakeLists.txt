@@ -38,6 +38,7 @@ add_executable(test_sim
   sim/test_keys.cpp
   sim/test_lut_file.cpp
   sim/test_lut_loop.cpp
+  sim/test_scenario_aliases.cpp
   sim/test_scenario_loader.cpp
   sim/test_scenarios.cpp
   sim/test_snr_loop.cpp
@@ -48,7 +49,7 @@ target_compile_definitions(test_sim PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_
 # The command line, run as a user would: exit codes, messages, files.
 add_executable(test_cli sim/test_cli.cpp sim/test_cli_campaign.cpp sim/test_cli_input.cpp
                         sim/test_cli_journal.cpp sim/test_cli_lut.cpp sim/test_cli_output.cpp
-                        sim/test_cli_paper.cpp)
+                        sim/test_cli_overrides.cpp sim/test_cli_paper.cpp)
 target_link_libraries(test_cli PRIVATE gpsatt_test_main gpsatt_warnings)
 target_compile_definitions(test_cli PRIVATE GPSATT_EXE="$<TARGET_FILE:gpsatt>"
                                             GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -87,12 +88,14 @@ if(GPSATT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   set(fuzz_seeds_recorded ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/recorded)
   set(fuzz_seeds_lut ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/lut)
   set(fuzz_seeds_journal ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/journal)
+  set(fuzz_seeds_set ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/set)  # --set arguments, a line each
   set(fuzz_runs_scenario 6000)
   set(fuzz_runs_almanac 20000)
   set(fuzz_runs_recorded 20000)
   set(fuzz_runs_lut 20000)
   set(fuzz_runs_journal 20000)
-  foreach(target scenario almanac recorded lut journal)
+  set(fuzz_runs_set 20000)
+  foreach(target scenario almanac recorded lut journal set)
     add_executable(fuzz_${target} fuzz/fuzz_inputs.cpp)
     target_compile_definitions(fuzz_${target} PRIVATE FUZZ_FUNCTION=fuzz_${target})
     target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
