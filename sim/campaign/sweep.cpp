@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -229,6 +230,19 @@ std::string run_sweep(const SweepOptions& options) {
     }
     campaigns.push_back(o);
     coordinates.push_back(at);
+  }
+  // A point beyond this grid is another sweep's: completing this one beside it would mix them.
+  {
+    std::error_code ignored;
+    for (const auto& entry : std::filesystem::directory_iterator(folder / "points", ignored)) {
+      const std::string id = entry.path().filename().string();
+      std::size_t index = 0;
+      const auto [end, ec] = std::from_chars(id.data(), id.data() + id.size(), index);
+      if (ec != std::errc() || end != id.data() + id.size() || index >= points)
+        throw OutputError(entry.path().string() + " is not a point of this sweep's grid (" +
+                          std::to_string(points) +
+                          " points): the folder holds another sweep; choose another --out");
+    }
   }
   OutputFolder output(folder, FolderKind::sweep);
   output.keep();

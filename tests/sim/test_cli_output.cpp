@@ -241,3 +241,24 @@ TEST_CASE("a rerun replaces its own kind whole: no figures or identification of 
     CHECK(fs::exists(t / "build.json"));
   }
 }
+
+TEST_CASE("a sweep run again with a smaller or another grid does not mix with the earlier one") {
+  Sandbox box;
+  const fs::path scenario = box.write("sw.yaml", "name: sw\nseed: 1\nduration_s: 10\n");
+  const std::string sweep = "sweep " + scenario.string() + " --runs 2 -q --out " +
+                            box.path("sw").string() + " --grid spacecraft.inertia_kgm2=";
+  REQUIRE(box.gpsatt(sweep + "100,200,300").exit_code == 0);
+  const std::string csv = slurp(box.path("sw") / "sweep.csv");
+  // Fewer points: the third is another sweep's, refused, the folder as it was.
+  const auto fewer = box.gpsatt(sweep + "100,200");
+  CHECK(fewer.exit_code == 2);
+  CHECK_THAT(fewer.err, Contains("points/002 is not a point of this sweep's grid (2 points)"));
+  CHECK(slurp(box.path("sw") / "sweep.csv") == csv);
+  // Other values: the first point is another campaign, refused.
+  const auto other = box.gpsatt(sweep + "150,250,350");
+  CHECK(other.exit_code == 2);
+  CHECK_THAT(other.err, Contains("holds another campaign than this sweep's point"));
+  // The same grid again: its points are complete, the same table.
+  REQUIRE(box.gpsatt(sweep + "100,200,300").exit_code == 0);
+  CHECK(slurp(box.path("sw") / "sweep.csv") == csv);
+}
