@@ -24,6 +24,26 @@
 namespace gpsatt::campaign {
 namespace {
 
+// A file opened for appending and closed when it goes out of scope; close() gives the outcome.
+class AppendFile {
+ public:
+  explicit AppendFile(const std::filesystem::path& path) : file_(std::fopen(path.c_str(), "ab")) {}
+  ~AppendFile() {
+    if (file_ != nullptr) std::fclose(file_);
+  }
+  AppendFile(const AppendFile&) = delete;
+  AppendFile& operator=(const AppendFile&) = delete;
+  std::FILE* get() const { return file_; }
+  bool close() {
+    const bool ok = std::fclose(file_) == 0;
+    file_ = nullptr;
+    return ok;
+  }
+
+ private:
+  std::FILE* file_;
+};
+
 // Every numeric leaf of the run's metrics (metrics.<name>.<field>), and a few run-level
 // figures (the GPS availability and fixes, the SNR reduction), flattened to "name.field".
 Json flatten_metrics(const Json& summary) {
@@ -69,7 +89,8 @@ Part run_part(const Definition& d, const Definition& campaign, const std::filesy
                                                    std::max<std::size_t>(todo.size(), 1)));
   Part part;
   part.threads = threads;
-  std::FILE* journal = std::fopen((folder / journal_name).c_str(), "ab");
+  AppendFile journal_file(folder / journal_name);
+  std::FILE* const journal = journal_file.get();
   if (journal == nullptr) throw OutputError("cannot append to " + (folder / journal_name).string());
   const auto start = std::chrono::steady_clock::now();
   std::mutex journal_mutex;  // guards the journal file, the counts and the progress line
@@ -108,7 +129,7 @@ Part run_part(const Definition& d, const Definition& campaign, const std::filesy
         [&] { return interrupted() || write_failed.load(); });
   }
   if (show && part.finished > 0) std::fprintf(stderr, "\n");
-  const bool closed = std::fclose(journal) == 0;
+  const bool closed = journal_file.close();
   // Not an input error: the runs journalled whole before it are kept (a line cut short is
   // dropped on reading), and --resume completes the campaign once there is room.
   if (write_failed.load() || !closed)
@@ -230,7 +251,9 @@ std::string execute_run(const Definition& d, std::int64_t index,
     line["status"] = "failed";
     line["error"] = e.what();
   }
-  return line.dump() + "\n";
+  // Invalid UTF-8 (in an error's text, a drawn word) replaced, so that one run cannot stop the
+  // campaign by a line that cannot be written.
+  return line.dump(-1, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 // The campaign over MPI ranks: rank r runs the runs i with i mod P = r (on its threads, into
@@ -260,13 +283,14 @@ CampaignOutcome execute_mpi(const Definition& d, const std::filesystem::path& fo
     // nothing foreign reaches runs.jsonl.
     for (std::size_t r = 1; r < texts.size(); ++r)
       check_gathered(texts[r], d, folder / rank_journal_name(static_cast<int>(r)));
-    std::FILE* all = std::fopen((folder / "runs.jsonl").c_str(), "ab");
+    AppendFile all_file(folder / "runs.jsonl");
+    std::FILE* const all = all_file.get();
     if (all == nullptr) throw OutputError("cannot append to " + (folder / "runs.jsonl").string());
     bool ok = true;
     for (std::size_t r = 1; r < texts.size(); ++r)
       ok = ok && std::fwrite(texts[r].data(), 1, texts[r].size(), all) == texts[r].size();
     ok = std::fflush(all) == 0 && ok;
-    ok = std::fclose(all) == 0 && ok;
+    ok = all_file.close() && ok;
     if (!ok) throw OutputError("cannot write " + (folder / "runs.jsonl").string());
   });
   if (world.rank() != 0) {

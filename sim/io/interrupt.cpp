@@ -37,8 +37,14 @@ const char* signal_name(int signal) {
 }  // namespace
 
 InterruptGuard::InterruptGuard() {
-  for (std::size_t k = 0; k < 3; ++k) previous_[k] = std::signal(kSignals[k], on_signal);
-  if (previous_[0] != on_signal) g_signal.store(0);
+  bool nested = false;
+  for (std::size_t k = 0; k < 3; ++k) {
+    previous_[k] = std::signal(kSignals[k], on_signal);
+    // A signal the caller ignores stays ignored (nohup's SIGHUP, a background job's SIGINT).
+    if (previous_[k] == SIG_IGN) std::signal(kSignals[k], SIG_IGN);
+    nested = nested || previous_[k] == on_signal;
+  }
+  if (!nested) g_signal.store(0);
 }
 
 InterruptGuard::~InterruptGuard() {

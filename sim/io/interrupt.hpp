@@ -9,7 +9,8 @@
 namespace gpsatt {
 
 // Installs the handler of the three signals for its lifetime (and restores the previous
-// ones). The outermost guard starts with no signal received; guards nest.
+// ones); a signal the process was started ignoring (nohup, a background job) stays ignored.
+// The outermost guard starts with no signal received; guards nest.
 class InterruptGuard {
  public:
   InterruptGuard();

@@ -35,6 +35,9 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
                         ? table.column("truth_antenna_theta_deg")
                         : table.column("truth_theta_deg");
   const int time = table.column("t_s");
+  if (truth < 0 || time < 0)
+    throw InputError(csv.string() + ":1: error: no column '" +
+                     (time < 0 ? "t_s" : "truth_theta_deg") + "': not a time series gpsatt wrote");
   std::vector<double> error;
   std::vector<double> times;
   int gaps = 0;
@@ -73,6 +76,9 @@ std::string identify_run(const std::filesystem::path& dir, const IdentifyOptions
                      std::to_string(options.segment_length));
   }
   const double T = times[1] - times[0];
+  if (!(T > 0.0))
+    throw InputError(csv.string() + ":3: error: the times do not increase (t_s " +
+                     format_double(times[0]) + " then " + format_double(times[1]) + ")");
   for (std::size_t k = 2; k < times.size(); ++k) {
     if (std::abs((times[k] - times[k - 1]) - T) > 1e-9 * T) {
       throw InputError(csv.string() + ":" + std::to_string(k + 2) +

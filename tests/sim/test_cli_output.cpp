@@ -52,12 +52,14 @@ struct Stopped {
 
 // Starts gpsatt with `args`, waits (60 s at most) until a temporary appears under `watch`,
 // sends `signal`, and waits for the process.
+// With `ignored`, the child starts with that signal ignored, as under nohup.
 Stopped stop_when_writing(const Sandbox& box, const std::vector<std::string>& args,
-                          const fs::path& watch, int signal) {
+                          const fs::path& watch, int signal, int ignored = 0) {
   const std::string err = box.path("stderr").string();
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
+    if (ignored != 0) ::signal(ignored, SIG_IGN);  // kept across exec
     const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(fd, STDERR_FILENO);
     const int null = ::open("/dev/null", O_WRONLY);
@@ -261,4 +263,17 @@ TEST_CASE("a sweep run again with a smaller or another grid does not mix with th
   // The same grid again: its points are complete, the same table.
   REQUIRE(box.gpsatt(sweep + "100,200,300").exit_code == 0);
   CHECK(slurp(box.path("sw") / "sweep.csv") == csv);
+}
+
+TEST_CASE("a signal the command was started ignoring stays ignored (nohup)") {
+  Sandbox box;
+  const fs::path scenario = box.write("mid.yaml", "name: mid\nseed: 2\nduration_s: 400000\n");
+  const fs::path out = box.path("mid");
+  const Stopped s =
+      stop_when_writing(box, {"run", scenario.string(), "--quiet", "--out", out.string()},
+                        box.path(""), SIGHUP, SIGHUP);
+  REQUIRE(s.wrote);
+  CHECK(s.exit_code == 0);  // it ran to its end
+  CHECK(fs::exists(out / "summary.json"));
+  CHECK(temporaries(out).empty());
 }
