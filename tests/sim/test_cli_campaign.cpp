@@ -90,14 +90,16 @@ TEST_CASE("mc: Ctrl-C keeps every finished run, exits 130, and --resume complete
   Sandbox box;
   // Runs of 24 h with CVODE (0.3 s each): SIGINT once the first run is in the journal, while
   // the other 19 are still to come (about 3 s of work on 2 threads). The wait for the journal
-  // is bounded (60 s), and `kill` succeeding says the campaign was still running.
+  // is bounded (60 s), and `kill` succeeding says the campaign was still running. A script's
+  // background job starts with SIGINT ignored, which gpsatt keeps: `env --default-signal`
+  // gives it back, as a terminal's Ctrl-C finds it.
   std::string day = kCampaign;
   day.replace(day.find("duration_s: 600\nintegrator: {method: exact}\n"), 44,
               "duration_s: 86400\n");
   const auto scenario = box.write("day.yaml", day);
   const fs::path dir = box.path("i");
   const std::string script =
-      "( " + std::string(GPSATT_EXE) + " mc " + scenario.string() +
+      "( env --default-signal=INT " + std::string(GPSATT_EXE) + " mc " + scenario.string() +
       " --runs 20 --threads 2 -q --out " + dir.string() + " 2>" + box.path("err").string() +
       " & pid=$!; " + "for i in $(seq 3000); do [ -s " + (dir / "runs.jsonl").string() +
       " ] && break; sleep 0.02; done; kill -INT $pid; echo $? > " + box.path("killed").string() +
