@@ -22,6 +22,7 @@
 #include "sim/engine/run.hpp"
 #include "sim/io/interrupt.hpp"
 #include "sim/io/output_files.hpp"
+#include "sim/io/yaml_reader.hpp"
 #include "sim/scenario/dispersion.hpp"
 #include "sim/scenario/keys.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -37,19 +38,19 @@ constexpr int kExitRunFailed = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInterrupted = 130;
 
-// A number above `low` (or at it, where `inclusive`), finite. CLI11's own PositiveNumber and
-// NonNegativeNumber state their range with the largest double written out in 300 digits.
-CLI::Validator number_above(double low, bool inclusive) {
-  const std::string bound = (inclusive ? ">= " : "> ") + gpsatt::format_double(low);
+// A number within `bounds`, as the scenario's keys are checked (CLI11's own PositiveNumber and
+// NonNegativeNumber state their range with the largest double written out in 300 digits).
+CLI::Validator number_in(gpsatt::Bounds bounds) {
+  const std::string range = bounds.describe();
   return CLI::Validator(
-      [low, inclusive, bound](std::string& text) -> std::string {
+      [bounds, range](std::string& text) -> std::string {
         double v = 0.0;
         const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
         const bool number = ec == std::errc() && end == text.data() + text.size();
-        if (number && std::isfinite(v) && (inclusive ? v >= low : v > low)) return "";
-        return "must be a number " + bound + ", got " + text;
+        if (number && std::isfinite(v) && bounds.contains(v)) return "";
+        return "must be a number " + range + ", got " + text;
       },
-      "NUMBER " + bound);
+      "NUMBER " + range);
 }
 
 // A command: its subcommand, and what runs it once parsed (its exit code).
@@ -166,14 +167,14 @@ Command add_identify(CLI::App& app) {
       ->check(CLI::Range(16, 1 << 24));
   c->add_option("--rescale", o->rescale_factor,
                 "Frequency factor for the rescaled model (the paper: 14)")
-      ->check(number_above(0.0, false));
+      ->check(number_in(gpsatt::Bounds::positive()));
   c->add_option("--estimator", o->estimator,
                 "The fit written at the top level: ml, psd_relative or psd_log")
       ->check(CLI::IsMember(gpsatt::names_of(gpsatt::kGeneratorEstimatorNames)))
       ->capture_default_str();
   c->add_option("--stationarity-s", o->stationarity_segment_s,
                 "Segment length of the stationarity check, s")
-      ->check(number_above(0.0, false));
+      ->check(number_in(gpsatt::Bounds::positive()));
   return {c, [dir, o] {
             std::cout << gpsatt::identify_run(*dir, *o);
             return 0;
@@ -301,10 +302,10 @@ Command add_mc(CLI::App& app) {
   c->add_option("--shard", o->shard, "Run only shard I of N (runs i with i mod N = I): I/N");
   c->add_option("--max-runs", o->campaign.max_runs,
                 "Stop after this many new runs, as if interrupted (a batch slot's limit)")
-      ->check(number_above(0.0, true));
+      ->check(number_in(gpsatt::Bounds::non_negative()));
   c->add_option("--resume", o->resume, "Complete the interrupted campaign in this folder");
   c->add_option("--replay", o->replay, "Run run IDX of the campaign folder again, with its files")
-      ->check(number_above(0.0, true));
+      ->check(number_in(gpsatt::Bounds::non_negative()));
   c->add_flag("--quiet,-q", o->campaign.quiet, "No progress line");
   return {c, [o] {
             if (o->replay >= 0 || !o->resume.empty()) refuse_under_mpi();

@@ -1,21 +1,12 @@
 #include "sim/campaign/definition.hpp"
 
 #include <algorithm>
-#include <fstream>
+#include <sstream>
 
 #include "sim/io/input_file.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace gpsatt::campaign {
-
-std::string read_text(const std::filesystem::path& path) {
-  check_input_file(path, kMaxJsonBytes, "campaign file");
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path.string() + ": error: cannot open");
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  return buffer.str();
-}
 
 void check_keep(const std::string& keep, std::int64_t runs) {
   if (keep == "all" || keep == "none") return;
@@ -82,10 +73,11 @@ Definition read_definition(const std::filesystem::path& folder) {
     throw InputError(folder.string() + ": error: not a campaign folder (no campaign.json)");
   Json j;
   try {
-    j = Json::parse(read_text(file));
+    j = Json::parse(read_input_file(file, kMaxJsonBytes, "campaign file"));
     if (j.value("schema", "") != kCampaignSchema)
       throw InputError(file.string() + ": error: not a " + std::string(kCampaignSchema) + " file");
-    return definition_from(j, read_text(folder / "campaign.yaml"));
+    return definition_from(
+        j, read_input_file(folder / "campaign.yaml", kMaxScenarioBytes, "campaign's scenario"));
   } catch (const Json::exception& e) {
     throw InputError(file.string() + ": error: " + e.what());
   }

@@ -76,7 +76,5 @@ Definition define(const std::string& path, const std::string& text,
 Definition definition_from(const Json& j, const std::string& text);
 // The definition of the campaign in `folder`; InputError if it holds none.
 Definition read_definition(const std::filesystem::path& folder);
-// A file's whole text; InputError if it cannot be opened.
-std::string read_text(const std::filesystem::path& path);
 
 }  // namespace gpsatt::campaign

@@ -18,6 +18,7 @@
 #include "sim/campaign/work_pool.hpp"
 #include "sim/engine/integrators.hpp"
 #include "sim/engine/run.hpp"
+#include "sim/io/input_file.hpp"
 #include "sim/io/interrupt.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
@@ -274,7 +275,7 @@ CampaignOutcome execute_mpi(const Definition& d, const std::filesystem::path& fo
   on_all_ranks(world, "running its runs", [&] {
     part = run_part(mine, d, folder, journal, threads, options.max_runs,
                     world.rank() == 0 && !options.quiet && ::isatty(STDERR_FILENO) == 1);
-    if (world.rank() != 0) text = read_text(folder / journal);
+    if (world.rank() != 0) text = read_input_file(folder / journal, kUnbounded, "rank's journal");
   });
   const std::vector<std::string> texts = world.gather(text);
   on_all_ranks(world, "gathering the journals", [&] {

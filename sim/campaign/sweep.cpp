@@ -10,6 +10,7 @@
 #include "sim/campaign/final_files.hpp"
 #include "sim/campaign/folder_lock.hpp"
 #include "sim/io/gnuplot.hpp"
+#include "sim/io/input_file.hpp"
 #include "sim/io/output_files.hpp"
 #include "sim/io/statistics.hpp"
 #include "sim/io/yaml_reader.hpp"
@@ -258,7 +259,8 @@ std::string run_sweep(const SweepOptions& options) {
         return "sweep stopped at point " + std::to_string(p) + " of " + std::to_string(points) +
                "; run the same gpsatt sweep command again to complete it\n";
     }
-    summaries.push_back(Json::parse(read_text(o.out / "summary.json")));
+    summaries.push_back(
+        Json::parse(read_input_file(o.out / "summary.json", kMaxJsonBytes, "point's summary")));
   }
   // The metrics: each estimator's and the raw attitude's 1σ, and the ratios.
   std::vector<std::string> metrics;

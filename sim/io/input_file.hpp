@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <string>
 #include <string_view>
 
 #include "models/data_file.hpp"
@@ -17,6 +18,17 @@ inline void check_input_file(const std::filesystem::path& path, std::uintmax_t m
                              std::string_view what) {
   try {
     check_data_file(path.string(), max_bytes, what);
+  } catch (const DataFileError& e) {
+    throw InputError(e.what());
+  }
+}
+
+// The whole of a file, checked as above; InputError "PATH: error: cannot open the <what>" when
+// it cannot be opened or read.
+inline std::string read_input_file(const std::filesystem::path& path, std::uintmax_t max_bytes,
+                                   std::string_view what) {
+  try {
+    return read_data_file(path.string(), max_bytes, what);
   } catch (const DataFileError& e) {
     throw InputError(e.what());
   }

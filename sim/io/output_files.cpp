@@ -3,12 +3,15 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <system_error>
+
+#include "estimators/enum_names.hpp"
 
 namespace gpsatt {
 
@@ -106,27 +109,22 @@ FolderKind folder_kind(const std::filesystem::path& folder) {
   return FolderKind::none;
 }
 
-std::string describe(FolderKind kind) {
-  switch (kind) {
-    case FolderKind::none:
-      return "no result";
-    case FolderKind::run:
-      return "a run's results (summary.json of gpsatt run)";
-    case FolderKind::campaign:
-      return "a campaign (campaign.json of gpsatt mc)";
-    case FolderKind::sweep:
-      return "a sweep (sweep.csv, points/ of gpsatt sweep)";
-    case FolderKind::lut_build:
-      return "look-up tables (build.json of gpsatt lut build)";
-    case FolderKind::lut_study:
-      return "a look-up-table study (summary.json of gpsatt lut study)";
-    case FolderKind::tune:
-      return "a tuning (tuned.yaml of gpsatt tune)";
-    case FolderKind::paper:
-      return "a reproduction of the paper (.gpsatt-paper of gpsatt paper)";
-  }
-  return "?";
-}
+namespace {
+
+constexpr std::array<EnumName<FolderKind>, 8> kFolderKindDescriptions = {{
+    {FolderKind::none, "no result"},
+    {FolderKind::run, "a run's results (summary.json of gpsatt run)"},
+    {FolderKind::campaign, "a campaign (campaign.json of gpsatt mc)"},
+    {FolderKind::sweep, "a sweep (sweep.csv, points/ of gpsatt sweep)"},
+    {FolderKind::lut_build, "look-up tables (build.json of gpsatt lut build)"},
+    {FolderKind::lut_study, "a look-up-table study (summary.json of gpsatt lut study)"},
+    {FolderKind::tune, "a tuning (tuned.yaml of gpsatt tune)"},
+    {FolderKind::paper, "a reproduction of the paper (.gpsatt-paper of gpsatt paper)"},
+}};
+
+}  // namespace
+
+std::string describe(FolderKind kind) { return name_of(kFolderKindDescriptions, kind); }
 
 void check_folder_kind(const std::filesystem::path& folder, FolderKind kind) {
   const FolderKind found = folder_kind(folder);

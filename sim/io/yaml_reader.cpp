@@ -367,7 +367,8 @@ MapReader MapReader::map(std::string_view key) {
                    schema_of(key));
 }
 
-std::vector<MapReader> MapReader::list(std::string_view key) {
+std::vector<MapReader> MapReader::list(std::string_view key, std::size_t max_entries,
+                                       std::string_view what) {
   spec(key, KeyType::list);
   asked_.emplace_back(key);
   YAML::Node sequence(YAML::NodeType::Sequence);
@@ -379,6 +380,10 @@ std::vector<MapReader> MapReader::list(std::string_view key) {
   const YAML::Node given = n[std::string(key)];
   if (given.IsNull()) return items;
   if (!given.IsSequence()) fail(key, "expected a list, got " + node_kind(given));
+  if (given.size() > max_entries) {
+    fail(key, "at most " + std::to_string(max_entries) + " " + std::string(what) +
+                  " in one scenario, got " + std::to_string(given.size()));
+  }
   for (std::size_t i = 0; i < given.size(); ++i) {
     const std::string item_path = key_path(key) + "[" + std::to_string(i) + "]";
     if (!given[i].IsMap()) {

@@ -124,7 +124,10 @@ class MapReader {
 
   MapReader map(std::string_view key);
   // An optional list of maps (absent: empty).
-  std::vector<MapReader> list(std::string_view key);
+  // At most `max_entries` of them: more is an error at the key, naming `what` ("disturbances").
+  std::vector<MapReader> list(std::string_view key,
+                              std::size_t max_entries = std::numeric_limits<std::size_t>::max(),
+                              std::string_view what = "entries");
 
   // The entry of a list is of this type: its keys are looked up under "list[type=TYPE]" first.
   void variant(std::string_view type);

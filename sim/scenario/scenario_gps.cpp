@@ -23,13 +23,7 @@ Eigen::Vector3d unit_vector(MapReader& r, const char* key) {
 
 void read_multipath(MapReader& top, MultipathParams& m) {
   // Each reflector is traced for every satellite and epoch: a bounded list.
-  constexpr std::size_t kMaxMultipath = 1000;
-  std::vector<MapReader> items = top.list("multipath");
-  if (items.size() > kMaxMultipath) {
-    top.fail("multipath", "at most " + std::to_string(kMaxMultipath) +
-                              " multipath entries in one scenario, got " +
-                              std::to_string(items.size()));
-  }
+  std::vector<MapReader> items = top.list("multipath", 1000, "multipath entries");
   for (MapReader& item : items) {
     const std::string type = item.required_choice("type");
     item.variant(type);

@@ -6,7 +6,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -190,13 +189,7 @@ FeedbackConfig read_feedback(MapReader& r, std::string& source) {
 DisturbanceParams read_disturbances(MapReader& top) {
   DisturbanceParams d;
   // Each torque is summed at every right-hand-side evaluation: a bounded list.
-  constexpr std::size_t kMaxDisturbances = 1000;
-  std::vector<MapReader> items = top.list("disturbances");
-  if (items.size() > kMaxDisturbances) {
-    top.fail("disturbances", "at most " + std::to_string(kMaxDisturbances) +
-                                 " disturbances in one scenario, got " +
-                                 std::to_string(items.size()));
-  }
+  std::vector<MapReader> items = top.list("disturbances", 1000, "disturbances");
   for (MapReader& item : items) {
     const std::string type = item.required_choice("type");
     item.variant(type);
@@ -455,13 +448,7 @@ LoadedScenario read_scenario_document(const ScenarioDocument& document) {
 }
 
 std::string read_scenario_file_text(const std::string& path) {
-  check_input_file(path, kMaxScenarioBytes, "scenario file");
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(path + ": error: cannot open the scenario file");
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  if (file.bad()) throw InputError(path + ": error: cannot read the scenario file");
-  return buffer.str();
+  return read_input_file(path, kMaxScenarioBytes, "scenario file");
 }
 
 LoadedScenario load_scenario_text(const std::string& text, const std::string& origin,

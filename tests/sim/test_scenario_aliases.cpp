@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "scenario_error.hpp"
 #include "sim/scenario/dispersion.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
@@ -13,19 +14,11 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 using gpsatt::InputError;
 using gpsatt::load_scenario_text;
+using gpsatt::test::error_of;
 
 namespace {
 
 const std::string kHead = "name: x\nseed: 1\nduration_s: 10\n";
-
-std::string error_of(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  try {
-    load_scenario_text(yaml, "s.yaml", overrides);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 // As a campaign reads it first: its dispersions found (every node of the document walked).
 std::string campaign_error_of(const std::string& yaml,

@@ -4,22 +4,13 @@
 #include <numbers>
 #include <string>
 
+#include "scenario_error.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 using Catch::Matchers::Contains;
 using gpsatt::InputError;
 using gpsatt::load_scenario_text;
-
-namespace {
-std::string error_of(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  try {
-    load_scenario_text(yaml, "s.yaml", overrides);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-}  // namespace
+using gpsatt::test::error_of;
 
 TEST_CASE("defaults are the paper's") {
   const auto s = load_scenario_text("name: x\nseed: 1\nduration_s: 10\n", "s.yaml").scenario;
