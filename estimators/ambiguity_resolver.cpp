@@ -102,25 +102,46 @@ bool AmbiguityResolver::cold_search(const GpsMeasurements& gps,
     y[static_cast<std::size_t>(j)] =
         gps.observations[static_cast<std::size_t>(j)].differential_phase_cycles - bias;
   }
+  // The common offset at θ (0 unless config_.common_offset): the circular mean of the
+  // wrapped residuals.
+  const auto offset_at = [&](double c, double s) {
+    if (!config_.common_offset) return 0.0;
+    double sum_cos = 0.0, sum_sin = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const double r =
+          y[static_cast<std::size_t>(j)] - models[static_cast<std::size_t>(j)].at(c, s);
+      sum_cos += std::cos(2.0 * std::numbers::pi * r);
+      sum_sin += std::sin(2.0 * std::numbers::pi * r);
+    }
+    return std::atan2(sum_sin, sum_cos) / (2.0 * std::numbers::pi);
+  };
   const auto cost_at = [&](double t) {
     const double c = std::cos(t), s = std::sin(t);
+    const double offset = offset_at(c, s);
     double cost = 0.0;
     for (int j = 0; j < n; ++j) {
-      const double r = wrap_cycles(y[static_cast<std::size_t>(j)] -
+      const double r = wrap_cycles(y[static_cast<std::size_t>(j)] - offset -
                                    models[static_cast<std::size_t>(j)].at(c, s));
       cost += r * r;
     }
     return cost;
   };
-  // Gauss–Newton on the wrapped residuals from a grid minimum.
+  // Gauss–Newton on the wrapped residuals from a grid minimum (with the common offset, its
+  // partials centred: the offset's own column projected out).
   const auto refine = [&](double t) {
     for (int iteration = 0; iteration < 8; ++iteration) {
       const double c = std::cos(t), s = std::sin(t);
+      const double offset = offset_at(c, s);
+      double mean_g = 0.0;
+      if (config_.common_offset) {
+        for (int j = 0; j < n; ++j) mean_g += models[static_cast<std::size_t>(j)].rate(c, s);
+        mean_g /= n;
+      }
       double hr = 0.0, hh = 0.0;
       for (int j = 0; j < n; ++j) {
         const auto& m = models[static_cast<std::size_t>(j)];
-        const double r = wrap_cycles(y[static_cast<std::size_t>(j)] - m.at(c, s));
-        const double g = m.rate(c, s);
+        const double r = wrap_cycles(y[static_cast<std::size_t>(j)] - offset - m.at(c, s));
+        const double g = m.rate(c, s) - mean_g;
         hr += g * r;
         hh += g * g;
       }
@@ -179,13 +200,14 @@ bool AmbiguityResolver::cold_search(const GpsMeasurements& gps,
   if (second_cost < config_.ratio_threshold * std::max(best_cost, 1e-300)) return false;
   theta = best_theta;
   const double c = std::cos(theta), s = std::sin(theta);
+  const double offset = offset_at(c, s);
   for (int j = 0; j < n; ++j) {
     const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
     Fix& fix = fixes_[static_cast<std::size_t>(o.prn)];
     fix.fixed = true;
     fix.pass = o.pass;
     fix.integer = static_cast<std::int64_t>(std::nearbyint(
-        models[static_cast<std::size_t>(j)].at(c, s) - y[static_cast<std::size_t>(j)]));
+        models[static_cast<std::size_t>(j)].at(c, s) - y[static_cast<std::size_t>(j)] + offset));
   }
   return true;
 }

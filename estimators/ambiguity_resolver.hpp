@@ -35,6 +35,11 @@ struct AmbiguityConfig {
   int min_satellites = 4;        // for a cold fix
   double slip_threshold_cycles = 0.25;
   double new_fix_threshold_cycles = 0.15;
+  // Two receivers with their own clocks: every single difference carries their clock
+  // difference, a common offset that changes each epoch by far more than a cycle. The search
+  // then estimates it at each θ (the circular mean of the wrapped residuals), which is the
+  // between-satellite (double) difference in disguise; the LS takes it as its bias unknown.
+  bool common_offset = false;
 };
 
 // The predicted phase of one satellite as a function of θ: a cos θ + b sin θ + c (cycles).

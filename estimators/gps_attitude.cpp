@@ -23,9 +23,9 @@ PhaseModel phase_model(const Eigen::Vector3d& s_reference, const Eigen::Vector3d
 GpsAttitudeSolver::GpsAttitudeSolver(const GpsAttitudeConfig& config)
     : config_(config),
       baseline_length_(config.baseline_body.norm()),
-      heading_(frame_rotation_z(config.mount.heading_rad)),
-      w_(frame_rotation_x(config.mount.inner_tilt_rad).transpose() * config.baseline_body),
-      tilt_(frame_rotation_x(config.mount.inner_tilt_rad)),
+      heading_(table_from_reference(config.mount)),
+      w_(body_from_table(config.mount).transpose() * config.baseline_body),
+      tilt_(body_from_table(config.mount)),
       resolver_(config.ambiguity) {
   if (config.snr.enabled) snr_.emplace(config.snr);
 }
@@ -132,6 +132,7 @@ bool GpsAttitudeSolver::solve_three_dimensional(const GpsMeasurements& gps, doub
   const Eigen::Vector4d x = lu.solve(rhs);
   const Eigen::Matrix4d covariance = lu.inverse();
   const Eigen::Vector3d b = x.head<3>();
+  solution_.baseline_m = b;
   // θ from b: in the table-base frame b_tab = R_y(θ)ᵀ w, so θ = arg(w_x + i w_z) − arg(b_x + i
   // b_z).
   const Eigen::Vector3d& w = w_;

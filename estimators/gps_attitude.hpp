@@ -103,6 +103,8 @@ struct GpsAttitudeSolution {
   double residual_rms_cycles = 0.0;
   double line_bias_cycles = 0.0;  // the bias the software applies (survey + LS)
   bool cold_search = false;       // this epoch ran the full search
+  // The 3-D solution's baseline b = r2 − r1 in the reference frame (m; zero otherwise).
+  Eigen::Vector3d baseline_m = Eigen::Vector3d::Zero();
   // Per observation of the record, index for index: fixed or not, the integer the software
   // adds, and its corrected phase Δφ + m − bias (cycles).
   std::array<bool, kMaxTrackedSatellites> fixed{};
@@ -169,9 +171,9 @@ class GpsAttitudeSolver {
   GpsAttitudeConfig config_;
   std::optional<SnrCompensator> snr_;
   double baseline_length_;
-  Eigen::Matrix3d heading_;                                 // R_z(heading)
-  Eigen::Vector3d w_;                                       // R_x(inner tilt)ᵀ b_body
-  Eigen::Matrix3d tilt_;                                    // R_x(inner tilt)
+  Eigen::Matrix3d heading_;  // R_z(heading) · A (table_from_reference)
+  Eigen::Vector3d w_;        // body_from_tableᵀ b_body
+  Eigen::Matrix3d tilt_;     // body_from_table
   std::array<PhaseModel, kMaxTrackedSatellites> models_{};  // this epoch's, index for index
   AmbiguityResolver resolver_;
   GpsAttitudeSolution solution_;

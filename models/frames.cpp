@@ -13,6 +13,21 @@ Eigen::Vector3d geodetic_to_ecef(double lat, double lon, double h) {
           (n * (1.0 - e2) + h) * std::sin(lat)};
 }
 
+GroundSiteParams ecef_to_geodetic(const Eigen::Vector3d& r) {
+  const double e2 = kWgs84F * (2.0 - kWgs84F);
+  const double p = std::hypot(r.x(), r.y());
+  GroundSiteParams g;
+  g.longitude_rad = std::atan2(r.y(), r.x());
+  double lat = std::atan2(r.z(), p * (1.0 - e2));
+  for (int i = 0; i < 6; ++i) {
+    const double n = kWgs84A / std::sqrt(1.0 - e2 * std::sin(lat) * std::sin(lat));
+    g.height_m = p / std::cos(lat) - n;
+    lat = std::atan2(r.z(), p * (1.0 - e2 * n / (n + g.height_m)));
+  }
+  g.latitude_rad = lat;
+  return g;
+}
+
 Eigen::Matrix3d enu_from_ecef(double lat, double lon) {
   const double sl = std::sin(lat), cl = std::cos(lat), so = std::sin(lon), co = std::cos(lon);
   Eigen::Matrix3d r;

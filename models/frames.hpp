@@ -6,7 +6,15 @@
 
 namespace gpsatt {
 
+struct GroundSiteParams {
+  double latitude_rad = 0.0;
+  double longitude_rad = 0.0;
+  double height_m = 0.0;
+};
+
 Eigen::Vector3d geodetic_to_ecef(double latitude_rad, double longitude_rad, double height_m);
+// The inverse, to well below a millimetre (Bowring's start and a few fixed-point steps).
+GroundSiteParams ecef_to_geodetic(const Eigen::Vector3d& ecef);
 // Rows: east, north, up, in ECEF.
 Eigen::Matrix3d enu_from_ecef(double latitude_rad, double longitude_rad);
 
@@ -14,12 +22,6 @@ Eigen::Matrix3d enu_from_ecef(double latitude_rad, double longitude_rad);
 struct PlatformState {
   Eigen::Vector3d receiver_ecef = Eigen::Vector3d::Zero();
   Eigen::Matrix3d reference_from_ecef = Eigen::Matrix3d::Identity();
-};
-
-struct GroundSiteParams {
-  double latitude_rad = 0.0;
-  double longitude_rad = 0.0;
-  double height_m = 0.0;
 };
 
 // Circular orbit: `raan_rad` is the ECEF longitude of the ascending node at scenario time 0

@@ -93,11 +93,17 @@ namespace gpsatt {
 // The frame convention shared by the truth and the software (a property of the record, like
 // its units): the body (antenna) frame is the reference frame turned by the outer axis angle
 // θ about y after a fixed heading about z, then a fixed inner tilt about x:
-//   C_body_from_reference(θ) = R_x(inner_tilt) · R_y(θ) · R_z(heading),
+//   C_body_from_reference(θ) = R_x(inner_tilt) · R_y(θ) · R_z(heading) · A,
 // with R_a(α) the passive (frame) rotation about axis a. Antenna boresight is body +z.
+// A is the identity for a tilt table (θ about a horizontal axis: the table's y). For a pair of
+// antennas turning about the local vertical (a static ground pair, θ its heading), A takes
+// ENU to (north, down, −east) and the inner tilt gains 90 deg, so that at θ the body x axis
+// points at the heading θ clockwise from north, body z up: b_ENU = R_z(π/2 − θ)ᵀ b_body.
 struct AntennaMount {
-  double heading_rad = 0.0;
+  enum class Axis { table, vertical };
+  double heading_rad = 0.0;  // the table's fixed heading (0 with the vertical axis)
   double inner_tilt_rad = 0.0;
+  Axis axis = Axis::table;
 };
 
 inline Eigen::Matrix3d frame_rotation_x(double a) {
@@ -119,9 +125,21 @@ inline Eigen::Matrix3d frame_rotation_z(double a) {
   return r;
 }
 
+// The fixed factors of the convention: R_z(heading) · A, and R_x(inner tilt [+ 90 deg]).
+inline Eigen::Matrix3d table_from_reference(const AntennaMount& mount) {
+  if (mount.axis == AntennaMount::Axis::table) return frame_rotation_z(mount.heading_rad);
+  Eigen::Matrix3d a;  // rows: north, down, −east, in ENU coordinates
+  a << 0, 1, 0, 0, 0, -1, -1, 0, 0;
+  return frame_rotation_z(mount.heading_rad) * a;
+}
+inline Eigen::Matrix3d body_from_table(const AntennaMount& mount) {
+  constexpr double kQuarterTurn = 1.57079632679489661923;
+  return frame_rotation_x(mount.inner_tilt_rad +
+                          (mount.axis == AntennaMount::Axis::vertical ? kQuarterTurn : 0.0));
+}
+
 inline Eigen::Matrix3d body_from_reference(double theta_rad, const AntennaMount& mount) {
-  return frame_rotation_x(mount.inner_tilt_rad) * frame_rotation_y(theta_rad) *
-         frame_rotation_z(mount.heading_rad);
+  return body_from_table(mount) * frame_rotation_y(theta_rad) * table_from_reference(mount);
 }
 
 }  // namespace gpsatt

@@ -36,8 +36,8 @@ GpsReceiverModel::GpsReceiverModel(const Almanac& almanac, int start_week, doubl
     if (entry.health == 0) orbits_.emplace_back(entry, start_week, start_tow_s);
   }
   visible_again_at_travel_rad_.assign(orbits_.size(), 0.0);
-  inner_tilt_ = frame_rotation_x(mount.inner_tilt_rad);
-  heading_ = frame_rotation_z(mount.heading_rad);
+  inner_tilt_ = body_from_table(mount);
+  heading_ = table_from_reference(mount);
   mask_rad_ = antennas.elevation_mask_rad;
   // Bound on how fast a line of sight turns in the reference frame: the frame's own rotation
   // (LEO: the orbit rate; ground: none in ECEF) plus the satellite's transverse velocity

@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,7 +43,15 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
   SingleAxisState truth = scenario.initial_state;
 
   std::optional<GpsReceiverModel> gps_receiver;
-  if (scenario.gps.enabled) {
+  // Or recorded data: the files' epochs replayed, the antennas static, no loop closed.
+  std::optional<RecordedGpsSource> recorded_gps;
+  const bool replay = scenario.gps.enabled && scenario.gps.recorded != nullptr;
+  double judged_rad = scenario.gps.has_reference_heading ? scenario.gps.reference_heading_rad
+                                                         : std::numeric_limits<double>::quiet_NaN();
+  if (replay) {
+    recorded_gps.emplace(scenario.gps.recorded, scenario.gps.antennas.elevation_mask_rad,
+                         scenario.gps.receiver.channels);
+  } else if (scenario.gps.enabled) {
     const GpsConfig& g = scenario.gps;
     gps_receiver.emplace(g.almanac, g.start_week, g.start_tow_s, g.platform, g.antennas, g.mount,
                          g.multipath, g.receiver, streams);
@@ -84,6 +93,15 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
       gps_receiver->measure(t_s, epoch.antenna_theta_rad, epoch.measurements.gps, epoch.gps_truth);
       // Receiver software: ambiguities and the raw LS attitude.
       epoch.gps_solution = gps_software->update(epoch.measurements);
+    } else if (recorded_gps) {
+      epoch.has_gps = true;
+      epoch.has_truth = false;
+      recorded_gps->measure(t, epoch.measurements.gps);
+      epoch.gps_truth.count = 0;
+      epoch.gps_solution = gps_software->update(epoch.measurements);
+      if (std::isnan(judged_rad) && epoch.gps_solution.valid)
+        judged_rad = epoch.gps_solution.theta_rad;
+      epoch.antenna_theta_rad = std::isnan(judged_rad) ? 0.0 : judged_rad;
     }
     if (raw_attitude_sensor) {
       epoch.measurements.raw_attitude =
@@ -137,6 +155,7 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
     epoch.control_torque_nm =
         pd_torque_nm(scenario.controller, {epoch.feedback.theta_rad, epoch.feedback.omega_rad_s},
                      epoch.reference);
+    if (replay) epoch.control_torque_nm = 0.0;  // static antennas: nothing to control
     previous_torque_nm = epoch.control_torque_nm;
     // Disturbances held over the next interval (constants, random walks).
     const double held_disturbance_nm = held_disturbances.next_interval_nm();
@@ -148,6 +167,7 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
 
     // Truth dynamics to the next epoch, the torque held.
     if (k == N) break;
+    if (replay) continue;
     propagator->advance(truth, epoch.control_torque_nm + held_disturbance_nm, t, t + T);
     // A fixed-step or exact path does not fail by itself when the loop diverges: stop here,
     // with the time, rather than write NaN.
@@ -158,7 +178,9 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
                                     "these parameters");
     }
   }
-  return {N + 1, propagator->counters()};
+  LoopResult result{N + 1, propagator->counters(), {}, judged_rad};
+  if (recorded_gps) result.recorded = recorded_gps->counts();
+  return result;
 }
 
 }  // namespace gpsatt

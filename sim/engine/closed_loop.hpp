@@ -11,6 +11,7 @@
 #include "models/measurement_record.hpp"
 #include "models/reference_profile.hpp"
 #include "models/rigid_body.hpp"
+#include "models/rinex/recorded_gps.hpp"
 #include "sim/engine/integrators.hpp"
 #include "sim/scenario/scenario.hpp"
 
@@ -28,6 +29,9 @@ struct EpochRecord {
   // With a GPS chain: the angle the antennas had, the truth behind each observation, and the
   // receiver software's solution.
   bool has_gps = false;
+  // False on recorded data: no truth behind the observations (gps_truth is empty), and the
+  // antennas' angle is the reference heading the scenario gives, or the first valid solution's.
+  bool has_truth = true;
   double antenna_theta_rad = 0.0;
   GpsTruth gps_truth;
   GpsAttitudeSolution gps_solution;
@@ -55,6 +59,10 @@ class EpochObserver {
 struct LoopResult {
   std::int64_t epochs = 0;
   IntegratorCounters integrator;
+  // Recorded data: what the source made of the files, and the angle the estimates were judged
+  // against (the reference heading, or the first valid solution's; NaN if none was valid).
+  RecordedGpsCounts recorded;
+  double judged_against_rad = 0.0;
 };
 
 // Runs epochs k = 0 … N (N = duration / sample time), calling `observer` at each.

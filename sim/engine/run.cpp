@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -99,6 +100,59 @@ void refuse_runaway_output(const Scenario& s) {
   throw InputError(s.name + ": " + text);
 }
 
+// Recorded data: the files, what the source made of them, the angle the metrics are taken
+// against, and the mean heading of the LS solution and of each filter (0 to 360 deg).
+nlohmann::ordered_json recorded_summary(const Scenario& s, const LoopResult& loop,
+                                        const RunStatistics& recorder) {
+  const RecordedGpsData& d = *s.gps.recorded;
+  const RecordedGpsCounts& c = loop.recorded;
+  nlohmann::ordered_json r;
+  r["base"] = d.params.base_path;
+  r["rover"] = d.params.rover_path;
+  r["nav"] = d.params.nav_path;
+  r["codes"] = {{"phase", d.params.codes.phase},
+                {"pseudorange", d.params.codes.pseudorange},
+                {"snr", d.has_snr ? d.params.codes.snr : ""}};
+  r["clocks"] = s.gps.software.ambiguity.common_offset ? "separate" : "shared";
+  r["start"] = {{"week", d.start_week}, {"tow_s", d.start_tow_s}};
+  r["common_epochs"] = d.common.size();
+  r["epochs_replayed"] = c.epochs;
+  r["epochs_missing"] = c.missing_epochs;
+  r["observations"] = c.observations;
+  r["skipped"] = {{"below_mask", c.below_mask},
+                  {"without_ephemeris", c.without_ephemeris},
+                  {"without_phase", c.without_phase},
+                  {"over_channels", c.over_channels}};
+  r["lli_restarts"] = c.lli_restarts;
+  r["max_clock_difference_s"] = c.max_clock_difference_s;
+  const bool valid = std::isfinite(loop.judged_against_rad);
+  r["judged_against"] = s.gps.has_reference_heading ? "reference_heading"
+                        : valid                     ? "first_valid_solution (sigma: about the mean)"
+                                                    : "none (no valid solution)";
+  const auto heading_deg = [](double rad) {
+    const double deg = std::fmod(rad * 180.0 / std::numbers::pi, 360.0);
+    return deg < 0.0 ? deg + 360.0 : deg;
+  };
+  if (valid) {
+    r["judged_against_deg"] = heading_deg(loop.judged_against_rad);
+    const auto mean_of = [&](const RunningStatistics& error_deg) {
+      return error_deg.count() > 0 ? heading_deg(loop.judged_against_rad +
+                                                 error_deg.mean() * std::numbers::pi / 180.0)
+                                   : std::numeric_limits<double>::quiet_NaN();
+    };
+    r["mean_heading_deg"]["raw"] = mean_of(recorder.raw_error_deg);
+    r["heading_sigma_deg"]["raw"] = recorder.raw_error_deg.sigma();
+    if (recorder.baseline_length_m.count() > 0)
+      r["baseline_length_m"] = recorder.baseline_length_m.to_json("m");
+    for (std::size_t i = 0; i < s.estimators.size(); ++i) {
+      const RunningStatistics& e = recorder.filter_scores[i].error_deg;
+      r["mean_heading_deg"][s.estimators[i].name] = mean_of(e);
+      r["heading_sigma_deg"][s.estimators[i].name] = e.sigma();
+    }
+  }
+  return r;
+}
+
 // The summary of the output contract, from the finished loop and its recorder.
 nlohmann::ordered_json make_summary(const Scenario& s, const LoopResult& loop,
                                     const RunStatistics& recorder) {
@@ -156,7 +210,8 @@ nlohmann::ordered_json make_summary(const Scenario& s, const LoopResult& loop,
       summary["lut"] = lut;
     }
     nlohmann::ordered_json gps;
-    gps["constellation"] = s.gps.almanac.source;
+    gps["constellation"] =
+        s.gps.recorded ? "rinex: " + s.gps.recorded->params.nav_path : s.gps.almanac.source;
     gps["satellites_in_almanac"] = s.gps.almanac.satellites.size();
     gps["epochs"] = recorder.gps_epochs;
     gps["valid_epochs"] = recorder.valid_epochs;
@@ -179,6 +234,7 @@ nlohmann::ordered_json make_summary(const Scenario& s, const LoopResult& loop,
                                             static_cast<double>(recorder.epochs_with_five)
                                       : 0.0;
     summary["gps"] = gps;
+    if (s.gps.recorded) summary["recorded"] = recorded_summary(s, loop, recorder);
     summary["truth"]["phase_noise"] = recorder.truth_phase_noise_deg.to_json("deg");
     summary["truth"]["phase_multipath"] = recorder.truth_phase_multipath_deg.to_json("deg");
   }

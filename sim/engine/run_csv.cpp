@@ -117,7 +117,7 @@ void RunCsvWriter::write_row(const EpochRecord& e) {
       add(sol.adop);
     else
       add_text("");
-    add(e.gps_truth.count);
+    add(e.measurements.gps.count);
     add(sol.satellites_used);
     add(sol.line_bias_cycles * kL1WavelengthM * 1e3);
     if (lut_) {
@@ -173,11 +173,15 @@ void RunCsvWriter::write_observations(const EpochRecord& e) {
       add(static_cast<double>(e.gps_solution.integer[static_cast<std::size_t>(j)]));
     else
       add_text("");
-    add(tr.geometric_cycles);
-    add(tr.multipath_cycles * 360.0);
-    add(tr.noise_cycles * 360.0);
-    add(static_cast<double>(tr.integer));
-    if (fixed) {
+    if (!e.has_truth) {
+      add_text(",,,");  // recorded data: no truth (four empty columns)
+    } else {
+      add(tr.geometric_cycles);
+      add(tr.multipath_cycles * 360.0);
+      add(tr.noise_cycles * 360.0);
+      add(static_cast<double>(tr.integer));
+    }
+    if (fixed && e.has_truth) {
       add((e.gps_solution.corrected_phase_cycles[static_cast<std::size_t>(j)] -
            tr.geometric_cycles) *
           360.0);
@@ -210,9 +214,13 @@ void RunCsvWriter::write_observations(const EpochRecord& e) {
         add_text(",,");
       }
       add(r.correction_cycles * 360.0);
-      add(std::pow(10.0, tr.direct_cn0_dbhz / 20.0));
-      add(tr.dominant_coefficient);
-      if (std::isfinite(tr.fringe_rate_rad_s))
+      if (!e.has_truth) {
+        add_text(",");  // no truth: two empty columns
+      } else {
+        add(std::pow(10.0, tr.direct_cn0_dbhz / 20.0));
+        add(tr.dominant_coefficient);
+      }
+      if (e.has_truth && std::isfinite(tr.fringe_rate_rad_s))
         add(tr.fringe_rate_rad_s);
       else
         add_text("");

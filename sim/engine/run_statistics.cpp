@@ -50,8 +50,13 @@ void RunStatistics::accumulate_gps(const EpochRecord& e) {
   const GpsTruth& truth = e.gps_truth;
   ++gps_epochs;
   ++status_counts[static_cast<std::size_t>(sol.status)];
-  tracked.add(truth.count);
+  tracked.add(e.measurements.gps.count);
   cold_searches += sol.cold_search ? 1 : 0;
+  if (!e.has_truth) {
+    // Recorded data: the fixes counted, nothing judged against a truth there is not.
+    for (int j = 0; j < e.measurements.gps.count; ++j)
+      fixed_observations += sol.fixed[static_cast<std::size_t>(j)] ? 1 : 0;
+  }
   // A fix is right when it differs from the truth integer by the same whole number as the
   // bias the software applies differs from the true bias.
   int wrong_here = 0;
@@ -97,6 +102,7 @@ void RunStatistics::accumulate_gps(const EpochRecord& e) {
                     kToDeg);
   adop.add(sol.adop);
   used.add(sol.satellites_used);
+  if (sol.baseline_m.squaredNorm() > 0.0) baseline_length_m.add(sol.baseline_m.norm());
 }
 
 void RunStatistics::accumulate_multipath(const GpsAttitudeSolution& sol,

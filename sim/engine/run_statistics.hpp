@@ -57,6 +57,7 @@ class RunStatistics {
   RunningStatistics truth_phase_noise_deg;
   RunningStatistics truth_phase_multipath_deg;
   RunningStatistics adop;
+  RunningStatistics baseline_length_m;  // the 3-D solution's |b|, valid epochs
   RunningStatistics tracked;
   RunningStatistics used;
   std::int64_t gps_epochs = 0;

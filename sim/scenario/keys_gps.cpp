@@ -14,6 +14,31 @@ std::vector<KeySpec> world_keys() {
   const AntennaParams antennas;
   return {
       key::section("gps", "runs the GPS chain; `multipath` and `receiver` need it"),
+      key::choice("gps.source", kFixed, "model", {"model", "rinex"},
+                  "the measurements: the receiver model (truth chain), or recorded RINEX 3 files "
+                  "(`gps.rinex`; then no `start`, `constellation` or `multipath`, the platform "
+                  "is the ground, and `duration_s`, `sample_time_s` must fit the files)"),
+      key::section("gps.rinex",
+                   "`source: rinex`: two antennas' observation files and a "
+                   "navigation file (RINEX 3; GPS L1 by default, other systems "
+                   "skipped)"),
+      key::file("gps.rinex.base", kRequired, "", "antenna 1's observations (the base)"),
+      key::file("gps.rinex.rover", kRequired, "", "antenna 2's observations (the rover)"),
+      key::file("gps.rinex.nav", kRequired, "", "broadcast ephemerides (GPS records used)"),
+      key::text("gps.rinex.phase_code", kFixed, "L1C", "an observation type of the files",
+                "carrier phase (cycles)"),
+      key::text("gps.rinex.pseudorange_code", kFixed, "C1C", "an observation type of the files",
+                "pseudorange (m): the travel time for the satellite's position"),
+      key::text("gps.rinex.snr_code", kFixed, "S1C", "an observation type, or absent",
+                "signal strength (dB-Hz), for the SNR technique"),
+      key::choice("gps.rinex.clocks", kFixed, "separate", {"separate", "shared"},
+                  "two receivers (their clock difference is an unknown each epoch, in the "
+                  "search and the LS), or one receiver's clock for both antennas"),
+      key::computed_vector3("gps.rinex.base_position_ecef_m", "m (ECEF)",
+                            "the base file's APPROX POSITION XYZ",
+                            "where the lines of sight start"),
+      key::computed_number("gps.rinex.reference_heading_deg", "deg", "none: their own mean",
+                           Bounds::any(), "the heading the estimates are judged against"),
       key::section("gps.start", "GPS time of t = 0: `date`, or `week` and `tow_s`"),
       allowing(key::text("gps.start.date", KeyDefault::none, "none: `week`, `tow_s`", "",
                          "GPS time of t = 0 as a UTC date (leap seconds applied)"),
@@ -54,6 +79,9 @@ std::vector<KeySpec> world_keys() {
       key::number("gps.platform[type=ground].table_height_m", "m", PlatformParams{}.table_height_m,
                   Bounds::closed(0, 1000),
                   "the antenna plane above the site origin (for site-frame reflectors)"),
+      key::choice("gps.platform[type=ground].axis", kFixed, "table", {"table", "vertical"},
+                  "θ about the tilt table's horizontal axis, or about the local vertical (θ the "
+                  "baseline's heading, clockwise from north: a static ground pair)"),
       key::number("gps.platform[type=ground].heading_deg", "deg", 0.0, Bounds::any(),
                   "the table's fixed axes: body = R_x(inner tilt) R_y(θ) R_z(heading) · "
                   "reference"),

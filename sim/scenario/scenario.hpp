@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@
 #include "models/raw_attitude_sensor.hpp"
 #include "models/reference_profile.hpp"
 #include "models/rigid_body.hpp"
+#include "models/rinex/recorded_gps.hpp"
 
 namespace gpsatt {
 
@@ -82,6 +84,13 @@ struct OutputConfig {
 // The GPS world (truth side) and the receiver software's configuration.
 struct GpsConfig {
   bool enabled = false;
+  // The measurements: from the receiver model (the truth chain), or from recorded RINEX files
+  // (no truth: the estimates are judged against a reference heading, or their own mean).
+  enum class Source { model, rinex };
+  Source source = Source::model;
+  std::shared_ptr<const RecordedGpsData> recorded;
+  bool has_reference_heading = false;
+  double reference_heading_rad = 0.0;
   Almanac almanac;
   int start_week = 0;
   double start_tow_s = 0.0;

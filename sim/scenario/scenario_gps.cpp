@@ -128,6 +128,41 @@ MultipathParams leo_spacecraft_reflectors() {
   return m;
 }
 
+// `gps.source: rinex`: the files read and matched now, so that their errors come before a run.
+void read_rinex_section(MapReader& gps, GpsConfig& g) {
+  MapReader r = gps.map("rinex");
+  RecordedGpsParams p;
+  p.base_path = r.required_path("base");
+  p.rover_path = r.required_path("rover");
+  p.nav_path = r.required_path("nav");
+  p.codes.phase = r.text("phase_code");
+  p.codes.pseudorange = r.text("pseudorange_code");
+  p.codes.snr = r.text("snr_code");
+  const bool separate = r.choice("clocks") == "separate";
+  p.separate_clocks = separate;
+  if (r.has("base_position_ecef_m")) {
+    p.base_position_ecef_m = to_vector(r.vector3("base_position_ecef_m", std::array<double, 3>{}));
+    const double radius = p.base_position_ecef_m.norm();
+    if (!(radius > 6.0e6 && radius < 7.0e6))
+      r.fail("base_position_ecef_m",
+             "must be near the Earth's surface (6000 to 7000 km from "
+             "its centre)");
+  }
+  g.has_reference_heading = r.has("reference_heading_deg");
+  if (g.has_reference_heading)
+    g.reference_heading_rad = r.number("reference_heading_deg", 0.0) * kDeg;
+  r.finish();
+  try {
+    g.recorded = load_recorded_gps(p);
+  } catch (const DataFileError& e) {
+    throw InputError(e.what());
+  }
+  g.start_week = g.recorded->start_week;
+  g.start_tow_s = g.recorded->start_tow_s;
+  g.software.ambiguity.common_offset = separate;
+  g.software.estimate_line_bias = separate;
+}
+
 void read_gps_sections(MapReader& top, GpsConfig& g) {
   if (!top.has("gps")) {
     for (const char* key : {"multipath", "receiver"}) {
@@ -137,9 +172,21 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
   }
   g.enabled = true;
   MapReader gps = top.map("gps");
+  g.source = gps.choice("source") == "rinex" ? GpsConfig::Source::rinex : GpsConfig::Source::model;
+  const bool recorded = g.source == GpsConfig::Source::rinex;
+  if (recorded) {
+    for (const char* key : {"start", "constellation"}) {
+      if (gps.has(key)) gps.fail(key, "comes from the RINEX files with `source: rinex`");
+    }
+    if (top.has("multipath"))
+      top.fail("multipath", "is in the recorded data (`gps.source: rinex`)");
+    read_rinex_section(gps, g);
+  } else if (gps.has("rinex")) {
+    gps.fail("rinex", "needs `source: rinex`");
+  }
 
   // Time of scenario t = 0.
-  {
+  if (!recorded) {
     MapReader start = gps.map("start");
     if (start.has("date")) {
       const std::string date = start.text("date");
@@ -153,7 +200,7 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     }
     start.finish();
   }
-  {
+  if (!recorded) {
     MapReader c = gps.map("constellation");
     const std::string source = c.choice("source");
     if (source == "builtin") {
@@ -188,6 +235,9 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     g.antennas_follow_reference =
         p.choice("attitude", type == "ground" ? "reference" : "truth") == "reference";
     p.variant(type);
+    if (recorded && type != "ground") {
+      p.fail("type", "must be `ground` with `gps.source: rinex` (recorded data of a static pair)");
+    }
     if (type == "ground") {
       g.platform.kind = PlatformParams::Kind::ground;
       // The ESTEC GPS test facility, Noordwijk.
@@ -197,6 +247,13 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       g.platform.table_height_m = p.number("table_height_m");
       g.mount.heading_rad = p.number("heading_deg") * kDeg;
       g.mount.inner_tilt_rad = p.number("inner_tilt_deg") * kDeg;
+      g.mount.axis =
+          p.choice("axis") == "vertical" ? AntennaMount::Axis::vertical : AntennaMount::Axis::table;
+      if (recorded) {
+        // The site is the base antenna's.
+        const GroundSiteParams site = ecef_to_geodetic(g.recorded->base_position_ecef_m);
+        g.platform.site = site;
+      }
     } else {
       g.platform.kind = PlatformParams::Kind::leo;
       g.platform.orbit.altitude_m = p.number("altitude_km") * 1e3;
@@ -240,14 +297,15 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     if (c.baseline_body.norm() < 1e-3) s.fail("baseline_m", "must be longer than 1 mm");
     c.mount = g.mount;
     c.three_dimensional = s.choice("solution") == "baseline_3d";
-    c.estimate_line_bias = s.flag("estimate_line_bias");
+    // Two receivers' clock difference is an LS unknown each epoch, whatever the key says.
+    c.estimate_line_bias = s.flag("estimate_line_bias") || c.ambiguity.common_offset;
     c.max_adop = s.number("max_adop");
     {
       MapReader b = s.map("line_bias");
-      c.line_bias_mode =
-          b.enum_choice("mode", kLineBiasModeNames,
-                        g.platform.kind == PlatformParams::Kind::ground ? LineBiasMode::self_survey
-                                                                        : LineBiasMode::none);
+      c.line_bias_mode = b.enum_choice("mode", kLineBiasModeNames,
+                                       g.platform.kind == PlatformParams::Kind::ground && !recorded
+                                           ? LineBiasMode::self_survey
+                                           : LineBiasMode::none);
       c.known_line_bias_cycles = b.number("known_mm") * 1e-3 / kL1WavelengthM;
       c.survey_duration_s = b.number("survey_duration_s");
       c.survey_theta_rad = b.number("survey_attitude_deg") * kDeg;
@@ -307,6 +365,10 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       t.compensate_offset = m.flag("compensate_offset");
       if (t.enabled && c.three_dimensional) {
         m.fail("enabled", "SNR compensation needs the single-axis solution");
+      }
+      if (t.enabled && recorded && !g.recorded->has_snr) {
+        m.fail("enabled", "the RINEX files have no " + g.recorded->params.codes.snr +
+                              " (gps.rinex.snr_code): SNR compensation needs it");
       }
       m.finish();
     }

@@ -294,6 +294,21 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
   s.integrator = read_integrator(top.map("integrator"));
   read_gps_sections(top, s.gps);
   s.gps.software.snr.interval_s = s.sample_time_s();
+  if (s.gps.recorded) {
+    // The run replays the files' epochs: its sample time a whole number of their interval, its
+    // duration within their span.
+    const RecordedGpsData& d = *s.gps.recorded;
+    const double samples = std::round(s.sample_time_s() / d.interval_s);
+    if (d.interval_s > 0.0 &&
+        (samples < 1.0 || std::abs(s.sample_time_s() - samples * d.interval_s) > 1e-6)) {
+      top.fail("sample_time_s", "must be a whole number of the RINEX files' interval (" +
+                                    format_double(d.interval_s) + " s)");
+    }
+    if (s.duration_s() > d.span_s + 1e-6) {
+      top.fail("duration_s", "the RINEX files hold " + format_double(d.span_s) +
+                                 " s of common epochs: at most that");
+    }
+  }
   read_estimators(top, s);
   if (feedback_source != "truth") {
     std::string names;
