@@ -57,13 +57,17 @@ add_library(gpsatt_models STATIC
   models/disturbances.cpp
   models/frames.cpp
   models/gps/almanac.cpp
+  models/gps/ephemeris.cpp
   models/gps/gps_time.cpp
   models/gps/orbit.cpp
   models/gps/receiver_model.cpp
   models/multipath.cpp
   models/random_streams.cpp
   models/raw_attitude_sensor.cpp
-  models/reference_profile.cpp)
+  models/reference_profile.cpp
+  models/rinex/rinex_nav.cpp
+  models/rinex/rinex_obs.cpp
+  models/rinex/rinex_text.cpp)
 target_link_libraries(gpsatt_models PUBLIC gpsatt_record Eigen3::Eigen PRIVATE gpsatt_warnings)
 
 # --- Receiver and flight software under test ---------------------------------------------------
