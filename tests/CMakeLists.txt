@@ -12,6 +12,7 @@ add_executable(test_models
   models/test_multipath.cpp
   models/test_random_streams.cpp
   models/test_reference_and_controller.cpp
+  models/test_rinex.cpp
   models/test_sincos_cycles.cpp)
 target_link_libraries(test_models PRIVATE gpsatt_test_main gpsatt_models gpsatt_warnings)
 # Reference data shipped with the tests (tests/data/README.md says where it comes from).
