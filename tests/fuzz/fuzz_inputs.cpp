@@ -1,5 +1,6 @@
 // libFuzzer targets for every reader of user input. One program, the target chosen by the
-// FUZZ_FUNCTION compile definition (scenario, almanac, recorded, lut, journal, set). Each reader
+// FUZZ_FUNCTION compile definition (scenario, almanac, recorded, lut, journal, set, rinex_obs,
+// rinex_nav). Each reader
 // must either accept its input or throw its documented error (InputError, DataFileError);
 // anything else (a crash, a sanitizer report, another exception escaping, a hang) is a finding.
 //
@@ -12,6 +13,9 @@
 //   checked as --resume does (its cut last line cut off), every run's line read back, and the
 //   final files written from it; the repaired journal then reads back to the same runs.
 // set: --set arguments (the input's lines) on a small valid scenario.
+// rinex_obs: the RINEX 3 observation reader, with the default codes and with L2 codes.
+// rinex_nav: the RINEX 3 navigation reader; each record's position and clock evaluated, and
+//   the ephemeris selected at its toe.
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
@@ -20,7 +24,9 @@
 #include <vector>
 
 #include "models/gps/almanac.hpp"
+#include "models/gps/ephemeris.hpp"
 #include "models/multipath.hpp"
+#include "models/rinex/rinex_obs.hpp"
 #include "sim/campaign/final_files.hpp"
 #include "sim/campaign/journal.hpp"
 #include "sim/io/lut_file.hpp"
@@ -126,6 +132,35 @@ namespace {
     const gpsatt::LoadedScenario loaded = gpsatt::read_scenario_document(doc);
     (void)gpsatt::resolved_scenario_text(loaded.resolved);
   } catch (const gpsatt::InputError&) {
+  } catch (const gpsatt::DataFileError&) {
+  }
+}
+
+[[maybe_unused]] void fuzz_rinex_obs(const std::string& text) {
+  try {
+    (void)gpsatt::parse_rinex_obs(text, "<fuzz>", {});
+  } catch (const gpsatt::DataFileError&) {
+  }
+  gpsatt::RinexCodes l2;
+  l2.pseudorange = "C2W";
+  l2.phase = "L2W";
+  l2.snr = "S2W";
+  l2.doppler = "D2W";
+  try {
+    (void)gpsatt::parse_rinex_obs(text, "<fuzz>", l2);
+  } catch (const gpsatt::DataFileError&) {
+  }
+}
+
+[[maybe_unused]] void fuzz_rinex_nav(const std::string& text) {
+  try {
+    const gpsatt::RinexNavigation nav = gpsatt::parse_rinex_nav(text, "<fuzz>");
+    for (const gpsatt::BroadcastEphemeris& eph : nav.gps) {
+      (void)gpsatt::broadcast_position_ecef(eph, eph.week, eph.toe_s + 100.0);
+      (void)gpsatt::broadcast_clock_offset_s(eph, eph.week, eph.toe_s + 100.0);
+      if (gpsatt::select_ephemeris(nav, eph.prn, eph.week, eph.toe_s) == nullptr && eph.health == 0)
+        __builtin_trap();
+    }
   } catch (const gpsatt::DataFileError&) {
   }
 }
