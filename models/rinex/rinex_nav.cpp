@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "models/gps/ephemeris.hpp"
@@ -94,9 +95,11 @@ BroadcastEphemeris gps_record(const GpsFields& f, const std::string& origin, int
   e.omega_dot = v[4][3];
   e.idot = v[5][0];
   e.tgd = v[6][2];
-  const std::string sat = "G" + std::to_string(prn);
+  char name[8];
+  std::snprintf(name, sizeof name, "G%02d", prn);
+  const std::string sat(name);
   const auto whole = [&](double x, const char* what) {
-    if (x != static_cast<double>(static_cast<long>(x)) || x < 0.0 || x > 1e6)
+    if (!(x >= 0.0 && x <= 1e6) || x != std::floor(x))
       fail(origin, line, sat + ": " + what + " is not a whole number in 0..1e6");
     return static_cast<int>(x);
   };

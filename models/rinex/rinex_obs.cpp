@@ -315,7 +315,7 @@ RinexObservations parse_rinex_obs(const std::string& text, const std::string& or
       if (!read_satellite(line, header, wanted, origin, m, sat)) continue;
       const std::uint64_t bit = std::uint64_t{1} << sat.prn;
       if (seen & bit)
-        fail(origin, m, "satellite G" + std::to_string(sat.prn) + " twice in an epoch");
+        fail(origin, m, "satellite " + shown(field(line, 0, 3)) + " twice in an epoch");
       seen |= bit;
       epoch.gps.push_back(sat);
     }

@@ -125,7 +125,7 @@ TEST_CASE("the real RINEX 3.04 observation file reads as its header and 301 epoc
   CHECK(rover.epochs.front().tow_s == 116400.0);
 }
 
-TEST_CASE("other GPS codes are read by name; an absent SNR or Doppler code gives NaN") {
+TEST_CASE("other GPS codes are read by name, an absent SNR or Doppler code gives NaN") {
   gpsatt::RinexCodes codes;
   codes.pseudorange = "C2W";
   codes.phase = "L2W";
