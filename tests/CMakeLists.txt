@@ -12,6 +12,7 @@ add_executable(test_models
   models/test_multipath.cpp
   models/test_random_streams.cpp
   models/test_reference_and_controller.cpp
+  models/test_rinex.cpp
   models/test_sincos_cycles.cpp)
 target_link_libraries(test_models PRIVATE gpsatt_test_main gpsatt_models gpsatt_warnings)
 # Reference data shipped with the tests (tests/data/README.md says where it comes from).
@@ -89,13 +90,17 @@ if(GPSATT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   set(fuzz_seeds_lut ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/lut)
   set(fuzz_seeds_journal ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/journal)
   set(fuzz_seeds_set ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/set)  # --set arguments, a line each
+  set(fuzz_seeds_rinex_obs ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/rinex_obs)
+  set(fuzz_seeds_rinex_nav ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/rinex_nav)
   set(fuzz_runs_scenario 6000)
   set(fuzz_runs_almanac 20000)
   set(fuzz_runs_recorded 20000)
   set(fuzz_runs_lut 20000)
   set(fuzz_runs_journal 20000)
   set(fuzz_runs_set 20000)
-  foreach(target scenario almanac recorded lut journal set)
+  set(fuzz_runs_rinex_obs 20000)
+  set(fuzz_runs_rinex_nav 20000)
+  foreach(target scenario almanac recorded lut journal set rinex_obs rinex_nav)
     add_executable(fuzz_${target} fuzz/fuzz_inputs.cpp)
     target_compile_definitions(fuzz_${target} PRIVATE FUZZ_FUNCTION=fuzz_${target})
     target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
