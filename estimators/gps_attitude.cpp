@@ -59,20 +59,23 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
     double r0 = 0.0, r1 = 0.0, curvature = 0.0;
     n00 = n01 = 0.0;
     used = 0;
+    double weight_sum = 0.0;
     for (int j = 0; j < gps.count; ++j) {
       if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
       const PhaseModel& m = models_[static_cast<std::size_t>(j)];
       const double r =
           solution_.corrected_phase_cycles[static_cast<std::size_t>(j)] - extra_bias - m.at(c, s);
       const double h = m.rate(c, s);
-      n00 += h * h;
-      n01 += h;
-      r0 += h * r;
-      r1 += r;
-      curvature += r * (m.a * c + m.b * s);
+      const double w = weights_[static_cast<std::size_t>(j)];
+      n00 += w * h * h;
+      n01 += w * h;
+      r0 += w * h * r;
+      r1 += w * r;
+      curvature += w * r * (m.a * c + m.b * s);
+      weight_sum += w;
       ++used;
     }
-    const double n11 = with_bias ? used : 1.0;
+    const double n11 = with_bias ? weight_sum : 1.0;
     if (!with_bias) n01 = r1 = 0.0;
     if (used < (with_bias ? 2 : 1) || std::abs(n00 * n11 - n01 * n01) < 1e-12) return false;
     // The curvature may only lower the θθ entry of the matrix by half of what θ alone is
@@ -87,8 +90,11 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
     newton_00_ = m00;
     if (std::abs(delta_theta) < 1e-10) break;
   }
-  const double n11 = with_bias ? used : 1.0;
-  const double variance = n11 / (n00 * n11 - n01 * n01);  // (HᵀH)⁻¹ for θ
+  double weight_sum = 0.0;
+  for (int j = 0; j < gps.count; ++j)
+    if (solution_.fixed[static_cast<std::size_t>(j)]) weight_sum += weights_[static_cast<std::size_t>(j)];
+  const double n11 = with_bias ? weight_sum : 1.0;
+  const double variance = n11 / (n00 * n11 - n01 * n01);  // (HᵀWH)⁻¹ for θ
   normal_00_ = n00;
   normal_01_ = n01;
   normal_11_ = n11;
@@ -121,8 +127,9 @@ bool GpsAttitudeSolver::solve_three_dimensional(const GpsMeasurements& gps, doub
     const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
     Eigen::Vector4d h;
     h << o.line_of_sight / kL1WavelengthM, with_bias ? 1.0 : 0.0;
-    normal += h * h.transpose();
-    rhs += h * solution_.corrected_phase_cycles[static_cast<std::size_t>(j)];
+    const double w = weights_[static_cast<std::size_t>(j)];
+    normal += w * h * h.transpose();
+    rhs += w * h * solution_.corrected_phase_cycles[static_cast<std::size_t>(j)];
     ++used;
   }
   if (!with_bias) normal(3, 3) = 1.0;
@@ -221,7 +228,8 @@ void GpsAttitudeSolver::compensate_lut(const GpsMeasurements& gps, double bias, 
       // ∂θ/∂Δφ_j, the θ row of the Newton matrix's inverse times h_j (with the residuals'
       // curvature, which Δφ moves too: it is the derivative of the solution actually found).
       // ‖g‖ = √(Σ g_j²); for the Gauss–Newton matrix it would be σ_θ = √((HᵀH)⁻¹_θθ).
-      const double g = (normal_11_ * models_[jj].rate(c, s) - normal_01_) / det_newton;
+      const double g =
+          weights_[jj] * (normal_11_ * models_[jj].rate(c, s) - normal_01_) / det_newton;
       k_norm2 += k[jj] * k[jj];
       g_norm2 += g * g;
       eigenvalue += g * k[jj];
@@ -381,8 +389,14 @@ void GpsAttitudeSolver::begin_epoch(const GpsMeasurements& gps, double t_s) {
   solution_.snr_corrected = 0;
   if (snr_) snr_->observe(t_s, gps, solution_.snr);
   for (int j = 0; j < gps.count; ++j) {
-    models_[static_cast<std::size_t>(j)] =
-        phase_model(gps.observations[static_cast<std::size_t>(j)].line_of_sight, w_, heading_);
+    const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
+    models_[static_cast<std::size_t>(j)] = phase_model(o.line_of_sight, w_, heading_);
+    double w = 1.0;
+    if (config_.elevation_weighting) {
+      const double sin_el = std::max(std::abs(o.line_of_sight.z()), 0.05);  // 3 deg at least
+      w = 2.0 / (1.0 + 1.0 / (sin_el * sin_el));
+    }
+    weights_[static_cast<std::size_t>(j)] = w;
   }
 }
 

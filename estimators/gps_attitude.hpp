@@ -70,6 +70,10 @@ struct GpsAttitudeConfig {
   // residuals reported for a look-up-table survey are taken at it rather than at the estimate.
   bool attitude_known = false;
   double max_adop = 20.0;
+  // Elevation weighting of the LS (RTKLIB's model with equal terms): σ² ∝ 1 + 1/sin²(el), the
+  // weight 2 / (1 + 1/sin²(el)), 1 at the zenith. The ADOP is then in units of the zenith's σ.
+  // (The SNR technique's regression keeps its projection for equal weights.)
+  bool elevation_weighting = false;
   AmbiguityConfig ambiguity;
   LutConfig lut;
   // SNR compensation (single-axis solution only): after the table where both are enabled,
@@ -179,7 +183,8 @@ class GpsAttitudeSolver {
   GpsAttitudeSolution solution_;
   bool have_theta_ = false;
   double last_theta_ = 0.0;
-  double normal_00_ = 0.0, normal_01_ = 0.0, normal_11_ = 1.0;  // HᵀH of the last solution
+  double normal_00_ = 0.0, normal_01_ = 0.0, normal_11_ = 1.0;  // HᵀWH of the last solution
+  std::array<double, kMaxTrackedSatellites> weights_{};  // W, this epoch's, index for index
   double newton_00_ = 0.0;  // its θθ entry with the residuals' curvature
   // The reference block's attitude and direction rates, reused by the compensation.
   double reference_theta_ = 0.0;

@@ -142,8 +142,13 @@ nlohmann::ordered_json recorded_summary(const Scenario& s, const LoopResult& loo
     };
     r["mean_heading_deg"]["raw"] = mean_of(recorder.raw_error_deg);
     r["heading_sigma_deg"]["raw"] = recorder.raw_error_deg.sigma();
-    if (recorder.baseline_length_m.count() > 0)
+    if (recorder.baseline_length_m.count() > 0) {
+      // b = r₁ − r₂ in ENU (the record's convention): base − rover.
       r["baseline_length_m"] = recorder.baseline_length_m.to_json("m");
+      r["baseline_base_minus_rover_enu_m"] = {recorder.baseline_m[0].mean(),
+                                              recorder.baseline_m[1].mean(),
+                                              recorder.baseline_m[2].mean()};
+    }
     for (std::size_t i = 0; i < s.estimators.size(); ++i) {
       const RunningStatistics& e = recorder.filter_scores[i].error_deg;
       r["mean_heading_deg"][s.estimators[i].name] = mean_of(e);
@@ -302,19 +307,64 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
   return {folder, summary, wall_s, files};
 }
 
+namespace {
+
+// Recorded data: the headings (no truth to print), then the GPS line and the files.
+std::string format_recorded_table(const RunReport& report) {
+  const auto& j = report.summary;
+  const auto& r = j["recorded"];
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "gpsatt %s: scenario '%s', recorded RINEX (clocks %s), %g s at %g s, %lld epochs "
+                "replayed\n",
+                GPSATT_VERSION, j["scenario"].get<std::string>().c_str(),
+                r["clocks"].get<std::string>().c_str(), j["duration_s"].get<double>(),
+                j["sample_time_s"].get<double>(),
+                static_cast<long long>(r["epochs_replayed"].get<std::int64_t>()));
+  out << line;
+  if (r.contains("mean_heading_deg")) {
+    std::snprintf(line, sizeof line, "  %-22s %14s %12s   (judged against: %s)\n",
+                  "heading (deg)", "mean", "sigma", r["judged_against"].get<std::string>().c_str());
+    out << line;
+    for (const auto& [name, mean] : r["mean_heading_deg"].items()) {
+      std::snprintf(line, sizeof line, "  %-22s %14.4f %12.4f\n",
+                    name == "raw" ? "raw LS" : name.c_str(), mean.get<double>(),
+                    r["heading_sigma_deg"][name].get<double>());
+      out << line;
+    }
+    if (r.contains("baseline_length_m")) {
+      std::snprintf(line, sizeof line, "  %-22s %14.5f %12.5f  m\n", "baseline length",
+                    r["baseline_length_m"]["mean_m"].get<double>(),
+                    r["baseline_length_m"]["sigma_m"].get<double>());
+      out << line;
+    }
+  } else {
+    out << "  no valid solution\n";
+  }
+  return out.str();
+}
+
+}  // namespace
+
 std::string format_run_table(const RunReport& report) {
   const auto& j = report.summary;
   std::ostringstream out;
   char line[256];
-  std::snprintf(line, sizeof line, "gpsatt %s: scenario '%s', seed %llu, %g s at %g s, %s\n",
-                GPSATT_VERSION, j["scenario"].get<std::string>().c_str(),
-                static_cast<unsigned long long>(j["seed"].get<std::uint64_t>()),
-                j["duration_s"].get<double>(), j["sample_time_s"].get<double>(),
-                j["integrator"]["method"].get<std::string>().c_str());
-  out << line;
-  std::snprintf(line, sizeof line, "  %-22s %12s %12s %12s %12s  %s\n", "quantity", "sigma", "rms",
-                "mean", "max_abs", "unit");
-  out << line;
+  const bool recorded = j.contains("recorded");
+  if (recorded) {
+    out << format_recorded_table(report);
+  } else {
+    std::snprintf(line, sizeof line, "gpsatt %s: scenario '%s', seed %llu, %g s at %g s, %s\n",
+                  GPSATT_VERSION, j["scenario"].get<std::string>().c_str(),
+                  static_cast<unsigned long long>(j["seed"].get<std::uint64_t>()),
+                  j["duration_s"].get<double>(), j["sample_time_s"].get<double>(),
+                  j["integrator"]["method"].get<std::string>().c_str());
+    out << line;
+    std::snprintf(line, sizeof line, "  %-22s %12s %12s %12s %12s  %s\n", "quantity", "sigma",
+                  "rms", "mean", "max_abs", "unit");
+    out << line;
+  }
   const auto row = [&](const char* label, const nlohmann::ordered_json& m, const char* unit) {
     const std::string u(unit);
     std::snprintf(line, sizeof line, "  %-22s %12.6g %12.6g %12.6g %12.6g  %s\n", label,
@@ -322,8 +372,10 @@ std::string format_run_table(const RunReport& report) {
                   m["mean_" + u].get<double>(), m["max_abs_" + u].get<double>(), unit);
     out << line;
   };
-  row("feedback error", j["metrics"]["feedback"], "deg");
-  if (j["metrics"].contains("phase")) {
+  if (!recorded) row("feedback error", j["metrics"]["feedback"], "deg");
+  if (recorded) {
+    // The headings above; no truth to judge the rest by.
+  } else if (j["metrics"].contains("phase")) {
     row("raw LS attitude error", j["metrics"]["raw"], "deg");
     row("diff. phase error", j["metrics"]["phase"], "deg");
     row("  of which noise", j["truth"]["phase_noise"], "deg");
@@ -340,7 +392,7 @@ std::string format_run_table(const RunReport& report) {
   }
   bool any_paper = false;
   for (const auto& [name, m] : j["metrics"].items()) {
-    if (!m.contains("type")) continue;
+    if (!m.contains("type") || recorded) continue;
     row(name.c_str(), m, "deg");
     any_paper = any_paper || m.contains("paper_sigma_deg");
   }
@@ -363,9 +415,11 @@ std::string format_run_table(const RunReport& report) {
       out << line;
     }
   }
-  row("pointing error (truth)", j["truth"]["pointing_error"], "deg");
-  row("rate (truth)", j["truth"]["omega"], "dps");
-  row("control torque", j["truth"]["control_torque"], "nm");
+  if (!recorded) {
+    row("pointing error (truth)", j["truth"]["pointing_error"], "deg");
+    row("rate (truth)", j["truth"]["omega"], "dps");
+    row("control torque", j["truth"]["control_torque"], "nm");
+  }
   const double simulated = j["duration_s"].get<double>();
   std::snprintf(line, sizeof line, "wall time %.3f s (%.3g simulated s per wall s)\n",
                 report.wall_time_s, report.wall_time_s > 0 ? simulated / report.wall_time_s : 0.0);

@@ -102,7 +102,10 @@ void RunStatistics::accumulate_gps(const EpochRecord& e) {
                     kToDeg);
   adop.add(sol.adop);
   used.add(sol.satellites_used);
-  if (sol.baseline_m.squaredNorm() > 0.0) baseline_length_m.add(sol.baseline_m.norm());
+  if (sol.baseline_m.squaredNorm() > 0.0) {
+    baseline_length_m.add(sol.baseline_m.norm());
+    for (int k = 0; k < 3; ++k) baseline_m[static_cast<std::size_t>(k)].add(sol.baseline_m[k]);
+  }
 }
 
 void RunStatistics::accumulate_multipath(const GpsAttitudeSolution& sol,

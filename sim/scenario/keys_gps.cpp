@@ -196,6 +196,10 @@ std::vector<KeySpec> receiver_keys() {
                   "θ by Gauss–Newton with |b| known, or b by linear LS and θ from it"),
       key::flag("receiver.software.estimate_line_bias", false,
                 "a residual line bias as an LS unknown"),
+      key::flag("receiver.software.elevation_weighting", false,
+                "LS weights 2 / (1 + 1/sin²(el)) (RTKLIB's model with equal terms; 1 at the "
+                "zenith, the ADOP in its units); the SNR technique's regression assumes equal "
+                "weights"),
       key::number("receiver.software.max_adop", "", 20.0, Bounds::positive(),
                   "above it the solution is `singular_geometry` (invalid)"),
       key::section("receiver.software.line_bias", "the line bias the software removes"),

@@ -300,6 +300,7 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     // Two receivers' clock difference is an LS unknown each epoch, whatever the key says.
     c.estimate_line_bias = s.flag("estimate_line_bias") || c.ambiguity.common_offset;
     c.max_adop = s.number("max_adop");
+    c.elevation_weighting = s.flag("elevation_weighting");
     {
       MapReader b = s.map("line_bias");
       c.line_bias_mode = b.enum_choice("mode", kLineBiasModeNames,
