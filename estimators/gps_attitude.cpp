@@ -92,7 +92,8 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
   }
   double weight_sum = 0.0;
   for (int j = 0; j < gps.count; ++j)
-    if (solution_.fixed[static_cast<std::size_t>(j)]) weight_sum += weights_[static_cast<std::size_t>(j)];
+    if (solution_.fixed[static_cast<std::size_t>(j)])
+      weight_sum += weights_[static_cast<std::size_t>(j)];
   const double n11 = with_bias ? weight_sum : 1.0;
   const double variance = n11 / (n00 * n11 - n01 * n01);  // (HᵀWH)⁻¹ for θ
   normal_00_ = n00;

@@ -184,7 +184,7 @@ class GpsAttitudeSolver {
   bool have_theta_ = false;
   double last_theta_ = 0.0;
   double normal_00_ = 0.0, normal_01_ = 0.0, normal_11_ = 1.0;  // HᵀWH of the last solution
-  std::array<double, kMaxTrackedSatellites> weights_{};  // W, this epoch's, index for index
+  std::array<double, kMaxTrackedSatellites> weights_{};         // W, this epoch's, index for index
   double newton_00_ = 0.0;  // its θθ entry with the residuals' curvature
   // The reference block's attitude and direction rates, reused by the compensation.
   double reference_theta_ = 0.0;

@@ -39,6 +39,7 @@ add_executable(test_sim
   sim/test_keys.cpp
   sim/test_lut_file.cpp
   sim/test_lut_loop.cpp
+  sim/test_recorded_loop.cpp
   sim/test_scenario_aliases.cpp
   sim/test_scenario_loader.cpp
   sim/test_scenarios.cpp
@@ -50,7 +51,7 @@ target_compile_definitions(test_sim PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_
 # The command line, run as a user would: exit codes, messages, files.
 add_executable(test_cli sim/test_cli.cpp sim/test_cli_campaign.cpp sim/test_cli_input.cpp
                         sim/test_cli_journal.cpp sim/test_cli_lut.cpp sim/test_cli_output.cpp
-                        sim/test_cli_overrides.cpp sim/test_cli_paper.cpp)
+                        sim/test_cli_overrides.cpp sim/test_cli_paper.cpp sim/test_cli_rinex.cpp)
 target_link_libraries(test_cli PRIVATE gpsatt_test_main gpsatt_warnings)
 target_compile_definitions(test_cli PRIVATE GPSATT_EXE="$<TARGET_FILE:gpsatt>"
                                             GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -324,8 +324,8 @@ std::string format_recorded_table(const RunReport& report) {
                 static_cast<long long>(r["epochs_replayed"].get<std::int64_t>()));
   out << line;
   if (r.contains("mean_heading_deg")) {
-    std::snprintf(line, sizeof line, "  %-22s %14s %12s   (judged against: %s)\n",
-                  "heading (deg)", "mean", "sigma", r["judged_against"].get<std::string>().c_str());
+    std::snprintf(line, sizeof line, "  %-22s %14s %12s   (judged against: %s)\n", "heading (deg)",
+                  "mean", "sigma", r["judged_against"].get<std::string>().c_str());
     out << line;
     for (const auto& [name, mean] : r["mean_heading_deg"].items()) {
       std::snprintf(line, sizeof line, "  %-22s %14.4f %12.4f\n",

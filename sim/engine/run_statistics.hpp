@@ -57,7 +57,7 @@ class RunStatistics {
   RunningStatistics truth_phase_noise_deg;
   RunningStatistics truth_phase_multipath_deg;
   RunningStatistics adop;
-  RunningStatistics baseline_length_m;  // the 3-D solution's |b|, valid epochs
+  RunningStatistics baseline_length_m;          // the 3-D solution's |b|, valid epochs
   std::array<RunningStatistics, 3> baseline_m;  // and its components (reference frame)
   RunningStatistics tracked;
   RunningStatistics used;

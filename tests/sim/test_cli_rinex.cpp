@@ -1,0 +1,186 @@
+// Recorded RINEX input given as a user may give it: each bad file is one message with the file
+// and line, exit 2, and no output folder (the expected messages are the program's own wording).
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_sandbox.hpp"
+
+using gpsatt::test::Result;
+using gpsatt::test::Sandbox;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kData = std::string(GPSATT_SOURCE_DIR) + "/tests/data/real/static_1m_2024-06-24";
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream f(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(f, line);) lines.push_back(line);
+  return lines;
+}
+
+// The header and the epochs [first, first + count) of an observation file, as text.
+std::string cut(const std::string& path, int first, int count) {
+  const auto lines = lines_of(path);
+  std::ostringstream out;
+  int epoch = -1;
+  bool header = true;
+  for (const std::string& line : lines) {
+    if (header) {
+      out << line << '\n';
+      header = line.find("END OF HEADER") == std::string::npos;
+      continue;
+    }
+    if (!line.empty() && line[0] == '>') ++epoch;
+    if (epoch >= first && epoch < first + count) out << line << '\n';
+  }
+  return out.str();
+}
+
+// A scenario on the sandbox's base.obs, rover.obs and nav.rnx (copied from the shipped data
+// unless written by the test).
+std::string scenario(const std::string& extra = "") {
+  return "name: rinex_bad\nduration_s: 2\ngps:\n  source: rinex\n  rinex: {base: base.obs, "
+         "rover: rover.obs, nav: nav.rnx" +
+         extra +
+         "}\n  platform: {type: ground, axis: vertical}\n  antennas: {antenna1_m: [0, 0, "
+         "0], antenna2_m: [0.98885, 0, 0.0077]}\n";
+}
+
+struct Files {
+  std::string base, rover, nav;
+};
+
+Files good_files() {
+  std::ifstream nav(kData + "/base.nav");
+  std::stringstream n;
+  n << nav.rdbuf();
+  return {cut(kData + "/base.obs", 0, 5), cut(kData + "/rover.obs", 0, 5), n.str()};
+}
+
+Result run_with(const Sandbox& box, const Files& f, const std::string& extra = "") {
+  box.write("base.obs", f.base);
+  box.write("rover.obs", f.rover);
+  box.write("nav.rnx", f.nav);
+  const auto yaml = box.write("s.yaml", scenario(extra));
+  return box.gpsatt("run " + yaml.string() + " --quiet --out " + box.path("out").string());
+}
+
+}  // namespace
+
+TEST_CASE("recorded RINEX: a short cut of the real files runs") {
+  Sandbox box;
+  const Result r = run_with(box, good_files());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  CHECK(fs::exists(box.path("out") / "summary.json"));
+}
+
+TEST_CASE(
+    "recorded RINEX: each bad input is one message with file and line, exit 2, nothing "
+    "written") {
+  struct Case {
+    const char* what;
+    Files files;
+    std::string extra;
+    std::string said;
+  };
+  std::vector<Case> cases;
+  {
+    Files f = good_files();
+    f.base.replace(0, 9, "     2.11");
+    cases.push_back({"a RINEX 2 file", f, "", "base.obs:1: error: RINEX 2.11 observation file"});
+  }
+  cases.push_back({"a header without the phase code", good_files(), ", phase_code: L9X",
+                   "have no L9X (the carrier phase code)"});
+  {
+    Files f = good_files();
+    f.rover = cut(kData + "/rover.obs", 10, 3);
+    cases.push_back(
+        {"two files with no common epoch", f, "", "rover.obs: error: no epoch in common"});
+  }
+  {
+    Files f = good_files();
+    f.base = f.base.substr(0, f.base.size() - 2000);
+    cases.push_back({"a truncated record", f, "", "base.obs:"});
+  }
+  {
+    Files f = good_files();
+    // Only the header and the non-GPS records: no ephemeris for any GPS satellite.
+    std::ostringstream nav;
+    bool header = true, gps = false;
+    for (const std::string& line : lines_of(kData + "/base.nav")) {
+      if (header) {
+        nav << line << '\n';
+        header = line.find("END OF HEADER") == std::string::npos;
+        continue;
+      }
+      if (line[0] != ' ') gps = line[0] == 'G';
+      if (!gps) nav << line << '\n';
+    }
+    f.nav = nav.str();
+    cases.push_back({"a nav file without GPS records", f, "",
+                     ": error: the file has no GPS navigation records"});
+  }
+  {
+    Files f = good_files();
+    // Only G06's record, a satellite neither receiver observed.
+    std::ostringstream nav;
+    bool header = true, keep = false;
+    for (const std::string& line : lines_of(kData + "/base.nav")) {
+      if (header) {
+        nav << line << '\n';
+        header = line.find("END OF HEADER") == std::string::npos;
+        continue;
+      }
+      if (line[0] != ' ') keep = line.rfind("G06", 0) == 0;
+      if (keep) nav << line << '\n';
+    }
+    f.nav = nav.str();
+    cases.push_back({"a nav file without the satellites observed", f, "",
+                     "nav.rnx: error: no healthy GPS ephemeris within 4 h for any satellite"});
+  }
+  {
+    Files f = good_files();
+    f.rover =
+        "\x7f"
+        "ELF garbage\n\x01\x02\x03 not RINEX at all\n";
+    cases.push_back({"garbage", f, "", "rover.obs:1: error:"});
+  }
+  for (const Case& c : cases) {
+    Sandbox box;
+    const Result r = run_with(box, c.files, c.extra);
+    INFO(c.what << ": " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(c.said) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one message
+    CHECK_FALSE(fs::exists(box.path("out")));
+  }
+}
+
+TEST_CASE("recorded RINEX: a run longer than the files, or off their interval, is refused") {
+  for (const auto& [set, said] :
+       {std::pair{std::string("duration_s=10"), std::string("the RINEX files hold 4 s")},
+        std::pair{std::string("sample_time_s=0.5"),
+                  std::string("a whole number of the RINEX files' interval (1 s)")},
+        std::pair{std::string("gps.platform.type=leo"), std::string("must be `ground`")}}) {
+    Sandbox box;
+    const Files f = good_files();
+    box.write("base.obs", f.base);
+    box.write("rover.obs", f.rover);
+    box.write("nav.rnx", f.nav);
+    const auto yaml = box.write("s.yaml", scenario());
+    const Result r = box.gpsatt("run " + yaml.string() + " --quiet --set " + set + " --out " +
+                                box.path("out").string());
+    INFO(set << ": " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(said) != std::string::npos);
+    CHECK(r.err.find("--set '" + set + "': error:") != std::string::npos);  // the override named
+    CHECK_FALSE(fs::exists(box.path("out")));
+  }
+}
