@@ -5,9 +5,15 @@
 // base → rover 193.0850 deg, 0.0554 deg (1σ) epoch to epoch, baseline 0.98885 m
 // (tests/data/real/README.md; tests/sim/rtklib_real.sh recomputes it live).
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "../temp_dir.hpp"
 #include "run_summary.hpp"
 
 namespace {
@@ -79,4 +85,47 @@ TEST_CASE("recorded data: a reference heading is what the metrics are taken agai
   // The raw metric's mean is the heading's mean less the reference.
   CHECK(s.at("metrics").at("raw").at("mean_deg").get<double>() ==
         Approx(r.at("mean_heading_deg").at("raw").get<double>() - 193.085).margin(1e-9));
+}
+
+TEST_CASE("recorded data: RTKLIB run now on the same files agrees with gpsatt") {
+  // rnx2rtkp (Debian's rtklib, installed by scripts/setup; missing, the test fails) in moving-
+  // base mode prints the rover's position relative to the base, E N U (m), per epoch.
+  const gpsatt::test::TempDir dir("gpsatt-rtklib");
+  const std::string data = std::string(GPSATT_SOURCE_DIR) + "/tests/data/real/static_1m_2024-06-24";
+  const std::string pos = (dir.path() / "mb.pos").string();
+  const std::string command = "rnx2rtkp -k " + std::string(GPSATT_SOURCE_DIR) +
+                              "/tests/reference/rtklib_gps_l1.conf -p 4 -f 1 -a -t " + data +
+                              "/rover.obs " + data + "/base.obs " + data + "/base.nav -o " + pos +
+                              " 2>/dev/null";
+  REQUIRE(std::system(command.c_str()) == 0);
+  std::ifstream in(pos);
+  std::vector<double> headings;
+  int fixed = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '%') continue;
+    std::istringstream f(line);
+    std::string date, time;
+    double e = 0, n = 0, u = 0;
+    int q = 0;
+    f >> date >> time >> e >> n >> u >> q;
+    double h = std::atan2(e, n) * 180.0 / std::numbers::pi;
+    headings.push_back(h < 0 ? h + 360.0 : h);
+    fixed += q == 1 ? 1 : 0;
+  }
+  REQUIRE(headings.size() == 300);
+  CHECK(fixed == 300);
+  double mean = 0.0;
+  for (double h : headings) mean += h / static_cast<double>(headings.size());
+  double var = 0.0;
+  for (double h : headings)
+    var += (h - mean) * (h - mean) / static_cast<double>(headings.size() - 1);
+  const auto s = gpsatt::test::summary_of_file(kScenario, {"estimators=[]"});
+  const auto& r = s.at("recorded");
+  // Target: the mean within 0.05 deg of RTKLIB's, the epoch-to-epoch σ no worse (1 %: the two
+  // use different epochs' sets, 300 against 301).
+  CHECK(r.at("mean_heading_deg").at("raw").get<double>() == Approx(mean).margin(0.05));
+  CHECK(r.at("heading_sigma_deg").at("raw").get<double>() <= 1.01 * std::sqrt(var));
+  // And what this test's constants say RTKLIB gives.
+  CHECK(mean == Approx(kRtklibHeadingDeg).margin(5e-4));
+  CHECK(std::sqrt(var) == Approx(kRtklibSigmaDeg).margin(5e-4));
 }
