@@ -142,6 +142,8 @@ nlohmann::ordered_json recorded_summary(const Scenario& s, const LoopResult& loo
     };
     r["mean_heading_deg"]["raw"] = mean_of(recorder.raw_error_deg);
     r["heading_sigma_deg"]["raw"] = recorder.raw_error_deg.sigma();
+    r["residual_rms_deg"] = recorder.residual_rms_deg.mean();  // the LS's, after compensation
+    if (s.gps.software.snr.enabled) r["snr_corrected_observations"] = recorder.snr_corrected_observations;
     if (recorder.baseline_length_m.count() > 0) {
       // b = r₁ − r₂ in ENU (the record's convention): base − rover.
       r["baseline_length_m"] = recorder.baseline_length_m.to_json("m");

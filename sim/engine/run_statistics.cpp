@@ -53,9 +53,15 @@ void RunStatistics::accumulate_gps(const EpochRecord& e) {
   tracked.add(e.measurements.gps.count);
   cold_searches += sol.cold_search ? 1 : 0;
   if (!e.has_truth) {
-    // Recorded data: the fixes counted, nothing judged against a truth there is not.
-    for (int j = 0; j < e.measurements.gps.count; ++j)
-      fixed_observations += sol.fixed[static_cast<std::size_t>(j)] ? 1 : 0;
+    // Recorded data: the fixes and the SNR technique's corrections counted, the LS residuals
+    // kept; nothing judged against a truth there is not.
+    for (int j = 0; j < e.measurements.gps.count; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      fixed_observations += sol.fixed[jj] ? 1 : 0;
+      if (snr_ && sol.valid && sol.fixed[jj])
+        snr_corrected_observations += sol.snr[jj].correction_cycles != 0.0 ? 1 : 0;
+    }
+    if (sol.valid) residual_rms_deg.add(sol.residual_rms_cycles * 360.0);
   }
   // A fix is right when it differs from the truth integer by the same whole number as the
   // bias the software applies differs from the true bias.

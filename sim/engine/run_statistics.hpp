@@ -57,6 +57,7 @@ class RunStatistics {
   RunningStatistics truth_phase_noise_deg;
   RunningStatistics truth_phase_multipath_deg;
   RunningStatistics adop;
+  RunningStatistics residual_rms_deg;   // recorded data: the LS residuals' RMS per epoch
   RunningStatistics baseline_length_m;          // the 3-D solution's |b|, valid epochs
   std::array<RunningStatistics, 3> baseline_m;  // and its components (reference frame)
   RunningStatistics tracked;
