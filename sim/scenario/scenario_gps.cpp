@@ -178,8 +178,6 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     for (const char* key : {"start", "constellation"}) {
       if (gps.has(key)) gps.fail(key, "comes from the RINEX files with `source: rinex`");
     }
-    if (top.has("multipath"))
-      top.fail("multipath", "is in the recorded data (`gps.source: rinex`)");
     read_rinex_section(gps, g);
   } else if (gps.has("rinex")) {
     gps.fail("rinex", "needs `source: rinex`");
@@ -279,6 +277,11 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
   gps.finish();
 
   read_multipath(top, g.multipath);
+  const MultipathParams& mp = g.multipath;
+  if (recorded && !(mp.planes.empty() && mp.points.empty() && mp.phase_ar1.empty() &&
+                    mp.attitude_ar1.empty() && mp.recorded.empty())) {
+    top.fail("multipath", "is in the recorded data (`gps.source: rinex`): no generator there");
+  }
 
   MapReader r = top.map("receiver");
   g.receiver.phase_noise_std_m = r.number("phase_noise_std_mm") * 1e-3;

@@ -174,9 +174,13 @@ void add_recorded_run(LutBuilder& builder, const std::filesystem::path& run, dou
 BuiltTables build_tables(const LutCommandOptions& o, const LoadedScenario& base,
                          const std::vector<double>& cells) {
   const Scenario& b = base.scenario;
-  const LoadedScenario survey =
-      load(o, {"duration_s=" + format_double(b.lut.survey_days * kDaySeconds),
-               "seed=" + std::to_string(b.seed), "output.observations=false"});
+  // Surveyed here: lut.survey_days of the scenario; from recorded runs (--from), the scenario
+  // as it is (recorded RINEX data is as long as its files).
+  std::vector<std::string> overrides = {"seed=" + std::to_string(b.seed),
+                                        "output.observations=false"};
+  if (o.from_runs.empty())
+    overrides.push_back("duration_s=" + format_double(b.lut.survey_days * kDaySeconds));
+  const LoadedScenario survey = load(o, overrides);
   require_survey_scenario(survey.scenario, o.scenario_path);
   LutBuilder builder(survey.scenario.lut.fir, survey.scenario.sample_time_s());
   if (o.from_runs.empty()) {
