@@ -6,7 +6,9 @@
 // (tests/data/real/README.md; tests/sim/rtklib_real.sh recomputes it live).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -128,4 +130,79 @@ TEST_CASE("recorded data: RTKLIB run now on the same files agrees with gpsatt") 
   // And what this test's constants say RTKLIB gives.
   CHECK(mean == Approx(kRtklibHeadingDeg).margin(5e-4));
   CHECK(std::sqrt(var) == Approx(kRtklibSigmaDeg).margin(5e-4));
+}
+
+namespace {
+
+// The shipped files' first `epochs` epochs, with `edit` applied to each GPS line of the rover's
+// (its epoch index and the line), written into `dir` with a scenario on them.
+template <class Edit>
+std::string edited_copy(const std::filesystem::path& dir, int epochs, Edit edit) {
+  const std::string data = std::string(GPSATT_SOURCE_DIR) + "/tests/data/real/static_1m_2024-06-24";
+  for (const char* name : {"base.obs", "rover.obs"}) {
+    std::ifstream in(data + "/" + name);
+    std::ofstream out(dir / name);
+    bool header = true;
+    int epoch = -1;
+    for (std::string line; std::getline(in, line);) {
+      if (!header && !line.empty() && line[0] == '>') ++epoch;
+      if (!header && epoch >= epochs) break;
+      if (!header && std::string(name) == "rover.obs" && line.rfind('G', 0) == 0) edit(epoch, line);
+      out << line << '\n';
+      if (line.find("END OF HEADER") != std::string::npos) header = false;
+    }
+  }
+  std::filesystem::copy_file(data + "/base.nav", dir / "base.nav");
+  std::ifstream in(kScenario);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  for (const char* name : {"base.obs", "rover.obs", "base.nav"}) {
+    const std::string from = "../tests/data/real/static_1m_2024-06-24/" + std::string(name);
+    yaml.replace(yaml.find(from), from.size(), name);
+  }
+  yaml.replace(yaml.find("duration_s: 300"), 15, "duration_s: " + std::to_string(epochs - 1));
+  std::ofstream(dir / "s.yaml") << yaml;
+  return (dir / "s.yaml").string();
+}
+
+// The L1C field of a GPS line of these files (types X1 C1C L1C ...): 16 characters each after
+// the satellite's 3, value F14.3 then LLI and signal strength digits.
+constexpr std::size_t kL1cColumn = 3 + 2 * 16;
+
+}  // namespace
+
+TEST_CASE("recorded data: an LLI flag restarts the satellite's pass, which fixes again") {
+  const gpsatt::test::TempDir dir("gpsatt-lli");
+  const std::string yaml = edited_copy(dir.path(), 60, [](int epoch, std::string& line) {
+    if (epoch == 30 && line.rfind("G05", 0) == 0) line[kL1cColumn + 14] = '1';
+  });
+  const auto s = gpsatt::test::summary_of_file(yaml, {"estimators=[]"});
+  CHECK(s.at("recorded").at("lli_restarts").get<int>() == 1);
+  CHECK(s.at("gps").at("valid_epochs").get<int>() == 60);
+  // G05 joins again at once: every observation of every epoch fixed (9 satellites × 60).
+  CHECK(s.at("gps").at("fixed_observations").get<int>() == 540);
+}
+
+TEST_CASE("recorded data: an unflagged cycle slip is found by the software and refixed") {
+  // One cycle added to G05's rover phase from epoch 30 on, with no LLI: the heading must not
+  // follow it (a 1-cycle error on one satellite would move it by about a degree).
+  const gpsatt::test::TempDir dir("gpsatt-slip");
+  const std::string yaml = edited_copy(dir.path(), 60, [](int epoch, std::string& line) {
+    if (epoch < 30 || line.rfind("G05", 0) != 0) return;
+    const double value = std::stod(line.substr(kL1cColumn, 14)) + 1.0;
+    char field[32];
+    std::snprintf(field, sizeof field, "%14.3f", value);
+    line.replace(kL1cColumn, 14, field);
+  });
+  const auto slipped = gpsatt::test::summary_of_file(yaml, {"estimators=[]"});
+  const gpsatt::test::TempDir clean_dir("gpsatt-noslip");
+  const std::string clean = edited_copy(clean_dir.path(), 60, [](int, std::string&) {});
+  const auto reference = gpsatt::test::summary_of_file(clean, {"estimators=[]"});
+  CHECK(slipped.at("gps").at("valid_epochs").get<int>() == 60);
+  const auto& a = slipped.at("metrics").at("raw");
+  const auto& b = reference.at("metrics").at("raw");
+  // Against the same first epoch: the slip moves the largest error by under 0.01 deg.
+  CHECK(a.at("max_abs_deg").get<double>() ==
+        Approx(b.at("max_abs_deg").get<double>()).margin(0.01));
 }
