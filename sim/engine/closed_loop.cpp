@@ -9,6 +9,9 @@
 //        │ u + d, held over the sample (zero-order hold)          ▼
 //   plant propagator (CVODE / ARKODE / exact) ◄────── PD controller ◄── reference
 //
+// On recorded data (gps.source: rinex) the record comes from the files instead of the receiver
+// model, and no loop is closed: the antennas are static, the plant is not propagated.
+//
 // The truth side (models/) and the software under test (estimators/) meet only through the
 // MeasurementRecord. Control is a periodic discrete update at the sample epochs over the
 // continuous dynamics, which the propagator integrates between them.
