@@ -57,9 +57,11 @@ add_library(gpsatt_models STATIC
   models/disturbances.cpp
   models/frames.cpp
   models/gps/almanac.cpp
+  models/gps/broadcast.cpp
   models/gps/gps_time.cpp
   models/gps/orbit.cpp
   models/gps/receiver_model.cpp
+  models/gps/undifferenced.cpp
   models/multipath.cpp
   models/random_streams.cpp
   models/raw_attitude_sensor.cpp
@@ -111,6 +113,7 @@ add_library(gpsatt_sim STATIC
   sim/engine/integrators.cpp
   sim/engine/run.cpp
   sim/engine/run_csv.cpp
+  sim/engine/run_rinex.cpp
   sim/engine/run_statistics.cpp
   sim/campaign/campaign.cpp
   sim/campaign/definition.cpp

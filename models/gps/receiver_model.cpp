@@ -35,6 +35,12 @@ GpsReceiverModel::GpsReceiverModel(const Almanac& almanac, int start_week, doubl
   for (const AlmanacEntry& entry : almanac.satellites) {
     if (entry.health == 0) orbits_.emplace_back(entry, start_week, start_tow_s);
   }
+  if (receiver.undifferenced || receiver.clock.clocks == ReceiverClocks::separate) {
+    clocks_.emplace(receiver.clock, streams);
+  }
+  if (receiver.undifferenced) {
+    undifferenced_.emplace(almanac, start_week, start_tow_s, receiver.code_noise_std_m, streams);
+  }
   visible_again_at_travel_rad_.assign(orbits_.size(), 0.0);
   inner_tilt_ = frame_rotation_x(mount.inner_tilt_rad);
   heading_ = frame_rotation_z(mount.heading_rad);
@@ -222,6 +228,29 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
   first_epoch_ = false;
   truth.attitude_multipath_rad = attitude_error;
 
+  double clock_cycles = 0.0;
+  if (clocks_) {
+    clocks_->step(t_s);
+    if (receiver_.clock.clocks == ReceiverClocks::separate) {
+      clock_cycles =
+          kSpeedOfLightMps * (clocks_->offset_s(1) - clocks_->offset_s(0)) / kL1WavelengthM;
+    }
+  }
+  if (undifferenced_) {
+    // The antennas in ECEF (the platform's point carries the table height on the ground), and
+    // the platform's velocity (LEO; the table's own turning is left out, below 1 mm/s).
+    for (std::size_t a = 0; a < 2; ++a) {
+      truth.antenna_ecef[a] =
+          platform.receiver_ecef + platform.reference_from_ecef.transpose() *
+                                       (c_br.transpose() * antennas_.position_body[a]);
+    }
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+    if (platform_.kind == PlatformParams::Kind::leo) {
+      velocity = platform_state(t_s + 0.5).receiver_ecef - platform_state(t_s - 0.5).receiver_ecef;
+    }
+    undifferenced_->begin_epoch(t_s, truth.antenna_ecef, velocity, *clocks_);
+  }
+
   int count = 0;
   int used_channels = 0;
   for (const Channel& c : channels_) used_channels += c.tracked ? 1 : 0;
@@ -273,10 +302,12 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
         channel.phase_ar1[g].step(phase_ar1_streams_[g][static_cast<std::size_t>(orbit.prn())]);
       }
     }
+    bool slipped = false;
     if (receiver_.cycle_slip_probability > 0.0) {
       const double u = slip_stream_.uniform();
       if (u < receiver_.cycle_slip_probability) {
         channel.integer += u < 0.5 * receiver_.cycle_slip_probability ? 1 : -1;
+        slipped = true;
       }
     }
 
@@ -306,6 +337,8 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     o.line_of_sight = s_ref;
     o.differential_phase_cycles =
         geometric + multipath_cycles + noise + bias_cycles - static_cast<double>(channel.integer);
+    if (receiver_.clock.clocks == ReceiverClocks::separate)
+      o.differential_phase_cycles += clock_cycles;
     const double gain_db = antennas_.gain_db(s_body.z());
     for (std::size_t a = 0; a < 2; ++a) {
       const double cn0 = antennas_.cn0_zenith_dbhz + gain_db + kTenOverLn10 * std::log(power[a]) +
@@ -326,6 +359,12 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     tr.direct_cn0_dbhz = antennas_.cn0_zenith_dbhz + gain_db;
     tr.dominant_coefficient = dominant.coefficient;
     tr.fringe_rate_rad_s = fringe_rate;
+    tr.clock_cycles = clock_cycles;
+    if (undifferenced_) {
+      tr.undifferenced = undifferenced_->observe(o.prn, o.pass, geometric * kL1WavelengthM,
+                                                 o.differential_phase_cycles);
+      tr.undifferenced.slipped = slipped;
+    }
     ++count;
   }
   out.count = count;

@@ -5,12 +5,14 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "models/antenna.hpp"
 #include "models/frames.hpp"
 #include "models/gps/almanac.hpp"
 #include "models/gps/orbit.hpp"
+#include "models/gps/undifferenced.hpp"
 #include "models/measurement_record.hpp"
 #include "models/multipath.hpp"
 #include "models/random_streams.hpp"
@@ -32,6 +34,13 @@ struct ReceiverModelParams {
   double cn0_resolution_db = 0.25;
   double cycle_slip_probability = 0.0;  // per epoch and satellite, ±1 cycle, not flagged
   int channels = 12;
+  // Undifferenced observables (code, phase, Doppler per antenna) for the RINEX output: computed
+  // only when asked (output.rinex), from streams of their own.
+  bool undifferenced = false;
+  double code_noise_std_m = 0.3;  // white, on each pseudorange (1σ)
+  // Shared: one receiver clock (it cancels in the differential phase); separate: two, and the
+  // differential phase carries their difference.
+  ReceiverClockParams clock;
   // Skip satellites that cannot yet be visible (a speed-up that changes no output; tests
   // compare both ways).
   bool schedule_visibility = true;
@@ -54,12 +63,18 @@ struct GpsTruthObservation {
   double direct_cn0_dbhz = 0.0;
   double dominant_coefficient = 0.0;
   double fringe_rate_rad_s = 0.0;
+  // The receiver clocks' part of the differential phase, c (dt_r2 − dt_r1) / λ (separate
+  // clocks only; else 0), and the undifferenced observables (with `undifferenced` only).
+  double clock_cycles = 0.0;
+  UndifferencedObservation undifferenced;
 };
 
 struct GpsTruth {
   int count = 0;
   std::array<GpsTruthObservation, kMaxTrackedSatellites> observations;
   double attitude_multipath_rad = 0.0;  // attitude-level generators
+  // With undifferenced observables: each antenna's ECEF position (m).
+  std::array<Eigen::Vector3d, 2> antenna_ecef = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 };
 
 class GpsReceiverModel {
@@ -114,6 +129,8 @@ class GpsReceiverModel {
   RandomStream ambiguity_stream_;
   std::vector<std::vector<RandomStream>> phase_ar1_streams_;  // [generator][prn]
   std::vector<RandomStream> attitude_ar1_streams_;
+  std::optional<ReceiverClockModel> clocks_;  // with undifferenced or separate clocks
+  std::optional<UndifferencedModel> undifferenced_;
   bool first_epoch_ = true;
   // Visibility scheduling (see measure()).
   Eigen::Matrix3d inner_tilt_ = Eigen::Matrix3d::Identity();

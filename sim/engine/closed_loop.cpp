@@ -44,8 +44,11 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
   std::optional<GpsReceiverModel> gps_receiver;
   if (scenario.gps.enabled) {
     const GpsConfig& g = scenario.gps;
+    // The undifferenced observables only when a run writes them (their cost, their streams).
+    ReceiverModelParams receiver = g.receiver;
+    receiver.undifferenced = scenario.output.rinex;
     gps_receiver.emplace(g.almanac, g.start_week, g.start_tow_s, g.platform, g.antennas, g.mount,
-                         g.multipath, g.receiver, streams);
+                         g.multipath, receiver, streams);
   }
 
   // Software under test.

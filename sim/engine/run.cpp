@@ -12,6 +12,7 @@
 #include "sim/engine/closed_loop.hpp"
 #include "sim/engine/filter_scores.hpp"
 #include "sim/engine/run_csv.hpp"
+#include "sim/engine/run_rinex.hpp"
 #include "sim/engine/run_statistics.hpp"
 #include "sim/io/output_files.hpp"
 #include "sim/io/statistics.hpp"
@@ -23,10 +24,11 @@ namespace {
 class RunRecorder final : public EpochObserver {
  public:
   RunRecorder(const Scenario& scenario, std::optional<OutputFile>& timeseries,
-              std::optional<OutputFile>& observations)
-      : statistics(scenario), csv_(scenario, timeseries, observations) {}
+              std::optional<OutputFile>& observations, RinexWriter* rinex = nullptr)
+      : statistics(scenario), csv_(scenario, timeseries, observations), rinex_(rinex) {}
   void on_epoch(const EpochRecord& e) override {
     csv_.on_epoch(e);
+    if (rinex_ != nullptr) rinex_->on_epoch(e);
     statistics.on_epoch(e);
   }
 
@@ -34,6 +36,7 @@ class RunRecorder final : public EpochObserver {
 
  private:
   RunCsvWriter csv_;
+  RinexWriter* rinex_;
 };
 
 // The SNR technique's block of summary.json: the share of the used observations in each region,
@@ -86,16 +89,23 @@ namespace {
 // A run whose files would take more than output.max_size_gb is refused before it starts.
 void refuse_runaway_output(const Scenario& s) {
   const CsvSizeEstimate size = RunCsvWriter::estimate(s);
-  const double total = size.timeseries_bytes + size.observations_bytes;
+  const double rinex = RinexWriter::estimate_bytes(s);
+  const double total = size.timeseries_bytes + size.observations_bytes + rinex;
   if (total <= s.output.max_size_gb * 1e9) return;
-  char text[400];
+  char text[480];
+  std::string rinex_part;
+  if (rinex > 0.0) {
+    char part[64];
+    std::snprintf(part, sizeof part, ", rinex/ %.3g GB", rinex / 1e9);
+    rinex_part = part;
+  }
   std::snprintf(text, sizeof text,
                 "error: the run would write about %.3g GB (timeseries.csv %.3g GB, "
-                "observations.csv %.3g GB), more than output.max_size_gb = %s: raise it, write "
+                "observations.csv %.3g GB%s), more than output.max_size_gb = %s: raise it, write "
                 "every n-th epoch (output.timeseries_every), or turn a file off "
-                "(output.timeseries, output.observations: false)",
+                "(output.timeseries, output.observations, output.rinex: false)",
                 total / 1e9, size.timeseries_bytes / 1e9, size.observations_bytes / 1e9,
-                format_double(s.output.max_size_gb).c_str());
+                rinex_part.c_str(), format_double(s.output.max_size_gb).c_str());
   throw InputError(s.name + ": " + text);
 }
 
@@ -207,7 +217,14 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
   if (s.output.timeseries) timeseries.emplace(folder, "timeseries.csv");
   std::optional<OutputFile> observations;
   if (s.gps.enabled && s.output.observations) observations.emplace(folder, "observations.csv");
-  RunRecorder recorder(s, timeseries, observations);
+  // rinex/ is made now and removed with its files if the run fails.
+  std::optional<OutputFolder> rinex_folder;
+  std::optional<RinexWriter> rinex;
+  if (s.gps.enabled && s.output.rinex) {
+    rinex_folder.emplace(folder / "rinex");
+    rinex.emplace(s, folder / "rinex");
+  }
+  RunRecorder recorder(s, timeseries, observations, rinex ? &*rinex : nullptr);
 
   const auto start = std::chrono::steady_clock::now();
   const LoopResult loop = run_closed_loop(s, s.run_index, recorder);
@@ -225,6 +242,11 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
   for (OutputFile* f : {&scenario_file, &summary_file}) f->finish();
   if (timeseries) timeseries->finish();
   if (observations) observations->finish();
+  if (rinex) rinex->finish();
+  if (!rinex) {
+    std::error_code ignored;
+    std::filesystem::remove_all(folder / "rinex", ignored);
+  }
   for (const char* stale : {"timeseries.csv", "observations.csv"}) {
     const bool written = (std::string(stale) == "timeseries.csv" && timeseries) ||
                          (std::string(stale) == "observations.csv" && observations);
@@ -237,12 +259,17 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
   }
   if (timeseries) timeseries->publish();
   if (observations) observations->publish();
+  if (rinex) {
+    rinex->publish();
+    rinex_folder->keep();
+  }
   scenario_file.publish();
   summary_file.publish();
   output.keep();
   std::vector<std::string> files = {"scenario.yaml", "summary.json"};
   if (s.output.timeseries) files.emplace_back("timeseries.csv");
   if (observations) files.emplace_back("observations.csv");
+  if (rinex) files.emplace_back("rinex/");
   return {folder, summary, wall_s, files};
 }
 

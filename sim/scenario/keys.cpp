@@ -146,6 +146,10 @@ KeyGroup general_keys() {
                    "write every n-th epoch"),
       key::flag("output.observations", output.observations,
                 "write `observations.csv` (with a `gps` section)"),
+      key::flag("output.rinex", output.rinex,
+                "with a `gps` section: write `rinex/base.obs` (antenna 1), `rinex/rover.obs` "
+                "(antenna 2) and `rinex/nav.rnx` (the almanac as GPS broadcast records), RINEX "
+                "3.04, for outside software (RTKLIB)"),
       key::number("output.max_size_gb", "GB", output.max_size_gb, Bounds::positive(),
                   "a run whose files would take more (estimated before it starts) is refused"),
   };

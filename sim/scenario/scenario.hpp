@@ -77,6 +77,7 @@ struct OutputConfig {
   int timeseries_every = 1;  // write every n-th epoch
   bool observations = true;  // observations.csv, with a GPS chain
   double max_size_gb = 2.0;  // a run whose files would take more is refused before it starts
+  bool rinex = false;        // rinex/: base.obs, rover.obs, nav.rnx, with a GPS chain
 };
 
 // The GPS world (truth side) and the receiver software's configuration.

@@ -229,6 +229,12 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
   g.receiver.cn0_resolution_db = r.number("cn0_resolution_db");
   g.receiver.cycle_slip_probability = r.number("cycle_slip_probability");
   g.receiver.channels = static_cast<int>(r.integer("channels"));
+  g.receiver.code_noise_std_m = r.number("code_noise_std_m");
+  g.receiver.clock.clocks =
+      r.choice("clocks") == "shared" ? ReceiverClocks::shared : ReceiverClocks::separate;
+  g.receiver.clock.offset_s = r.number("clock_offset_s");
+  g.receiver.clock.drift_s_per_s = r.number("clock_drift_s_per_s");
+  g.receiver.clock.random_walk_s_per_sqrt_s = r.number("clock_random_walk_s_per_sqrt_s");
   {
     MapReader s = r.map("software");
     GpsAttitudeConfig& c = g.software;

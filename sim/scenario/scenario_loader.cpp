@@ -341,6 +341,7 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
     s.output.timeseries_every = static_cast<int>(r.integer("timeseries_every"));
     if (s.gps.enabled) s.output.observations = r.flag("observations");
     s.output.max_size_gb = r.number("max_size_gb");
+    if (s.gps.enabled) s.output.rinex = r.flag("rinex");
     r.finish();
   }
   top.finish();
