@@ -35,8 +35,20 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kHeadingDeg = 30.0;
-constexpr double kTiltDeg = 20.0;
+
+// Where the antennas are: the facility (reference frame ENU, heading 30 deg, the table at 20
+// deg) or a spacecraft in LEO (reference frame LVLH, no heading, θ the closed loop's).
+struct Geometry {
+  bool leo = false;
+  double heading_deg = 0.0;
+};
+
+std::string leo_yaml() {
+  return "name: rtklib_leo\nseed: 1\nduration_s: 600\n"
+         "gps:\n  start: {date: \"2020-01-01T00:00:00\"}\n  constellation: {source: builtin}\n"
+         "  platform: {type: leo, altitude_km: 800, inclination_deg: 98.6}\n"
+         "multipath: []\noutput: {rinex: true}\n";
+}
 
 std::string facility_yaml(bool multipath) {
   return std::string("name: rtklib_facility\nseed: 1\nduration_s: 600\n") +
@@ -49,15 +61,29 @@ std::string facility_yaml(bool multipath) {
          "output: {rinex: true}\n";
 }
 
-// The baseline's heading (deg, atan2(E, N)) and the table angle θ (deg) of an ENU baseline.
+// The baseline's heading (deg, atan2(E, N)) of an ENU baseline, and the angle θ (deg) about
+// the single axis of a baseline in the reference frame.
 double heading_deg(const Eigen::Vector3d& b) { return std::atan2(b.x(), b.y()) / kDeg; }
-double tilt_deg(const Eigen::Vector3d& b) {
-  const Eigen::Vector3d v = gpsatt::frame_rotation_z(kHeadingDeg * kDeg) * b;
+double tilt_deg(const Geometry& geometry, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d v = gpsatt::frame_rotation_z(geometry.heading_deg * kDeg) * b;
   return std::atan2(v.z(), -v.x()) / kDeg;
 }
-Eigen::Vector3d true_baseline(double theta_deg) {
-  return gpsatt::body_from_reference(theta_deg * kDeg, {kHeadingDeg * kDeg, 0.0}).transpose() *
+Eigen::Vector3d true_baseline(const Geometry& geometry, double theta_deg) {
+  return gpsatt::body_from_reference(theta_deg * kDeg, {geometry.heading_deg * kDeg, 0.0})
+             .transpose() *
          Eigen::Vector3d(-1.0, 0.0, 0.0);
+}
+// Geodetic latitude and longitude of an ECEF point (Bowring, WGS-84; to 1e-9 rad in LEO).
+Eigen::Matrix3d enu_at(const Eigen::Vector3d& x) {
+  const double a = 6378137.0, f = 1.0 / 298.257223563, e2 = f * (2.0 - f);
+  const double p = std::hypot(x.x(), x.y());
+  double lat = std::atan2(x.z(), p * (1.0 - e2));
+  for (int i = 0; i < 5; ++i) {
+    const double n = a / std::sqrt(1.0 - e2 * std::sin(lat) * std::sin(lat));
+    const double h = p / std::cos(lat) - n;
+    lat = std::atan2(x.z(), p * (1.0 - e2 * n / (n + h)));
+  }
+  return gpsatt::enu_from_ecef(lat, std::atan2(x.y(), x.x()));
 }
 // ∂f/∂b by central differences.
 template <class F>
@@ -92,12 +118,12 @@ std::string shell(const std::string& command, int& status) {
   return out;
 }
 
-Figures crosscheck(bool multipath, const fs::path& dir) {
+Figures crosscheck(const std::string& yaml, const Geometry& geometry, const fs::path& dir) {
   int status = 0;
   const std::string rnx2rtkp = shell("command -v rnx2rtkp", status);
   INFO("rnx2rtkp is not installed: scripts/setup installs Debian's rtklib");
   REQUIRE(status == 0);
-  const auto loaded = gpsatt::load_scenario_text(facility_yaml(multipath), "<test>");
+  const auto loaded = gpsatt::load_scenario_text(yaml, "<test>");
   gpsatt::run_scenario(loaded, dir);
   const std::string conf =
       std::string(GPSATT_SOURCE_DIR) + "/tests/reference/rtklib_l1_movingbase.conf";
@@ -152,19 +178,33 @@ Figures crosscheck(bool multipath, const fs::path& dir) {
     ++f.fixed;
     const auto& row = epoch.at(t);
     const double theta = std::stod(row[col(ts, "truth_antenna_theta_deg")]);
-    const Eigen::Vector3d truth = true_baseline(theta);
-    const Eigen::Vector3d b(e, n, u);
-    f.rtk_heading.add(std::remainder(heading_deg(b) - heading_deg(truth), 360.0));
-    f.rtk_tilt.add(tilt_deg(b) - theta);
+    // RTKLIB's ENU is that of its base position; the reference frame is ENU at the site (the
+    // same to 1e-6 rad) or LVLH in orbit.
+    Eigen::Matrix3d reference_from_enu = Eigen::Matrix3d::Identity();
+    if (geometry.leo) {
+      const auto state =
+          gpsatt::circular_orbit_state(loaded.scenario.gps.platform.orbit, static_cast<double>(t));
+      reference_from_enu = state.reference_from_ecef * enu_at(state.receiver_ecef).transpose();
+    }
+    const Eigen::Vector3d truth = true_baseline(geometry, theta);
+    const Eigen::Vector3d b = reference_from_enu * Eigen::Vector3d(e, n, u);
+    const Eigen::Matrix3d enu_from_reference = reference_from_enu.transpose();
+    const auto heading = [&](const Eigen::Vector3d& x) {
+      return heading_deg(enu_from_reference * x);
+    };
+    const auto tilt = [&](const Eigen::Vector3d& x) { return tilt_deg(geometry, x); };
+    f.rtk_heading.add(std::remainder(heading(b) - heading(truth), 360.0));
+    f.rtk_tilt.add(tilt(b) - theta);
     f.rtk_length.add(b.norm() - 1.0);
     // The noise alone would give RTKLIB the covariance σ² (GᵀG)⁻¹ of G = [s_jᵀ 1] over the
     // satellites above its 10 deg mask (equal weights; RTKLIB weights by elevation).
     Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
     double gpsatt_information = 0.0;
     const Eigen::Vector3d db_dtheta =
-        (true_baseline(theta + 1e-4) - true_baseline(theta - 1e-4)) / (2e-4 * kDeg);
+        (true_baseline(geometry, theta + 1e-4) - true_baseline(geometry, theta - 1e-4)) /
+        (2e-4 * kDeg);
     for (const Line& l : lines.at(t)) {
-      if (l.s.z() >= std::sin(10.0 * kDeg)) {
+      if ((enu_from_reference * l.s).z() >= std::sin(10.0 * kDeg)) {
         Eigen::Vector4d g;
         g << l.s, 1.0;
         normal += g * g.transpose();
@@ -173,13 +213,13 @@ Figures crosscheck(bool multipath, const fs::path& dir) {
     }
     const Eigen::Matrix3d cov = sigma_m * sigma_m * normal.inverse().topLeftCorner<3, 3>();
     const auto var = [&](const Eigen::Vector3d& g) { return g.dot(cov * g); };
-    f.predicted_heading_var.add(var(gradient(heading_deg, truth)));
-    f.predicted_tilt_var.add(var(gradient(tilt_deg, truth)));
+    f.predicted_heading_var.add(var(gradient(heading, truth)));
+    f.predicted_tilt_var.add(var(gradient(tilt, truth)));
     f.predicted_length_var.add(var(truth.normalized()));
     if (row[col(ts, "raw_valid")] == "1") {
       const double raw = std::stod(row[col(ts, "raw_theta_deg")]);
       f.gpsatt_tilt.add(raw - theta);
-      f.difference.add(tilt_deg(b) - raw);
+      f.difference.add(tilt(b) - raw);
       f.predicted_gpsatt_var.add(sigma_m * sigma_m / gpsatt_information / (kDeg * kDeg));
     }
   }
@@ -198,12 +238,7 @@ void print(const char* what, const Figures& f) {
       std::sqrt(f.predicted_gpsatt_var.mean()), f.difference.mean(), f.difference.sigma());
 }
 
-}  // namespace
-
-TEST_CASE("RTKLIB's moving-base baseline from the RINEX files: receiver noise only", "[rtklib]") {
-  gpsatt::test::TempDir dir("gpsatt-rtklib");
-  const Figures f = crosscheck(false, dir.path());
-  print("noise only", f);
+void check_noise_only(const Figures& f) {
   // RTKLIB fixes within seconds with 2.5 mm noise and 7–9 satellites: allow 5 % float.
   CHECK(f.epochs == 601);
   CHECK(f.fixed >= 0.95 * f.epochs);
@@ -229,9 +264,26 @@ TEST_CASE("RTKLIB's moving-base baseline from the RINEX files: receiver noise on
   CHECK(std::abs(f.difference.mean()) < 4.0 * f.difference.sigma() / std::sqrt(m));
 }
 
+}  // namespace
+
+TEST_CASE("RTKLIB's moving-base baseline from the RINEX files: receiver noise only", "[rtklib]") {
+  gpsatt::test::TempDir dir("gpsatt-rtklib");
+  const Figures f = crosscheck(facility_yaml(false), {false, 30.0}, dir.path());
+  print("noise only", f);
+  check_noise_only(f);
+}
+
+TEST_CASE("RTKLIB's moving-base baseline in LEO (both antennas at 7.5 km/s): noise only",
+          "[rtklib]") {
+  gpsatt::test::TempDir dir("gpsatt-rtklib-leo");
+  const Figures f = crosscheck(leo_yaml(), {true, 0.0}, dir.path());
+  print("LEO, noise only", f);
+  check_noise_only(f);
+}
+
 TEST_CASE("RTKLIB's moving-base baseline at the facility, with its multipath", "[rtklib]") {
   gpsatt::test::TempDir dir("gpsatt-rtklib-facility");
-  const Figures f = crosscheck(true, dir.path());
+  const Figures f = crosscheck(facility_yaml(true), {false, 30.0}, dir.path());
   print("ESTEC facility multipath", f);
   // Multipath of about 10 deg of phase (5 mm) at each antenna pair, slowly varying: the errors
   // are correlated over minutes, so no 1/√n. On a 1 m baseline 5 mm is 0.3 deg; bounds of
