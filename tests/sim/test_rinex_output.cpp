@@ -17,6 +17,7 @@
 #include "rinex_files.hpp"
 #include "sim/engine/run.hpp"
 #include "sim/io/csv_table.hpp"
+#include "sim/io/errors.hpp"
 #include "sim/io/statistics.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
@@ -252,4 +253,35 @@ TEST_CASE("separate receiver clocks: the single difference carries their differe
     }
   }
   CHECK(row == csv.rows.size());
+}
+
+TEST_CASE("a run that fails leaves no RINEX file, half written or not", "[rinex]") {
+  gpsatt::test::TempDir dir("gpsatt-rinex-fail");
+  // A filter whose covariance overflows at t = 1 s, after the RINEX headers and the first
+  // epoch were written to their temporaries.
+  const std::string yaml = facility_yaml() +
+                           "estimators: [{name: wild, type: simple_kinematic, "
+                           "process_noise_std_deg: 1e200}]\n";
+  CHECK_THROWS(run(yaml, dir / "out"));
+  CHECK_FALSE(fs::exists(dir / "out"));
+  // And in a folder that exists: nothing is left in it.
+  fs::create_directories(dir / "kept");
+  CHECK_THROWS(run(yaml, dir / "kept"));
+  CHECK(fs::is_empty(dir / "kept"));
+}
+
+TEST_CASE("the output-size estimate counts the RINEX files", "[rinex]") {
+  gpsatt::test::TempDir dir("gpsatt-rinex-size");
+  // 864001 epochs × 2 files × (36 + 10 × 68) bytes: 1.24 GB, over a 1 GB bound.
+  try {
+    gpsatt::run_scenario(
+        gpsatt::load_scenario_text(facility_yaml(), "<test>",
+                                   {"duration_s=864000", "output.max_size_gb=1",
+                                    "output.observations=false", "output.timeseries=false"}),
+        dir / "out");
+    FAIL("the run was not refused");
+  } catch (const gpsatt::InputError& e) {
+    CHECK_THAT(e.what(), Catch::Matchers::Contains("rinex/ 1.24 GB"));
+  }
+  CHECK_FALSE(fs::exists(dir / "out"));
 }
