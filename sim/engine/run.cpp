@@ -203,9 +203,12 @@ nlohmann::ordered_json make_summary(const Scenario& s, const LoopResult& loop,
 
 nlohmann::ordered_json run_summary(const LoadedScenario& loaded) {
   std::optional<OutputFile> none;
-  RunRecorder recorder(loaded.scenario, none, none);
-  const LoopResult loop = run_closed_loop(loaded.scenario, loaded.scenario.run_index, recorder);
-  return make_summary(loaded.scenario, loop, recorder.statistics);
+  // No files here: the undifferenced observables are not computed (they change nothing else).
+  Scenario scenario = loaded.scenario;
+  scenario.output.rinex = false;
+  RunRecorder recorder(scenario, none, none);
+  const LoopResult loop = run_closed_loop(scenario, scenario.run_index, recorder);
+  return make_summary(scenario, loop, recorder.statistics);
 }
 
 RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path& folder) {
