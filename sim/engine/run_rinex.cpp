@@ -120,6 +120,8 @@ void RinexWriter::write_headers(const EpochRecord& first) {
     h += header(fields("%14.4f%14.4f%14.4f", 0.0, 0.0, 0.0), "ANTENNA: DELTA H/E/N");
     h += header("G    4 C1C L1C D1C S1C", "SYS / # / OBS TYPES");
     h += header("DBHZ", "SIGNAL STRENGTH UNIT");
+    // Required since RINEX 3.01: L1C is the reference signal, no shift applied.
+    h += header("G L1C  0.00000", "SYS / PHASE SHIFT");
     h += header(fields("%10.3f", s.sample_time_s()), "INTERVAL");
     h += time_line(start_ns(s), "TIME OF FIRST OBS");
     h += time_line(start_ns(s) + s.epochs() * s.sample_time_ns, "TIME OF LAST OBS");

@@ -115,8 +115,9 @@ TEST_CASE("output.rinex writes base.obs, rover.obs and nav.rnx, consistent with 
   CHECK(base.first("TIME OF LAST OBS").substr(0, 43) ==
         "  2020     1     1     0     5   18.0000000");
   CHECK(base.first("PGM / RUN BY / DATE").substr(40, 19) == "20200101 000018 GPS");
-  for (const char* label : {"MARKER TYPE", "OBSERVER / AGENCY", "REC # / TYPE / VERS",
-                            "ANT # / TYPE", "ANTENNA: DELTA H/E/N", "END OF HEADER"}) {
+  for (const char* label :
+       {"MARKER TYPE", "OBSERVER / AGENCY", "REC # / TYPE / VERS", "ANT # / TYPE",
+        "ANTENNA: DELTA H/E/N", "SYS / PHASE SHIFT", "END OF HEADER"}) {
     CHECK(base.header.count(label) == 1);
   }
   // The antennas: 0.5 m either side of the table centre, 1.3 m above the site (the defaults).
