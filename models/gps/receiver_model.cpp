@@ -229,11 +229,24 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
   truth.attitude_multipath_rad = attitude_error;
 
   double clock_cycles = 0.0;
+  // Separate clocks: antenna 2 samples dt₂ − dt₁ later in true time than antenna 1 (each at
+  // its own clock's epoch), so its range has moved on by ρ̇ (dt₂ − dt₁), different for each
+  // satellite, besides the clock term c (dt₂ − dt₁) common to all. The RINEX observables carry
+  // both, as real receivers' do; the record carries the common term only, the sampling offset
+  // taken out as the receiver pair's preprocessing does it (and the recorded source, from the
+  // pseudoranges). Antenna 1's clock is the time reference here.
+  double clock_difference_s = 0.0;
+  Eigen::Vector3d platform_velocity = Eigen::Vector3d::Zero();
+  const bool separate = receiver_.clock.clocks == ReceiverClocks::separate;
   if (clocks_) {
     clocks_->step(t_s);
-    if (receiver_.clock.clocks == ReceiverClocks::separate) {
-      clock_cycles =
-          kSpeedOfLightMps * (clocks_->offset_s(1) - clocks_->offset_s(0)) / kL1WavelengthM;
+    if (separate) {
+      clock_difference_s = clocks_->offset_s(1) - clocks_->offset_s(0);
+      clock_cycles = kSpeedOfLightMps * clock_difference_s / kL1WavelengthM;
+      if (platform_.kind == PlatformParams::Kind::leo) {
+        platform_velocity =
+            platform_state(t_s + 0.5).receiver_ecef - platform_state(t_s - 0.5).receiver_ecef;
+      }
     }
   }
   if (undifferenced_) {
@@ -337,8 +350,16 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     o.line_of_sight = s_ref;
     o.differential_phase_cycles =
         geometric + multipath_cycles + noise + bias_cycles - static_cast<double>(channel.integer);
-    if (receiver_.clock.clocks == ReceiverClocks::separate)
+    double sampling_m = 0.0;
+    if (separate) {
+      // ρ̇ from the satellite's velocity (a central difference over ±0.5 s, on a copy so that
+      // the orbit's own sequence of calls stays that of the epochs) less the platform's.
+      GpsSatelliteOrbit probe = orbit;
+      const Eigen::Vector3d satellite_velocity =
+          probe.position_ecef(t_s + 0.5) - probe.position_ecef(t_s - 0.5);
+      sampling_m = -(satellite_velocity - platform_velocity).dot(los_ecef) * clock_difference_s;
       o.differential_phase_cycles += clock_cycles;
+    }
     const double gain_db = antennas_.gain_db(s_body.z());
     for (std::size_t a = 0; a < 2; ++a) {
       const double cn0 = antennas_.cn0_zenith_dbhz + gain_db + kTenOverLn10 * std::log(power[a]) +
@@ -361,8 +382,9 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     tr.fringe_rate_rad_s = fringe_rate;
     tr.clock_cycles = clock_cycles;
     if (undifferenced_) {
-      tr.undifferenced = undifferenced_->observe(o.prn, o.pass, geometric * kL1WavelengthM,
-                                                 o.differential_phase_cycles);
+      tr.undifferenced =
+          undifferenced_->observe(o.prn, o.pass, geometric * kL1WavelengthM + sampling_m,
+                                  o.differential_phase_cycles + sampling_m / kL1WavelengthM);
       tr.undifferenced.slipped = slipped;
     }
     ++count;

@@ -295,6 +295,9 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
   g.receiver.clock.offset_s = r.number("clock_offset_s");
   g.receiver.clock.drift_s_per_s = r.number("clock_drift_s_per_s");
   g.receiver.clock.random_walk_s_per_sqrt_s = r.number("clock_random_walk_s_per_sqrt_s");
+  // The software is configured for the receivers it runs on (configuration, not truth): with
+  // two clocks, their difference is its unknown each epoch, as on recorded data.
+  if (g.receiver.clock.clocks == ReceiverClocks::separate) g.software.ambiguity.common_offset = true;
   {
     MapReader s = r.map("software");
     GpsAttitudeConfig& c = g.software;

@@ -17,6 +17,8 @@
 
 #include "../temp_dir.hpp"
 #include "run_summary.hpp"
+#include "sim/engine/run.hpp"
+#include "sim/scenario/scenario_loader.hpp"
 
 namespace {
 
@@ -205,4 +207,43 @@ TEST_CASE("recorded data: an unflagged cycle slip is found by the software and r
   // Against the same first epoch: the slip moves the largest error by under 0.01 deg.
   CHECK(a.at("max_abs_deg").get<double>() ==
         Approx(b.at("max_abs_deg").get<double>()).margin(0.01));
+}
+
+TEST_CASE("gpsatt's own RINEX read back: a static pair's heading as the synthetic run had it") {
+  // A synthetic static pair (the vertical axis, heading 193 deg, 1 m, 2.5 mm noise, no
+  // multipath) written to RINEX, then replayed through gps.source: rinex. Both receivers'
+  // clocks separate (0.2 ms apart and drifting): the replay must take out their common offset
+  // and their sampling offset, whose ρ̇ Δt / λ reaches 0.8 cycles here. The reference is the
+  // synthetic run itself: the same phases to the files' 1e-3 cycles, so the same headings to
+  // well under the noise (ADOP ≈ 1: 1e-3 cycles is 0.01 deg at most, 0.003 deg typically).
+  const gpsatt::test::TempDir dir("gpsatt-roundtrip");
+  const std::string almanac = std::string(GPSATT_SOURCE_DIR) + "/tests/data/yuma_2020-01-01.alm";
+  const std::string synthetic =
+      "name: pair\nseed: 2\nduration_s: 120\n"
+      "controller: {reference: {type: constant, value_deg: 193}}\n"
+      "gps:\n  start: {date: \"2020-01-01T06:00:00\"}\n  constellation: {source: yuma, file: " +
+      almanac +
+      "}\n  platform: {type: ground, attitude: reference, axis: vertical}\n"
+      "  antennas: {antenna1_m: [0, 0, 0], antenna2_m: [1, 0, 0]}\n"
+      "receiver: {clocks: separate, channels: 16, software: {line_bias: {mode: none}}}\n"
+      "output: {rinex: true}\n";
+  const auto first = gpsatt::run_scenario(gpsatt::load_scenario_text(synthetic, "<synthetic>", {}),
+                                          dir.path() / "synthetic");
+  std::ofstream(dir.path() / "replay.yaml")
+      << "name: replay\nduration_s: 120\ngps:\n  source: rinex\n  rinex: {base: "
+         "synthetic/rinex/base.obs, rover: synthetic/rinex/rover.obs, nav: "
+         "synthetic/rinex/nav.rnx, reference_heading_deg: 193}\n"
+         "  platform: {type: ground, axis: vertical}\n"
+         "  antennas: {antenna1_m: [0, 0, 0], antenna2_m: [1, 0, 0]}\n"
+         "receiver: {channels: 16}\n";
+  const auto replay = gpsatt::test::summary_of_file((dir.path() / "replay.yaml").string(), {});
+  const auto& a = first.summary.at("metrics").at("raw");
+  const auto& b = replay.at("metrics").at("raw");
+  CHECK(replay.at("gps").at("valid_epochs").get<int>() ==
+        first.summary.at("gps").at("valid_epochs").get<int>());
+  CHECK(replay.at("gps").at("valid_epochs").get<int>() == 121);
+  CHECK(b.at("mean_deg").get<double>() == Approx(a.at("mean_deg").get<double>()).margin(0.003));
+  CHECK(b.at("sigma_deg").get<double>() == Approx(a.at("sigma_deg").get<double>()).margin(0.003));
+  CHECK(replay.at("recorded").at("max_clock_difference_s").get<double>() ==
+        Approx(2e-4).margin(1e-5));
 }

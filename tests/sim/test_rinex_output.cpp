@@ -240,14 +240,20 @@ TEST_CASE("separate receiver clocks: the single difference carries their differe
     for (std::size_t j = 0; j < base.epochs[k].satellites.size(); ++j, ++row) {
       const auto& f = csv.rows[row];
       const double t = std::stod(f[static_cast<std::size_t>(c_t)]);
-      const double sd =
-          rover.epochs[k].satellites[j].value[1] - base.epochs[k].satellites[j].value[1];
-      CHECK(std::abs(sd - std::stod(f[static_cast<std::size_t>(c_phase)])) < 1.01e-3);
-      // SD − b·s/λ + N − bias is the clocks' c (dt2 − dt1) / λ (antenna 2's clock the negative
-      // of antenna 1's: −2 c (1e-4 + 1e-8 t) / λ, 31.5 cycles more every second) plus multipath
-      // and noise (about 11 deg of phase at the facility: 0.2 cycles is 6σ).
-      const double clock =
-          -2.0 * gpsatt::kSpeedOfLightMps * (1e-4 + 1e-8 * t) / gpsatt::kL1WavelengthM;
+      double sd = rover.epochs[k].satellites[j].value[1] - base.epochs[k].satellites[j].value[1];
+      // The files' SD is the record's differential phase less the sampling offset ρ̇ Δt / λ
+      // (antenna 2 samples Δt = dt2 − dt1 later; the record has it taken out): ρ̇ from the
+      // base's Doppler, D = −(ρ̇ + c (1e-8 − af1)) / λ, af1 below 1e-11 (1e-6 cycles here).
+      const double dt = -2.0 * (1e-4 + 1e-8 * t);
+      const double range_rate = -gpsatt::kL1WavelengthM * base.epochs[k].satellites[j].value[2] -
+                                gpsatt::kSpeedOfLightMps * 1e-8;
+      const double sampling = -range_rate * dt / gpsatt::kL1WavelengthM;
+      CHECK(std::abs(sd - sampling - std::stod(f[static_cast<std::size_t>(c_phase)])) < 1.01e-3);
+      // The record's SD − b·s/λ + N − bias is the clocks' c Δt / λ (antenna 2's clock the
+      // negative of antenna 1's: 31.5 cycles more every second), plus multipath and noise
+      // (about 11 deg of phase at the facility: 0.2 cycles is 6σ).
+      const double clock = gpsatt::kSpeedOfLightMps * dt / gpsatt::kL1WavelengthM;
+      sd -= sampling;
       const double left = sd - std::stod(f[static_cast<std::size_t>(c_geometric)]) +
                           std::stod(f[static_cast<std::size_t>(c_integer)]) - bias;
       CHECK(std::abs(left - clock) < 0.2);
