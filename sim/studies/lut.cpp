@@ -178,7 +178,11 @@ std::string lut_build(const LutCommandOptions& o) {
   j["schema"] = "gpsatt.lut_build.v1";
   j["scenario"] = base.scenario.name;
   j["seed"] = base.scenario.seed;
-  j["survey_days"] = base.scenario.lut.survey_days;
+  if (o.from_runs.empty()) {
+    j["survey_days"] = base.scenario.lut.survey_days;
+  } else {
+    j["survey_runs"] = o.from_runs.size();
+  }
   j["passes"] = built.passes;
   j["samples"] = built.samples;
   j["dropped_samples"] = built.dropped;
@@ -193,8 +197,12 @@ std::string lut_build(const LutCommandOptions& o) {
   }
   folder.keep();
   std::ostringstream text;
-  text << "survey: " << base.scenario.lut.survey_days << " days, " << built.passes << " passes, "
-       << built.samples << " samples\n";
+  if (o.from_runs.empty()) {
+    text << "survey: " << base.scenario.lut.survey_days << " days, ";
+  } else {
+    text << "survey: " << o.from_runs.size() << " recorded run(s), ";
+  }
+  text << built.passes << " passes, " << built.samples << " samples\n";
   for (std::size_t k = 0; k < cells.size(); ++k) {
     text << (folder.path() / table_name(cells[k])).string() << ": "
          << built.tables[k].filled_cells() << " cells, mean adjacent difference "

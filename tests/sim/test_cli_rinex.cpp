@@ -184,3 +184,31 @@ TEST_CASE("recorded RINEX: a run longer than the files, or off their interval, i
     CHECK_FALSE(fs::exists(box.path("out")));
   }
 }
+
+TEST_CASE("recorded RINEX: a look-up table built from a recorded survey, then applied") {
+  // The shipped 5 min with the heading known to the software (RTKLIB's 193.085 deg): its
+  // residuals are a survey; the table built from it (5 deg cells, a short FIR for the short
+  // passes) is then applied by a run on the same files. (The same data both ways: this checks
+  // the path, not the table's worth.)
+  Sandbox box;
+  const std::string scenario = std::string(GPSATT_SOURCE_DIR) + "/scenarios/real_static_1m.yaml";
+  const std::string known =
+      " --set receiver.software.attitude_known=true"
+      " --set receiver.software.line_bias.survey_attitude_deg=193.085";
+  REQUIRE(box.gpsatt("run " + scenario + " -q --out " + box.path("survey").string() + known)
+              .exit_code == 0);
+  const Result built = box.gpsatt(
+      "lut build " + scenario + " --from " + box.path("survey").string() + " --cells 5 --out " +
+      box.path("lut").string() + known + " --set lut.fir.order=60 --set lut.min_samples=3");
+  INFO(built.err);
+  REQUIRE(built.exit_code == 0);
+  CHECK(built.out.find("survey: 1 recorded run(s), 9 passes") != std::string::npos);
+  const Result applied = box.gpsatt(
+      "run " + scenario + " -q --out " + box.path("apply").string() +
+      " --set receiver.software.lut.file=" + (box.path("lut") / "lut_5deg.csv").string());
+  REQUIRE(applied.exit_code == 0);
+  const auto summary =
+      nlohmann::json::parse(gpsatt::test::slurp(box.path("apply") / "summary.json"));
+  CHECK(summary.at("lut").at("corrected_observations").get<int>() > 1000);
+  CHECK(summary.at("gps").at("valid_epochs").get<int>() == 301);
+}
