@@ -107,7 +107,7 @@ struct GpsAttitudeSolution {
   double residual_rms_cycles = 0.0;
   double line_bias_cycles = 0.0;  // the bias the software applies (survey + LS)
   bool cold_search = false;       // this epoch ran the full search
-  // The 3-D solution's baseline b = r2 − r1 in the reference frame (m; zero otherwise).
+  // The 3-D solution's baseline b = r1 − r2 (antenna 1 − antenna 2) in the reference frame (m; zero otherwise).
   Eigen::Vector3d baseline_m = Eigen::Vector3d::Zero();
   // Per observation of the record, index for index: fixed or not, the integer the software
   // adds, and its corrected phase Δφ + m − bias (cycles).

@@ -229,10 +229,10 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
   truth.attitude_multipath_rad = attitude_error;
 
   double clock_cycles = 0.0;
-  // Separate clocks: antenna 2 samples dt₂ − dt₁ later in true time than antenna 1 (each at
-  // its own clock's epoch), so its range has moved on by ρ̇ (dt₂ − dt₁), different for each
-  // satellite, besides the clock term c (dt₂ − dt₁) common to all. The RINEX observables carry
-  // both, as real receivers' do; the record carries the common term only, the sampling offset
+  // Separate clocks: antenna 2 samples dt₁ − dt₂ later in true time than antenna 1 (each at
+  // its own clock's epoch, true time t − dt), so its range has moved on by ρ̇ (dt₁ − dt₂), different
+  // for each satellite, besides the clock term c (dt₂ − dt₁) common to all. The RINEX observables
+  // carry both, as real receivers' do; the record carries the common term only, the sampling offset
   // taken out as the receiver pair's preprocessing does it (and the recorded source, from the
   // pseudoranges). Antenna 1's clock is the time reference here.
   double clock_difference_s = 0.0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "models/frames.hpp"
@@ -40,8 +41,10 @@ std::shared_ptr<const RecordedGpsData> load_recorded_gps(const RecordedGpsParams
     }
   }
   if (data->common.empty()) {
-    throw DataFileError(params.rover_path + ": error: no epoch in common with " + params.base_path +
-                        " (" + std::to_string(b.size()) + " and " + std::to_string(r.size()) +
+    const int line = r.empty() ? data->rover.header.header_lines : r.front().line;
+    throw DataFileError(params.rover_path + ":" + std::to_string(line) +
+                        ": error: no epoch in common with " + params.base_path + " (" +
+                        std::to_string(b.size()) + " and " + std::to_string(r.size()) +
                         " epochs): the two files must record the same times");
   }
   const RinexObsEpoch& first = b[static_cast<std::size_t>(data->common.front()[0])];
@@ -63,7 +66,8 @@ std::shared_ptr<const RecordedGpsData> load_recorded_gps(const RecordedGpsParams
   if (data->base_position_ecef_m.norm() < 6.0e6 || data->base_position_ecef_m.norm() > 7.0e6) {
     throw DataFileError(params.base_path +
                         ": error: the header's APPROX POSITION XYZ is missing or not near the "
-                        "Earth's surface; give the base antenna's position by key");
+                        "Earth's surface; give the base antenna's position "
+                        "(gps.rinex.base_position_ecef_m)");
   }
 
   // Some satellite observed must have an ephemeris.
@@ -91,6 +95,7 @@ RecordedGpsSource::RecordedGpsSource(std::shared_ptr<const RecordedGpsData> data
   const GroundSiteParams site = ecef_to_geodetic(data_->base_position_ecef_m);
   enu_from_ecef_ = enu_from_ecef(site.latitude_rad, site.longitude_rad);
   candidates_.reserve(64);
+  elevations_.reserve(64);
 }
 
 void RecordedGpsSource::measure(TimeNs t_ns, GpsMeasurements& out) {
@@ -114,6 +119,11 @@ void RecordedGpsSource::measure(TimeNs t_ns, GpsMeasurements& out) {
   ++next_;
   ++counts_.epochs;
 
+  // A power failure before this epoch (flag 1 in either file): every pass starts again.
+  if (base.flag == 1 || rover.flag == 1) {
+    for (Track& track : tracks_) track.present = false;
+    ++counts_.power_failures;
+  }
   std::array<bool, 33> present_now{};
   candidates_.clear();
   for (const RinexSatelliteObs& ob : base.gps) {
@@ -126,16 +136,23 @@ void RecordedGpsSource::measure(TimeNs t_ns, GpsMeasurements& out) {
       ++counts_.without_phase;
       continue;
     }
+    // Where the files carry signal strength, a satellite without it this epoch is left out
+    // rather than given 0 dB-Hz (the SNR technique would take that for a deep fade).
+    if (data_->has_snr && !(std::isfinite(ob.snr_dbhz) && std::isfinite(orv.snr_dbhz))) {
+      ++counts_.without_snr;
+      continue;
+    }
     const BroadcastEphemeris* eph = select_ephemeris(data_->nav, ob.prn, base.week, base.tow_s);
     if (eph == nullptr) {
       ++counts_.without_ephemeris;
       continue;
     }
     // The time of transmission and the satellite there, in the ECEF frame of reception.
+    // A pseudorange is used where it is one of a GPS satellite seen from near the ground (a
+    // blank, or the 0.000 some writers put for none, is not).
+    const auto plausible = [](double c) { return std::isfinite(c) && c > 1.5e7 && c < 3.0e7; };
     const double travel_s =
-        std::isfinite(ob.pseudorange_m) && ob.pseudorange_m > 1.5e7 && ob.pseudorange_m < 3.0e7
-            ? ob.pseudorange_m / kSpeedOfLightMps
-            : 0.075;
+        plausible(ob.pseudorange_m) ? ob.pseudorange_m / kSpeedOfLightMps : 0.075;
     double tow = base.tow_s - travel_s;
     int week = base.week;
     if (tow < 0.0) {
@@ -178,7 +195,9 @@ void RecordedGpsSource::measure(TimeNs t_ns, GpsMeasurements& out) {
       const Eigen::Vector3d ahead = broadcast_position_ecef(*eph, week, tow + 0.5);
       const Eigen::Vector3d behind = broadcast_position_ecef(*eph, week, tow - 0.5);
       c.range_rate_mps = (ahead - behind).dot(los_ecef);
-      c.code_difference_m = ob.pseudorange_m - orv.pseudorange_m;
+      c.code_difference_m = plausible(ob.pseudorange_m) && plausible(orv.pseudorange_m)
+                                ? ob.pseudorange_m - orv.pseudorange_m
+                                : std::numeric_limits<double>::quiet_NaN();
     }
     candidates_.push_back(c);
   }
@@ -188,6 +207,7 @@ void RecordedGpsSource::measure(TimeNs t_ns, GpsMeasurements& out) {
     std::size_t n = 0;
     for (const Candidate& c : candidates_)
       if (std::isfinite(c.code_difference_m) && n < codes.size()) codes[n++] = c.code_difference_m;
+    if (n == 0) ++counts_.without_clock_difference;
     if (n > 0) {
       std::nth_element(codes.begin(), codes.begin() + static_cast<long>(n / 2),
                        codes.begin() + static_cast<long>(n));
@@ -203,8 +223,8 @@ void RecordedGpsSource::measure(TimeNs t_ns, GpsMeasurements& out) {
   // The highest `channels`, kept in the file's order.
   const auto channels = static_cast<std::size_t>(std::min(channels_, kMaxTrackedSatellites));
   if (candidates_.size() > channels) {
-    std::vector<double> elevations;
-    elevations.reserve(candidates_.size());
+    std::vector<double>& elevations = elevations_;  // reserved once
+    elevations.clear();
     for (const Candidate& c : candidates_) elevations.push_back(c.elevation);
     std::nth_element(elevations.begin(), elevations.begin() + static_cast<long>(channels - 1),
                      elevations.end(), std::greater<>());

@@ -9,12 +9,15 @@
 //   - the differential phase Δφ = L_rover − L_base (cycles: the record's phase is −ρ/λ where
 //     RINEX's is +ρ/λ, so that antenna 1 − antenna 2 is b·s/λ with b = r₁ − r₂, as the receiver
 //     model has it), which is b·s/λ plus an integer,
-//     the multipath and noise, and with two receivers their clock difference c(dt₁ − dt₂)/λ,
+//     the multipath and noise, and with two receivers their clock difference c(dt₂ − dt₁)/λ,
 //     common to all satellites of the epoch (the software then estimates it each epoch).
 //     A whole number of cycles, fixed per pass, is taken out so that the values stay small;
 //   - the C/N0 of each antenna from the signal-strength code (0 where the file has none).
 // A pass ends where either file loses the satellite or sets its phase's LLI bit 0 (loss of
-// lock, a possible cycle slip): the software resolves its ambiguity afresh. Satellites below
+// lock, a possible cycle slip), and every pass at an epoch of flag 1 (a power failure): the
+// software resolves the ambiguities afresh. The two files' epochs are matched, and the run's
+// sample epochs found among them, within 1 µs: receivers whose epochs are tagged on clocks
+// they do not steer (sub-millisecond offsets between the files) are not matched. Satellites below
 // the elevation mask or without a healthy ephemeris within 4 h are left out; of the rest the
 // highest `channels` are kept.
 #pragma once
@@ -74,8 +77,11 @@ struct RecordedGpsCounts {
   std::int64_t without_ephemeris = 0;  // observed, but no healthy record within 4 h
   std::int64_t without_phase = 0;      // in both files, but a phase missing in one
   std::int64_t over_channels = 0;
-  std::int64_t lli_restarts = 0;        // passes restarted by an LLI flag
-  double max_clock_difference_s = 0.0;  // |Δt| of separate receivers, the largest seen
+  std::int64_t lli_restarts = 0;              // passes restarted by an LLI flag
+  std::int64_t power_failures = 0;            // epochs of flag 1: every pass restarted
+  std::int64_t without_snr = 0;               // the files carry S1C, this satellite had none
+  std::int64_t without_clock_difference = 0;  // separate clocks, no pseudorange pair
+  double max_clock_difference_s = 0.0;        // |Δt| of separate receivers, the largest seen
 };
 
 class RecordedGpsSource {
@@ -109,6 +115,7 @@ class RecordedGpsSource {
   std::size_t next_ = 0;  // the next common epoch
   std::array<Track, 33> tracks_{};
   std::vector<Candidate> candidates_;  // reserved once
+  std::vector<double> elevations_;     // likewise
   RecordedGpsCounts counts_;
 };
 

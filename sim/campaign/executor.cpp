@@ -55,7 +55,7 @@ Json flatten_metrics(const Json& summary) {
   }
   if (summary.contains("gps")) {
     for (const char* field : {"availability", "used_mean", "adop_mean", "wrong_fixes"})
-      out[std::string("gps.") + field] = summary["gps"][field];
+      if (summary["gps"].contains(field)) out[std::string("gps.") + field] = summary["gps"][field];
   }
   if (summary.contains("snr")) out["snr.reduction_percent"] = summary["snr"]["reduction_percent"];
   return out;

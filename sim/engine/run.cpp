@@ -123,7 +123,7 @@ nlohmann::ordered_json recorded_summary(const Scenario& s, const LoopResult& loo
   r["codes"] = {{"phase", d.params.codes.phase},
                 {"pseudorange", d.params.codes.pseudorange},
                 {"snr", d.has_snr ? d.params.codes.snr : ""}};
-  r["clocks"] = s.gps.software.ambiguity.common_offset ? "separate" : "shared";
+  r["clocks"] = d.params.separate_clocks ? "separate" : "shared";
   r["start"] = {{"week", d.start_week}, {"tow_s", d.start_tow_s}};
   r["common_epochs"] = d.common.size();
   r["epochs_replayed"] = c.epochs;
@@ -134,6 +134,9 @@ nlohmann::ordered_json recorded_summary(const Scenario& s, const LoopResult& loo
                   {"without_phase", c.without_phase},
                   {"over_channels", c.over_channels}};
   r["lli_restarts"] = c.lli_restarts;
+  r["power_failure_restarts"] = c.power_failures;
+  r["skipped"]["without_snr"] = c.without_snr;
+  r["epochs_without_clock_alignment"] = c.without_clock_difference;
   r["max_clock_difference_s"] = c.max_clock_difference_s;
   const bool valid = std::isfinite(loop.judged_against_rad);
   r["judged_against"] = s.gps.has_reference_heading ? "reference_heading"
@@ -150,10 +153,15 @@ nlohmann::ordered_json recorded_summary(const Scenario& s, const LoopResult& loo
                                                  error_deg.mean() * std::numbers::pi / 180.0)
                                    : std::numeric_limits<double>::quiet_NaN();
     };
-    r["mean_heading_deg"]["raw"] = mean_of(recorder.raw_error_deg);
-    r["heading_sigma_deg"]["raw"] = recorder.raw_error_deg.sigma();
+    // Only what has samples (a filter that never had a measurement after the metrics' start
+    // is left out, not written as NaN).
+    if (recorder.raw_error_deg.count() > 0) {
+      r["mean_heading_deg"]["raw"] = mean_of(recorder.raw_error_deg);
+      r["heading_sigma_deg"]["raw"] = recorder.raw_error_deg.sigma();
+    }
     r["residual_rms_deg"] = recorder.residual_rms_deg.mean();  // the LS's, after compensation
-    if (s.gps.software.snr.enabled) r["snr_corrected_observations"] = recorder.snr_corrected_observations;
+    if (s.gps.software.snr.enabled)
+      r["snr_corrected_observations"] = recorder.snr_corrected_observations;
     if (recorder.baseline_length_m.count() > 0) {
       // b = r₁ − r₂ in ENU (the record's convention): base − rover.
       r["baseline_length_m"] = recorder.baseline_length_m.to_json("m");
@@ -163,6 +171,7 @@ nlohmann::ordered_json recorded_summary(const Scenario& s, const LoopResult& loo
     }
     for (std::size_t i = 0; i < s.estimators.size(); ++i) {
       const RunningStatistics& e = recorder.filter_scores[i].error_deg;
+      if (e.count() == 0) continue;
       r["mean_heading_deg"][s.estimators[i].name] = mean_of(e);
       r["heading_sigma_deg"][s.estimators[i].name] = e.sigma();
     }
@@ -186,7 +195,9 @@ nlohmann::ordered_json make_summary(const Scenario& s, const LoopResult& loop,
   summary["integrator"] = {{"method", name_of(kIntegratorMethodNames, s.integrator.method)},
                            {"steps", loop.integrator.steps},
                            {"rhs_evaluations", loop.integrator.rhs_evaluations}};
-  summary["metrics"]["feedback"] = recorder.feedback_error_deg.to_json("deg");
+  // Recorded data has no truth: what only a truth can judge is left out.
+  const bool recorded = s.gps.recorded != nullptr;
+  if (!recorded) summary["metrics"]["feedback"] = recorder.feedback_error_deg.to_json("deg");
   if (s.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
     summary["metrics"]["raw"] = recorder.raw_error_deg.to_json("deg");
   }
@@ -203,8 +214,10 @@ nlohmann::ordered_json make_summary(const Scenario& s, const LoopResult& loop,
   }
   if (s.gps.enabled) {
     summary["metrics"]["raw"] = recorder.raw_error_deg.to_json("deg");
-    summary["metrics"]["phase"] = recorder.phase_error_deg.to_json("deg");
-    summary["metrics"]["multipath_phase"] = recorder.multipath_deg.to_json("deg");
+    if (!recorded) {
+      summary["metrics"]["phase"] = recorder.phase_error_deg.to_json("deg");
+      summary["metrics"]["multipath_phase"] = recorder.multipath_deg.to_json("deg");
+    }
     if (s.gps.software.snr.enabled) {
       summary["metrics"]["multipath_phase_snr"] = recorder.multipath_snr_deg.to_json("deg");
       summary["snr"] = snr_summary(s.gps.software.snr, recorder);
@@ -244,17 +257,23 @@ nlohmann::ordered_json make_summary(const Scenario& s, const LoopResult& loop,
     gps["adop_max"] = recorder.adop.max_abs();
     gps["cold_searches"] = recorder.cold_searches;
     gps["fixed_observations"] = recorder.fixed_observations;
-    gps["wrong_fixes"] = recorder.wrong_fixes;
-    gps["epochs_with_5_or_more"] = recorder.epochs_with_five;
-    gps["ambiguity_success_rate_5_or_more"] =
-        recorder.epochs_with_five > 0 ? static_cast<double>(recorder.epochs_with_five_correct) /
-                                            static_cast<double>(recorder.epochs_with_five)
-                                      : 0.0;
+    if (!recorded) {
+      gps["wrong_fixes"] = recorder.wrong_fixes;
+      gps["epochs_with_5_or_more"] = recorder.epochs_with_five;
+    }
+    if (!recorded)
+      gps["ambiguity_success_rate_5_or_more"] =
+          recorder.epochs_with_five > 0 ? static_cast<double>(recorder.epochs_with_five_correct) /
+                                              static_cast<double>(recorder.epochs_with_five)
+                                        : 0.0;
     summary["gps"] = gps;
     if (s.gps.recorded) summary["recorded"] = recorded_summary(s, loop, recorder);
-    summary["truth"]["phase_noise"] = recorder.truth_phase_noise_deg.to_json("deg");
-    summary["truth"]["phase_multipath"] = recorder.truth_phase_multipath_deg.to_json("deg");
+    if (!recorded) {
+      summary["truth"]["phase_noise"] = recorder.truth_phase_noise_deg.to_json("deg");
+      summary["truth"]["phase_multipath"] = recorder.truth_phase_multipath_deg.to_json("deg");
+    }
   }
+  if (recorded) return summary;
   summary["truth"]["pointing_error"] = recorder.pointing_error_deg.to_json("deg");
   summary["truth"]["theta"] = recorder.truth_theta_deg.to_json("deg");
   summary["truth"]["omega"] = recorder.truth_omega_dps.to_json("dps");
@@ -310,8 +329,12 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
   if (observations) observations->finish();
   if (rinex) rinex->finish();
   if (!rinex) {
+    // An earlier run's RINEX files, and their folder if nothing else is in it (a user's own
+    // files there are left alone).
     std::error_code ignored;
-    std::filesystem::remove_all(folder / "rinex", ignored);
+    for (const char* name : {"base.obs", "rover.obs", "nav.rnx"})
+      std::filesystem::remove(folder / "rinex" / name, ignored);
+    std::filesystem::remove(folder / "rinex", ignored);  // only if empty
   }
   for (const char* stale : {"timeseries.csv", "observations.csv"}) {
     const bool written = (std::string(stale) == "timeseries.csv" && timeseries) ||
@@ -458,13 +481,21 @@ std::string format_run_table(const RunReport& report) {
   out << line;
   if (j.contains("gps")) {
     const auto& g = j["gps"];
+    // Wrong fixes need the truth: on recorded data, the fixes alone.
+    char fixes[96];
+    if (g.contains("wrong_fixes")) {
+      std::snprintf(fixes, sizeof fixes, "%lld wrong fixes of %lld",
+                    static_cast<long long>(g["wrong_fixes"].get<std::int64_t>()),
+                    static_cast<long long>(g["fixed_observations"].get<std::int64_t>()));
+    } else {
+      std::snprintf(fixes, sizeof fixes, "%lld observations fixed",
+                    static_cast<long long>(g["fixed_observations"].get<std::int64_t>()));
+    }
     std::snprintf(line, sizeof line,
-                  "GPS: %.1f tracked, %.1f used, ADOP %.2f, availability %.4f, %lld wrong fixes "
-                  "of %lld, %lld cold searches\n",
+                  "GPS: %.1f tracked, %.1f used, ADOP %.2f, availability %.4f, %s, %lld cold "
+                  "searches\n",
                   g["tracked_mean"].get<double>(), g["used_mean"].get<double>(),
-                  g["adop_mean"].get<double>(), g["availability"].get<double>(),
-                  static_cast<long long>(g["wrong_fixes"].get<std::int64_t>()),
-                  static_cast<long long>(g["fixed_observations"].get<std::int64_t>()),
+                  g["adop_mean"].get<double>(), g["availability"].get<double>(), fixes,
                   static_cast<long long>(g["cold_searches"].get<std::int64_t>()));
     out << line;
   }

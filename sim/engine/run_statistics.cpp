@@ -73,7 +73,8 @@ void RunStatistics::accumulate_gps(const EpochRecord& e) {
     if (!sol.fixed[static_cast<std::size_t>(j)]) continue;
     ++fixed_observations;
     const auto offset =
-        static_cast<std::int64_t>(std::nearbyint(sol.line_bias_cycles - tr.bias_cycles));
+        static_cast<std::int64_t>(std::nearbyint(sol.line_bias_cycles - tr.bias_cycles -
+                                                 tr.clock_cycles));
     if (sol.integer[static_cast<std::size_t>(j)] != tr.integer + offset) ++wrong_here;
     const double error =
         (sol.corrected_phase_cycles[static_cast<std::size_t>(j)] - tr.geometric_cycles) * 360.0;

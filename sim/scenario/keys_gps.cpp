@@ -195,8 +195,11 @@ std::vector<KeySpec> receiver_keys() {
                   "or one per antenna (separate receivers): the differential phase then carries "
                   "c (dt_r2 − dt_r1) / λ and the sampling offset −ρ̇ (dt_r2 − dt_r1) / λ, and the "
                   "software takes their common part as an unknown each epoch"),
-      key::number("receiver.clock_offset_s", "s", receiver.clock.offset_s, Bounds::closed(-1, 1),
-                  "antenna 1's clock at t = 0 (separate clocks: antenna 2's is its negative)"),
+      key::number("receiver.clock_offset_s", "s", receiver.clock.offset_s,
+                  Bounds::closed(-1e-3, 1e-3),
+                  "antenna 1's clock at t = 0 (separate clocks: antenna 2's is its negative); "
+                  "within a millisecond, as receivers steer their clocks (the files' epochs are "
+                  "tagged at true time, the offset's sampling effect linear in it)"),
       key::number("receiver.clock_drift_s_per_s", "s/s", receiver.clock.drift_s_per_s,
                   Bounds::closed(-1e-3, 1e-3),
                   "antenna 1's clock drift (separate clocks: antenna 2's is its negative)"),

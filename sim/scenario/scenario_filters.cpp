@@ -24,6 +24,8 @@ void read_estimators(MapReader& top, Scenario& s) {
     s.raw_attitude.source = r.enum_choice("source", kRawAttitudeSourceNames, fallback);
     if (s.raw_attitude.source == Source::gps && !s.gps.enabled)
       r.fail("source", "'gps' needs a gps section");
+    if (s.raw_attitude.source == Source::statistical && s.gps.recorded)
+      r.fail("source", "must be 'gps' or 'none' on recorded data (`gps.source: rinex`)");
     if (s.raw_attitude.source == Source::statistical) {
       // Default split of the paper's 0.20 deg raw error: 0.10 deg white and 0.173 deg coloured
       // (b = 0.173 · √(1 − 0.98²) = 0.0345 deg), so that √(0.10² + 0.173²) = 0.20.

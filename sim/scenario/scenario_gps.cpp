@@ -247,6 +247,9 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       g.mount.inner_tilt_rad = p.number("inner_tilt_deg") * kDeg;
       g.mount.axis =
           p.choice("axis") == "vertical" ? AntennaMount::Axis::vertical : AntennaMount::Axis::table;
+      if (g.mount.axis == AntennaMount::Axis::vertical && g.mount.heading_rad != 0.0) {
+        p.fail("heading_deg", "must be 0 with `axis: vertical` (θ is the heading itself)");
+      }
       if (recorded) {
         // The site is the base antenna's.
         const GroundSiteParams site = ecef_to_geodetic(g.recorded->base_position_ecef_m);
@@ -297,7 +300,8 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
   g.receiver.clock.random_walk_s_per_sqrt_s = r.number("clock_random_walk_s_per_sqrt_s");
   // The software is configured for the receivers it runs on (configuration, not truth): with
   // two clocks, their difference is its unknown each epoch, as on recorded data.
-  if (g.receiver.clock.clocks == ReceiverClocks::separate) g.software.ambiguity.common_offset = true;
+  if (!recorded && g.receiver.clock.clocks == ReceiverClocks::separate)
+    g.software.ambiguity.common_offset = true;
   {
     MapReader s = r.map("software");
     GpsAttitudeConfig& c = g.software;

@@ -357,6 +357,8 @@ LoadedScenario read_scenario(const YAML::Node& document, const SourceMap& source
     if (s.gps.enabled) s.output.observations = r.flag("observations");
     s.output.max_size_gb = r.number("max_size_gb");
     if (s.gps.enabled) s.output.rinex = r.flag("rinex");
+    if (s.output.rinex && s.gps.recorded)
+      r.fail("rinex", "writes the receiver model's observables: needs `gps.source: model`");
     r.finish();
   }
   top.finish();

@@ -102,7 +102,7 @@ TEST_CASE(
     Files f = good_files();
     f.rover = cut(kData + "/rover.obs", 10, 3);
     cases.push_back(
-        {"two files with no common epoch", f, "", "rover.obs: error: no epoch in common"});
+        {"two files with no common epoch", f, "", "rover.obs:42: error: no epoch in common"});
   }
   {
     Files f = good_files();
@@ -168,7 +168,12 @@ TEST_CASE("recorded RINEX: a run longer than the files, or off their interval, i
        {std::pair{std::string("duration_s=10"), std::string("the RINEX files hold 4 s")},
         std::pair{std::string("sample_time_s=0.5"),
                   std::string("a whole number of the RINEX files' interval (1 s)")},
-        std::pair{std::string("gps.platform.type=leo"), std::string("must be `ground`")}}) {
+        std::pair{std::string("gps.platform.type=leo"), std::string("must be `ground`")},
+        std::pair{std::string("output.rinex=true"), std::string("needs `gps.source: model`")},
+        std::pair{std::string("raw_attitude.source=statistical"),
+                  std::string("must be 'gps' or 'none' on recorded data")},
+        std::pair{std::string("gps.platform.heading_deg=30"),
+                  std::string("must be 0 with `axis: vertical`")}}) {
     Sandbox box;
     const Files f = good_files();
     box.write("base.obs", f.base);
@@ -211,4 +216,14 @@ TEST_CASE("recorded RINEX: a look-up table built from a recorded survey, then ap
       nlohmann::json::parse(gpsatt::test::slurp(box.path("apply") / "summary.json"));
   CHECK(summary.at("lut").at("corrected_observations").get<int>() > 1000);
   CHECK(summary.at("gps").at("valid_epochs").get<int>() == 301);
+}
+
+TEST_CASE("recorded RINEX: a run leaves a user's own files in rinex/ of its folder alone") {
+  Sandbox box;
+  const Files f = good_files();
+  fs::create_directories(box.path("out") / "rinex");
+  std::ofstream(box.path("out") / "rinex" / "mine.obs") << "a user's recording\n";
+  const Result r = run_with(box, f);
+  REQUIRE(r.exit_code == 0);
+  CHECK(fs::exists(box.path("out") / "rinex" / "mine.obs"));
 }

@@ -40,7 +40,9 @@ TEST_CASE("recorded data: the heading agrees with RTKLIB's within 0.05 deg, its 
   CHECK(r.at("max_clock_difference_s").get<double>() == Approx(5.39e-4).margin(1e-5));
   const double mean = r.at("mean_heading_deg").at("raw").get<double>();
   const double sigma = r.at("heading_sigma_deg").at("raw").get<double>();
-  CHECK(mean == Approx(kRtklibHeadingDeg).margin(0.05));
+  // The target is 0.05 deg; held to 0.005 (measured 0.0004) so that a partial regression of
+  // the clock or sampling handling fails.
+  CHECK(mean == Approx(kRtklibHeadingDeg).margin(0.005));
   // The epoch-to-epoch scatter is deterministic (no random stream on recorded data): no worse
   // than RTKLIB's (measured 0.0548 deg) with 1 % for the last digit of the reference.
   CHECK(sigma <= kRtklibSigmaDeg * 1.01);
@@ -127,7 +129,7 @@ TEST_CASE("recorded data: RTKLIB run now on the same files agrees with gpsatt") 
   const auto& r = s.at("recorded");
   // Target: the mean within 0.05 deg of RTKLIB's, the epoch-to-epoch σ no worse (1 %: the two
   // use different epochs' sets, 300 against 301).
-  CHECK(r.at("mean_heading_deg").at("raw").get<double>() == Approx(mean).margin(0.05));
+  CHECK(r.at("mean_heading_deg").at("raw").get<double>() == Approx(mean).margin(0.005));
   CHECK(r.at("heading_sigma_deg").at("raw").get<double>() <= 1.01 * std::sqrt(var));
   // And what this test's constants say RTKLIB gives.
   CHECK(mean == Approx(kRtklibHeadingDeg).margin(5e-4));
@@ -244,6 +246,8 @@ TEST_CASE("gpsatt's own RINEX read back: a static pair's heading as the syntheti
   CHECK(replay.at("gps").at("valid_epochs").get<int>() == 121);
   CHECK(b.at("mean_deg").get<double>() == Approx(a.at("mean_deg").get<double>()).margin(0.003));
   CHECK(b.at("sigma_deg").get<double>() == Approx(a.at("sigma_deg").get<double>()).margin(0.003));
+  // The model's own fixes judged right with the clock term in the bias (no wrong fix).
+  CHECK(first.summary.at("gps").at("wrong_fixes").get<int>() == 0);
   CHECK(replay.at("recorded").at("max_clock_difference_s").get<double>() ==
         Approx(2e-4).margin(1e-5));
 }
