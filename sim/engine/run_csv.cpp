@@ -97,13 +97,19 @@ void RunCsvWriter::add_text(const char* text) {
 void RunCsvWriter::write_row(const EpochRecord& e) {
   line_.clear();
   add(to_seconds(e.t_ns));
-  add(e.truth.theta_rad * kToDeg);
-  add(e.truth.omega_rad_s * kToDeg);
-  add(e.reference.theta_rad * kToDeg);
-  add(e.feedback.theta_rad * kToDeg);
-  add(e.feedback.omega_rad_s * kToDeg);
-  add(e.control_torque_nm);
-  add(e.disturbance_torque_nm);
+  if (e.has_truth) {
+    add(e.truth.theta_rad * kToDeg);
+    add(e.truth.omega_rad_s * kToDeg);
+    add(e.reference.theta_rad * kToDeg);
+    add(e.feedback.theta_rad * kToDeg);
+    add(e.feedback.omega_rad_s * kToDeg);
+    add(e.control_torque_nm);
+    add(e.disturbance_torque_nm);
+  } else {
+    // Recorded data: no truth, no loop (its columns empty); truth_antenna_theta_deg below is
+    // the heading the estimates are judged against.
+    add_text(",,,,,,");
+  }
   if (gps_) {
     const GpsAttitudeSolution& sol = e.gps_solution;
     add(e.antenna_theta_rad * kToDeg);

@@ -17,7 +17,8 @@ std::vector<KeySpec> world_keys() {
       key::choice("gps.source", kFixed, "model", {"model", "rinex"},
                   "the measurements: the receiver model (truth chain), or recorded RINEX 3 files "
                   "(`gps.rinex`; then no `start`, `constellation` or `multipath`, the platform "
-                  "is the ground, and `duration_s`, `sample_time_s` must fit the files)"),
+                  "is the ground, and `duration_s`, `sample_time_s` must fit the files; the "
+                  "receiver model's keys, its noise, clocks, C/N0 and the site, are not used)"),
       key::section("gps.rinex",
                    "`source: rinex`: two antennas' observation files and a "
                    "navigation file (RINEX 3; GPS L1 by default, other systems "
@@ -37,8 +38,10 @@ std::vector<KeySpec> world_keys() {
       key::computed_vector3("gps.rinex.base_position_ecef_m", "m (ECEF)",
                             "the base file's APPROX POSITION XYZ",
                             "where the lines of sight start"),
-      key::computed_number("gps.rinex.reference_heading_deg", "deg", "none: their own mean",
-                           Bounds::any(), "the heading the estimates are judged against"),
+      key::computed_number("gps.rinex.reference_heading_deg", "deg",
+                           "none: the first valid solution's", Bounds::any(),
+                           "the heading the estimates are judged against (without it, σ is about "
+                           "the mean and summary.json's recorded.mean_heading_deg the mean)"),
       key::section("gps.start", "GPS time of t = 0: `date`, or `week` and `tow_s`"),
       allowing(key::text("gps.start.date", KeyDefault::none, "none: `week`, `tow_s`", "",
                          "GPS time of t = 0 as a UTC date (leap seconds applied)"),
