@@ -19,6 +19,7 @@ namespace {
 using rinex::blank;
 using rinex::fail;
 using rinex::field;
+using rinex::shown;
 using rinex::trim;
 
 constexpr std::size_t kFieldWidth = 19;
@@ -39,13 +40,6 @@ int continuation_lines(char system, double version) {
     default:
       return -1;
   }
-}
-
-std::string shown(std::string_view s) {
-  std::string out(trim(s).substr(0, 40));
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
-  return out;
 }
 
 // The GPS record's fields, by line (0: the toc line's af0 af1 af2) and position.

@@ -13,18 +13,12 @@ namespace {
 using rinex::blank;
 using rinex::fail;
 using rinex::field;
+using rinex::shown;
 using rinex::trim;
 
 constexpr std::size_t kObsStart = 3;   // after the satellite's "G05"
 constexpr std::size_t kObsWidth = 16;  // F14.3, LLI, SSI
 constexpr std::size_t kValueWidth = 14;
-
-std::string shown(std::string_view s) {
-  std::string out(trim(s).substr(0, 40));
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
-  return out;
-}
 
 // The header, and the number of observation types of each system ('A'..'Z', -1: none).
 struct Header {

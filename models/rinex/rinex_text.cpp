@@ -129,4 +129,11 @@ WeekTime gps_week_time(int year, int month, int day, int hour, int minute, doubl
   return t;
 }
 
+std::string shown(std::string_view s) {
+  std::string out(trim(s).substr(0, 40));
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+  return out;
+}
+
 }  // namespace gpsatt::rinex

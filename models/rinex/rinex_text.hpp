@@ -27,6 +27,8 @@ class Lines {
 std::string_view field(std::string_view line, std::size_t begin, std::size_t width);
 std::string_view trim(std::string_view s);
 inline bool blank(std::string_view s) { return trim(s).empty(); }
+// A piece of a line for a message: trimmed, at most 40 characters, the unprintable as '?'.
+std::string shown(std::string_view s);
 // The header label, columns 61-80, trimmed.
 inline std::string_view label(std::string_view line) { return trim(field(line, 60, 20)); }
 

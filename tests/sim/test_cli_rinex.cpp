@@ -63,6 +63,23 @@ Files good_files() {
   return {cut(kData + "/base.obs", 0, 5), cut(kData + "/rover.obs", 0, 5), n.str()};
 }
 
+// The shipped nav file's header and the records whose first line `keep` accepts.
+template <class Keep>
+std::string nav_records_where(Keep keep) {
+  std::ostringstream nav;
+  bool header = true, kept = false;
+  for (const std::string& line : lines_of(kData + "/base.nav")) {
+    if (header) {
+      nav << line << '\n';
+      header = line.find("END OF HEADER") == std::string::npos;
+      continue;
+    }
+    if (line[0] != ' ') kept = keep(line);
+    if (kept) nav << line << '\n';
+  }
+  return nav.str();
+}
+
 Result run_with(const Sandbox& box, const Files& f, const std::string& extra = "") {
   box.write("base.obs", f.base);
   box.write("rover.obs", f.rover);
@@ -112,36 +129,14 @@ TEST_CASE(
   {
     Files f = good_files();
     // Only the header and the non-GPS records: no ephemeris for any GPS satellite.
-    std::ostringstream nav;
-    bool header = true, gps = false;
-    for (const std::string& line : lines_of(kData + "/base.nav")) {
-      if (header) {
-        nav << line << '\n';
-        header = line.find("END OF HEADER") == std::string::npos;
-        continue;
-      }
-      if (line[0] != ' ') gps = line[0] == 'G';
-      if (!gps) nav << line << '\n';
-    }
-    f.nav = nav.str();
+    f.nav = nav_records_where([](const std::string& first) { return first[0] != 'G'; });
     cases.push_back({"a nav file without GPS records", f, "",
                      ": error: the file has no GPS navigation records"});
   }
   {
     Files f = good_files();
     // Only G06's record, a satellite neither receiver observed.
-    std::ostringstream nav;
-    bool header = true, keep = false;
-    for (const std::string& line : lines_of(kData + "/base.nav")) {
-      if (header) {
-        nav << line << '\n';
-        header = line.find("END OF HEADER") == std::string::npos;
-        continue;
-      }
-      if (line[0] != ' ') keep = line.rfind("G06", 0) == 0;
-      if (keep) nav << line << '\n';
-    }
-    f.nav = nav.str();
+    f.nav = nav_records_where([](const std::string& first) { return first.rfind("G06", 0) == 0; });
     cases.push_back({"a nav file without the satellites observed", f, "",
                      "nav.rnx: error: no healthy GPS ephemeris within 4 h for any satellite"});
   }
