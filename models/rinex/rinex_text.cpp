@@ -54,15 +54,6 @@ bool parse_number(std::string_view text, double& value) {
   return r.ec == std::errc() && r.ptr == buffer + text.size() && std::isfinite(value);
 }
 
-namespace {
-std::string shown(std::string_view text) {
-  std::string s(trim(text).substr(0, 40));
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
-  return s;
-}
-}  // namespace
-
 double number(std::string_view text, const std::string& origin, int line, std::string_view what) {
   double value = 0.0;
   if (!parse_number(text, value))
