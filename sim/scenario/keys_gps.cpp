@@ -14,11 +14,13 @@ std::vector<KeySpec> world_keys() {
   const AntennaParams antennas;
   return {
       key::section("gps", "runs the GPS chain; `multipath` and `receiver` need it"),
-      key::choice("gps.source", kFixed, "model", {"model", "rinex"},
-                  "the measurements: the receiver model (truth chain), or recorded RINEX 3 files "
-                  "(`gps.rinex`; then no `start`, `constellation` or `multipath`, the platform "
-                  "is the ground, and `duration_s`, `sample_time_s` must fit the files; the "
-                  "receiver model's keys, its noise, clocks, C/N0 and the site, are not used)"),
+      key::choice(
+          "gps.source", kFixed, "model", {"model", "rinex"},
+          "the measurements: the receiver model (truth chain), or recorded RINEX 3 files "
+          "(`gps.rinex`; then no `start`, `constellation` or `multipath`, the platform "
+          "is the ground, and `duration_s`, `sample_time_s` must fit the files; the "
+          "receiver model's keys, its noise, clocks, C/N0, line bias and the site, are unknown "
+          "keys there)"),
       key::section("gps.rinex",
                    "`source: rinex`: two antennas' observation files and a "
                    "navigation file (RINEX 3; GPS L1 by default, other systems "

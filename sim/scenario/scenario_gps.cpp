@@ -239,10 +239,12 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     if (type == "ground") {
       g.platform.kind = PlatformParams::Kind::ground;
       // The ESTEC GPS test facility, Noordwijk.
-      g.platform.site.latitude_rad = p.number("latitude_deg") * kDeg;
-      g.platform.site.longitude_rad = p.number("longitude_deg") * kDeg;
-      g.platform.site.height_m = p.number("height_m");
-      g.platform.table_height_m = p.number("table_height_m");
+      if (!recorded) {  // recorded: the site is the base antenna's (below)
+        g.platform.site.latitude_rad = p.number("latitude_deg") * kDeg;
+        g.platform.site.longitude_rad = p.number("longitude_deg") * kDeg;
+        g.platform.site.height_m = p.number("height_m");
+        g.platform.table_height_m = p.number("table_height_m");
+      }
       g.mount.heading_rad = p.number("heading_deg") * kDeg;
       g.mount.inner_tilt_rad = p.number("inner_tilt_deg") * kDeg;
       g.mount.axis =
@@ -272,9 +274,11 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     if (g.antennas.baseline_body().norm() < 1e-3)
       a.fail("antenna2_m", "the baseline must be longer than 1 mm");
     g.antennas.elevation_mask_rad = a.number("elevation_mask_deg") * kDeg;
-    g.antennas.cn0_zenith_dbhz = a.number("cn0_zenith_dbhz");
-    g.antennas.gain_roll_off_db = a.number("gain_roll_off_db");
-    g.antennas.line_bias_m = a.number("line_bias_mm") * 1e-3;
+    if (!recorded) {  // the receiver model's (recorded data: in the files)
+      g.antennas.cn0_zenith_dbhz = a.number("cn0_zenith_dbhz");
+      g.antennas.gain_roll_off_db = a.number("gain_roll_off_db");
+      g.antennas.line_bias_m = a.number("line_bias_mm") * 1e-3;
+    }
     a.finish();
   }
   gps.finish();
@@ -287,17 +291,19 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
   }
 
   MapReader r = top.map("receiver");
-  g.receiver.phase_noise_std_m = r.number("phase_noise_std_mm") * 1e-3;
-  g.receiver.cn0_noise_std_db = r.number("cn0_noise_std_db");
-  g.receiver.cn0_resolution_db = r.number("cn0_resolution_db");
-  g.receiver.cycle_slip_probability = r.number("cycle_slip_probability");
   g.receiver.channels = static_cast<int>(r.integer("channels"));
-  g.receiver.code_noise_std_m = r.number("code_noise_std_m");
-  g.receiver.clock.clocks =
-      r.choice("clocks") == "shared" ? ReceiverClocks::shared : ReceiverClocks::separate;
-  g.receiver.clock.offset_s = r.number("clock_offset_s");
-  g.receiver.clock.drift_s_per_s = r.number("clock_drift_s_per_s");
-  g.receiver.clock.random_walk_s_per_sqrt_s = r.number("clock_random_walk_s_per_sqrt_s");
+  if (!recorded) {  // the receiver model's own keys (recorded data: unknown keys there)
+    g.receiver.phase_noise_std_m = r.number("phase_noise_std_mm") * 1e-3;
+    g.receiver.cn0_noise_std_db = r.number("cn0_noise_std_db");
+    g.receiver.cn0_resolution_db = r.number("cn0_resolution_db");
+    g.receiver.cycle_slip_probability = r.number("cycle_slip_probability");
+    g.receiver.code_noise_std_m = r.number("code_noise_std_m");
+    g.receiver.clock.clocks =
+        r.choice("clocks") == "shared" ? ReceiverClocks::shared : ReceiverClocks::separate;
+    g.receiver.clock.offset_s = r.number("clock_offset_s");
+    g.receiver.clock.drift_s_per_s = r.number("clock_drift_s_per_s");
+    g.receiver.clock.random_walk_s_per_sqrt_s = r.number("clock_random_walk_s_per_sqrt_s");
+  }
   // The software is configured for the receivers it runs on (configuration, not truth): with
   // two clocks, their difference is its unknown each epoch, as on recorded data.
   if (!recorded && g.receiver.clock.clocks == ReceiverClocks::separate)
