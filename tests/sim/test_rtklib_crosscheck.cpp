@@ -41,6 +41,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 struct Geometry {
   bool leo = false;
   double heading_deg = 0.0;
+  bool epoch_bias = false;  // separate clocks: gpsatt's LS has a common offset unknown too
 };
 
 std::string leo_yaml() {
@@ -50,14 +51,15 @@ std::string leo_yaml() {
          "multipath: []\noutput: {rinex: true}\n";
 }
 
-std::string facility_yaml(bool multipath) {
+std::string facility_yaml(bool multipath, const std::string& receiver = "") {
   return std::string("name: rtklib_facility\nseed: 1\nduration_s: 600\n") +
          "controller: {reference: {type: constant, value_deg: 20}}\n"
          "gps:\n  start: {date: \"2020-01-01T00:00:00\"}\n  constellation: {source: builtin}\n"
          "  platform: {type: ground, attitude: reference, heading_deg: 30}\n"
          "  antennas: {line_bias_mm: 12}\n" +
          (multipath ? "multipath: [{type: preset, name: estec_facility}]\n" : "multipath: []\n") +
-         "receiver: {software: {line_bias: {mode: known, known_mm: 12}}}\n"
+         "receiver: {" + receiver +
+         "software: {line_bias: {mode: known, known_mm: 12}}}\n"
          "output: {rinex: true}\n";
 }
 
@@ -199,7 +201,8 @@ Figures crosscheck(const std::string& yaml, const Geometry& geometry, const fs::
     // The noise alone would give RTKLIB the covariance σ² (GᵀG)⁻¹ of G = [s_jᵀ 1] over the
     // satellites above its 10 deg mask (equal weights; RTKLIB weights by elevation).
     Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
-    double gpsatt_information = 0.0;
+    double gpsatt_information = 0.0, gpsatt_sum = 0.0;
+    int gpsatt_fixed = 0;
     const Eigen::Vector3d db_dtheta =
         (true_baseline(geometry, theta + 1e-4) - true_baseline(geometry, theta - 1e-4)) /
         (2e-4 * kDeg);
@@ -209,8 +212,15 @@ Figures crosscheck(const std::string& yaml, const Geometry& geometry, const fs::
         g << l.s, 1.0;
         normal += g * g.transpose();
       }
-      if (l.fixed) gpsatt_information += std::pow(db_dtheta.dot(l.s), 2);
+      if (l.fixed) {
+        gpsatt_information += std::pow(db_dtheta.dot(l.s), 2);
+        gpsatt_sum += db_dtheta.dot(l.s);
+        ++gpsatt_fixed;
+      }
     }
+    // With a common offset unknown, θ's information is what the offset leaves: Σh² − (Σh)²/n.
+    if (geometry.epoch_bias && gpsatt_fixed > 0)
+      gpsatt_information -= gpsatt_sum * gpsatt_sum / gpsatt_fixed;
     const Eigen::Matrix3d cov = sigma_m * sigma_m * normal.inverse().topLeftCorner<3, 3>();
     const auto var = [&](const Eigen::Vector3d& g) { return g.dot(cov * g); };
     f.predicted_heading_var.add(var(gradient(heading, truth)));
@@ -270,6 +280,20 @@ TEST_CASE("RTKLIB's moving-base baseline from the RINEX files: receiver noise on
   gpsatt::test::TempDir dir("gpsatt-rtklib");
   const Figures f = crosscheck(facility_yaml(false), {false, 30.0}, dir.path());
   print("noise only", f);
+  check_noise_only(f);
+}
+
+TEST_CASE("RTKLIB's moving-base baseline from two receivers' files (separate clocks)", "[rtklib]") {
+  // The antennas' clocks 0.2 ms apart and drifting: the files carry the clock difference and
+  // the sampling offset it causes (up to 0.8 cycles per satellite), which RTKLIB resolves from
+  // each receiver's own position solution and gpsatt's software from its epoch bias (the
+  // record carries the common term only). RTKLIB must do as well as with one clock, and gpsatt
+  // as its LS with the offset unknown predicts (a larger σ: on a tilted table the offset and θ
+  // move the phases alike).
+  gpsatt::test::TempDir dir("gpsatt-rtklib-clocks");
+  const Figures f =
+      crosscheck(facility_yaml(false, "clocks: separate, "), {false, 30.0, true}, dir.path());
+  print("noise only, separate clocks", f);
   check_noise_only(f);
 }
 
