@@ -29,7 +29,7 @@ constexpr double kRtklibLengthM = 0.98885;
 
 }  // namespace
 
-TEST_CASE("recorded data: the heading agrees with RTKLIB's within 0.05 deg, its σ no worse") {
+TEST_CASE("recorded data: the heading agrees with RTKLIB's within 0.005 deg, its σ no worse") {
   const auto s = gpsatt::test::summary_of_file(kScenario, {});
   const auto& r = s.at("recorded");
   CHECK(r.at("epochs_replayed").get<int>() == 301);
