@@ -108,7 +108,17 @@ void RecordedGpsSource::measure(TimeNs t_ns, GpsMeasurements& out) {
     const RinexObsEpoch& e = base_epochs[static_cast<std::size_t>(common[n][0])];
     return seconds_between(data_->start_week, data_->start_tow_s, e.week, e.tow_s);
   };
-  while (next_ < common.size() && time_of(next_) < t_s - 1e-6) ++next_;
+  // Epochs passed over (a sample time of several intervals) pass on their loss-of-lock flags.
+  while (next_ < common.size() && time_of(next_) < t_s - 1e-6) {
+    for (const RinexObsEpoch* e :
+         {&base_epochs[static_cast<std::size_t>(common[next_][0])],
+          &data_->rover.epochs[static_cast<std::size_t>(common[next_][1])]}) {
+      for (const RinexSatelliteObs& o : e->gps)
+        if (o.prn >= 1 && o.prn <= 32 && ((o.phase_lli & 1) != 0 || e->flag == 1))
+          tracks_[static_cast<std::size_t>(o.prn)].lli_pending = true;
+    }
+    ++next_;
+  }
   if (next_ >= common.size() || std::abs(time_of(next_) - t_s) > 1e-6) {
     ++counts_.missing_epochs;
     for (Track& track : tracks_) track.present = false;
@@ -175,7 +185,8 @@ void RecordedGpsSource::measure(TimeNs t_ns, GpsMeasurements& out) {
     // The record's phase has the opposite sign to RINEX's (which grows with the range): its
     // antenna 1 − antenna 2 is L_rover − L_base.
     const double raw = orv.phase_cycles - ob.phase_cycles;
-    const bool lli = ((ob.phase_lli | orv.phase_lli) & 1) != 0;
+    const bool lli = ((ob.phase_lli | orv.phase_lli) & 1) != 0 || track.lli_pending;
+    track.lli_pending = false;
     if (!track.present || lli) {
       if (track.present && lli) ++counts_.lli_restarts;
       ++track.pass;

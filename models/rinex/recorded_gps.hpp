@@ -100,6 +100,7 @@ class RecordedGpsSource {
     bool present = false;  // in the previous common epoch's record
     std::uint32_t pass = 0;
     double offset_cycles = 0.0;  // the whole cycles taken out over this pass
+    bool lli_pending = false;    // a loss of lock in an epoch the samples passed over
   };
   struct Candidate {
     GpsObservation observation;

@@ -251,3 +251,13 @@ TEST_CASE("gpsatt's own RINEX read back: a static pair's heading as the syntheti
   CHECK(replay.at("recorded").at("max_clock_difference_s").get<double>() ==
         Approx(2e-4).margin(1e-5));
 }
+
+TEST_CASE("recorded data at 30 s: an LLI flag in an epoch passed over still restarts the pass") {
+  const gpsatt::test::TempDir dir("gpsatt-lli30");
+  const std::string yaml = edited_copy(dir.path(), 61, [](int epoch, std::string& line) {
+    if (epoch == 31 && line.rfind("G05", 0) == 0) line[kL1cColumn + 14] = '1';
+  });
+  const auto s = gpsatt::test::summary_of_file(yaml, {"estimators=[]", "sample_time_s=30"});
+  CHECK(s.at("recorded").at("epochs_replayed").get<int>() == 3);
+  CHECK(s.at("recorded").at("lli_restarts").get<int>() == 1);
+}
