@@ -47,6 +47,7 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
   // HᵀH for h = (∂pred/∂θ, 1): [n00 n01; n01 used] (the bias column only with the bias).
   double n00 = 0.0, n01 = 0.0;
   int used = 0;
+  double weight_sum = 0.0;  // Σ w over the fixed observations (the bias column's HᵀWH entry)
   // Newton from the previous attitude: the Gauss–Newton matrix HᵀH plus the residuals'
   // curvature Σ r (a cos θ + b sin θ), so convergence stays quadratic with multipath in the
   // residuals (Gauss–Newton alone converges only linearly then, by their share of the
@@ -59,7 +60,7 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
     double r0 = 0.0, r1 = 0.0, curvature = 0.0;
     n00 = n01 = 0.0;
     used = 0;
-    double weight_sum = 0.0;
+    weight_sum = 0.0;
     for (int j = 0; j < gps.count; ++j) {
       if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
       const PhaseModel& m = models_[static_cast<std::size_t>(j)];
@@ -90,10 +91,6 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
     newton_00_ = m00;
     if (std::abs(delta_theta) < 1e-10) break;
   }
-  double weight_sum = 0.0;
-  for (int j = 0; j < gps.count; ++j)
-    if (solution_.fixed[static_cast<std::size_t>(j)])
-      weight_sum += weights_[static_cast<std::size_t>(j)];
   const double n11 = with_bias ? weight_sum : 1.0;
   const double variance = n11 / (n00 * n11 - n01 * n01);  // (HᵀWH)⁻¹ for θ
   normal_00_ = n00;

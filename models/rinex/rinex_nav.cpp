@@ -16,11 +16,7 @@
 namespace gpsatt {
 namespace {
 
-using rinex::blank;
-using rinex::fail;
-using rinex::field;
-using rinex::shown;
-using rinex::trim;
+using namespace rinex;  // the readers' shared text helpers (rinex_text.hpp)
 
 constexpr std::size_t kFieldWidth = 19;
 constexpr int kGpsLines = 7;

@@ -10,11 +10,7 @@
 namespace gpsatt {
 namespace {
 
-using rinex::blank;
-using rinex::fail;
-using rinex::field;
-using rinex::shown;
-using rinex::trim;
+using namespace rinex;  // the readers' shared text helpers (rinex_text.hpp)
 
 constexpr std::size_t kObsStart = 3;   // after the satellite's "G05"
 constexpr std::size_t kObsWidth = 16;  // F14.3, LLI, SSI

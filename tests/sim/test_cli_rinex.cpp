@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli_sandbox.hpp"
+#include "real_rinex.hpp"
 
 using gpsatt::test::Result;
 using gpsatt::test::Sandbox;
@@ -15,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kData = std::string(GPSATT_SOURCE_DIR) + "/tests/data/real/static_1m_2024-06-24";
+const std::string& kData = gpsatt::test::kRealData;
 
 std::vector<std::string> lines_of(const std::string& path) {
   std::ifstream f(path);
@@ -24,23 +25,7 @@ std::vector<std::string> lines_of(const std::string& path) {
   return lines;
 }
 
-// The header and the epochs [first, first + count) of an observation file, as text.
-std::string cut(const std::string& path, int first, int count) {
-  const auto lines = lines_of(path);
-  std::ostringstream out;
-  int epoch = -1;
-  bool header = true;
-  for (const std::string& line : lines) {
-    if (header) {
-      out << line << '\n';
-      header = line.find("END OF HEADER") == std::string::npos;
-      continue;
-    }
-    if (!line.empty() && line[0] == '>') ++epoch;
-    if (epoch >= first && epoch < first + count) out << line << '\n';
-  }
-  return out.str();
-}
+using gpsatt::test::rinex_epochs;
 
 // A scenario on the sandbox's base.obs, rover.obs and nav.rnx (copied from the shipped data
 // unless written by the test).
@@ -60,7 +45,8 @@ Files good_files() {
   std::ifstream nav(kData + "/base.nav");
   std::stringstream n;
   n << nav.rdbuf();
-  return {cut(kData + "/base.obs", 0, 5), cut(kData + "/rover.obs", 0, 5), n.str()};
+  return {rinex_epochs(kData + "/base.obs", 0, 5), rinex_epochs(kData + "/rover.obs", 0, 5),
+          n.str()};
 }
 
 // The shipped nav file's header and the records whose first line `keep` accepts.
@@ -117,7 +103,7 @@ TEST_CASE(
                    "have no L9X (the carrier phase code)"});
   {
     Files f = good_files();
-    f.rover = cut(kData + "/rover.obs", 10, 3);
+    f.rover = rinex_epochs(kData + "/rover.obs", 10, 3);
     cases.push_back(
         {"two files with no common epoch", f, "", "rover.obs:42: error: no epoch in common"});
   }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../temp_dir.hpp"
+#include "real_rinex.hpp"
 #include "run_summary.hpp"
 #include "sim/engine/run.hpp"
 #include "sim/scenario/scenario_loader.hpp"
@@ -97,7 +98,7 @@ TEST_CASE("recorded data: RTKLIB run now on the same files agrees with gpsatt") 
   // rnx2rtkp (Debian's rtklib, installed by scripts/setup; missing, the test fails) in moving-
   // base mode prints the rover's position relative to the base, E N U (m), per epoch.
   const gpsatt::test::TempDir dir("gpsatt-rtklib");
-  const std::string data = std::string(GPSATT_SOURCE_DIR) + "/tests/data/real/static_1m_2024-06-24";
+  const std::string& data = gpsatt::test::kRealData;
   const std::string pos = (dir.path() / "mb.pos").string();
   const std::string command = "rnx2rtkp -k " + std::string(GPSATT_SOURCE_DIR) +
                               "/tests/reference/rtklib_gps_l1.conf -p 4 -f 1 -a -t " + data +
@@ -142,20 +143,10 @@ namespace {
 // (its epoch index and the line), written into `dir` with a scenario on them.
 template <class Edit>
 std::string edited_copy(const std::filesystem::path& dir, int epochs, Edit edit) {
-  const std::string data = std::string(GPSATT_SOURCE_DIR) + "/tests/data/real/static_1m_2024-06-24";
-  for (const char* name : {"base.obs", "rover.obs"}) {
-    std::ifstream in(data + "/" + name);
-    std::ofstream out(dir / name);
-    bool header = true;
-    int epoch = -1;
-    for (std::string line; std::getline(in, line);) {
-      if (!header && !line.empty() && line[0] == '>') ++epoch;
-      if (!header && epoch >= epochs) break;
-      if (!header && std::string(name) == "rover.obs" && line.rfind('G', 0) == 0) edit(epoch, line);
-      out << line << '\n';
-      if (line.find("END OF HEADER") != std::string::npos) header = false;
-    }
-  }
+  const std::string& data = gpsatt::test::kRealData;
+  std::ofstream(dir / "base.obs") << gpsatt::test::rinex_epochs(data + "/base.obs", 0, epochs);
+  std::ofstream(dir / "rover.obs")
+      << gpsatt::test::rinex_epochs(data + "/rover.obs", 0, epochs, edit);
   std::filesystem::copy_file(data + "/base.nav", dir / "base.nav");
   std::ifstream in(kScenario);
   std::stringstream text;
