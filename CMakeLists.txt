@@ -86,6 +86,7 @@ add_library(gpsatt_estimators STATIC
   estimators/multipath_table.cpp
   estimators/snr_compensation.cpp
   estimators/snr_derivative.cpp
+  estimators/snr_reflector_model.cpp
   estimators/snr_regression.cpp)
 target_link_libraries(gpsatt_estimators PUBLIC gpsatt_record Eigen3::Eigen
                       PRIVATE gpsatt_warnings ${FFTW3_LIBRARY})

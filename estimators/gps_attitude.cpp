@@ -27,7 +27,11 @@ GpsAttitudeSolver::GpsAttitudeSolver(const GpsAttitudeConfig& config)
       w_(body_from_table(config.mount).transpose() * config.baseline_body),
       tilt_(body_from_table(config.mount)),
       resolver_(config.ambiguity) {
-  if (config.snr.enabled) snr_.emplace(config.snr);
+  if (config.snr.enabled && config.snr.method == SnrMethod::regions) snr_.emplace(config.snr);
+  if (config.snr.enabled && config.snr.method == SnrMethod::reflector_model) {
+    reflector_.emplace(config.snr.reflector, config.baseline_body);
+    reflector_attitude_ = AngleTracker(config.snr.reflector.attitude_smoothing_s);
+  }
 }
 
 void GpsAttitudeSolver::survey(const MeasurementRecord& record) {
@@ -277,7 +281,31 @@ void GpsAttitudeSolver::compensate_lut(const GpsMeasurements& gps, double bias, 
 void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, double first_bias,
                                        double& theta) {
   const int n = gps.count;
-  const int corrected = snr_->correct(gps, solution_.fixed, solution_.snr);
+  int corrected = 0;
+  if (reflector_) {
+    // The lines of sight in the body frame, at the attitude before the compensation through
+    // the tracker (the known one on a fixed table).
+    const double at = config_.attitude_known ? config_.survey_theta_rad
+                                             : reflector_attitude_.predict(t_s_, theta);
+    const Eigen::Matrix3d body_from_reference = tilt_ * frame_rotation_y(at) * heading_;
+    std::array<Eigen::Vector3d, kMaxTrackedSatellites> s_body;
+    s_body.fill(Eigen::Vector3d::Zero());
+    for (int j = 0; j < n; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      s_body[jj] = body_from_reference * gps.observations[jj].line_of_sight;
+    }
+    corrected = reflector_->update(t_s_, gps, s_body, solution_.fixed, reflector_out_);
+    solution_.snr_fits = static_cast<int>(reflector_->fits().size());
+    if (!reflector_->fits().empty()) solution_.snr_fit = reflector_->fits().back();
+    for (int j = 0; j < n; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      solution_.snr[jj] = SnrObservation{};
+      solution_.snr[jj].reflector = reflector_out_[jj];
+      solution_.snr[jj].correction_cycles = reflector_out_[jj].correction_cycles;
+    }
+  } else {
+    corrected = snr_->correct(gps, solution_.fixed, solution_.snr);
+  }
   const auto uncompensated = solution_.corrected_phase_cycles;
   // What the regressions learn (below): each satellite's phase before the SNR correction (after
   // the table's) against the attitude before it, so that no correction feeds back into the
@@ -314,7 +342,9 @@ void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, 
     // The reported corrected phases stay those before compensation.
     solution_.corrected_phase_cycles = uncompensated;
   }
-  if (!snr_->learns()) return;
+  // The reflector model's attitude tracker learns the compensated attitude.
+  if (reflector_) reflector_attitude_.update(t_s_, theta);
+  if (!snr_ || !snr_->learns()) return;
   // The residuals and the geometry at the attitude before the SNR correction, N = HᵀH formed
   // from the same partials (the solver's own normal matrix is that of its last solution,
   // the compensated one), so that P = I − H N⁻¹ Hᵀ is the projection these residuals are in.
@@ -348,6 +378,7 @@ void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, 
 const GpsAttitudeSolution& GpsAttitudeSolver::update(const MeasurementRecord& record) {
   const GpsMeasurements& gps = record.gps;
   const double t_s = to_seconds(record.t_ns);
+  t_s_ = t_s;
   begin_epoch(gps, t_s);
   const bool surveying =
       config_.line_bias_mode == LineBiasMode::self_survey && t_s < config_.survey_duration_s;
@@ -491,7 +522,8 @@ void GpsAttitudeSolver::compensate_multipath(const GpsMeasurements& gps, double 
   if (config_.lut.table && !config_.three_dimensional && !surveying) {
     compensate_lut(gps, bias, theta);
   }
-  if (snr_ && !config_.three_dimensional) compensate_snr(gps, bias, first_bias, theta);
+  if ((snr_ || reflector_) && !config_.three_dimensional)
+    compensate_snr(gps, bias, first_bias, theta);
 }
 
 const GpsAttitudeSolution& GpsAttitudeSolver::accept(double theta, bool surveying) {

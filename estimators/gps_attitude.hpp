@@ -107,7 +107,8 @@ struct GpsAttitudeSolution {
   double residual_rms_cycles = 0.0;
   double line_bias_cycles = 0.0;  // the bias the software applies (survey + LS)
   bool cold_search = false;       // this epoch ran the full search
-  // The 3-D solution's baseline b = r1 − r2 (antenna 1 − antenna 2) in the reference frame (m; zero otherwise).
+  // The 3-D solution's baseline b = r1 − r2 (antenna 1 − antenna 2) in the reference frame (m; zero
+  // otherwise).
   Eigen::Vector3d baseline_m = Eigen::Vector3d::Zero();
   // Per observation of the record, index for index: fixed or not, the integer the software
   // adds, and its corrected phase Δφ + m − bias (cycles).
@@ -136,6 +137,9 @@ struct GpsAttitudeSolution {
   // its derivative, the region, the fit and the correction subtracted; the number corrected.
   std::array<SnrObservation, kMaxTrackedSatellites> snr{};
   int snr_corrected = 0;
+  // method reflector_model: the fits so far and the last one's report.
+  int snr_fits = 0;
+  ReflectorFitReport snr_fit;
 };
 
 class GpsAttitudeSolver {
@@ -173,7 +177,11 @@ class GpsAttitudeSolver {
                  double& elevation, double& d_azimuth, double& d_elevation) const;
 
   GpsAttitudeConfig config_;
-  std::optional<SnrCompensator> snr_;
+  std::optional<SnrCompensator> snr_;              // method: regions
+  std::optional<ReflectorCompensator> reflector_;  // method: reflector_model
+  AngleTracker reflector_attitude_{0.0};           // its attitude
+  std::array<ReflectorPrediction, kMaxTrackedSatellites> reflector_out_{};
+  double t_s_ = 0.0;  // this epoch's
   double baseline_length_;
   Eigen::Matrix3d heading_;  // R_z(heading) · A (table_from_reference)
   Eigen::Vector3d w_;        // body_from_tableᵀ b_body

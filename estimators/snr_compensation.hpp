@@ -15,6 +15,7 @@
 
 #include "estimators/enum_names.hpp"
 #include "estimators/snr_derivative.hpp"
+#include "estimators/snr_reflector_model.hpp"
 #include "estimators/snr_regression.hpp"
 #include "models/measurement_record.hpp"
 
@@ -32,6 +33,11 @@ inline constexpr std::array<EnumName<SnrRegression>, 2> kSnrRegressionNames = {
 
 struct SnrConfig {
   bool enabled = false;
+  // `regions`: the derivative of the differential amplitude, with the paper's fixed scaling or
+  // the automatic regions (the keys below); `reflector_model`: a sky-wide model of the
+  // reflectors fitted to both antennas' C/N0 (snr_reflector_model.hpp; its keys in `reflector`).
+  SnrMethod method = SnrMethod::regions;
+  ReflectorModelConfig reflector;
   SnrScaling scaling = SnrScaling::automatic;
   SnrDerivative derivative = SnrDerivative::kalman;
   // The derivative: the Kalman differentiator's order and driving density ((√Hz)² s⁻⁵ for
@@ -112,6 +118,8 @@ struct SnrObservation {
   // The residual the regression learned from this epoch (NaN: none), cycles.
   double residual_cycles = std::numeric_limits<double>::quiet_NaN();
   bool elevation_rising = false;
+  // method: reflector_model: what the reflector model made of it.
+  ReflectorPrediction reflector;
 };
 
 // The per-satellite pipeline in the receiver software, by PRN. Each epoch: observe() on every

@@ -28,6 +28,7 @@ add_executable(test_estimators
   estimators/test_multipath_table.cpp
   estimators/test_snr_compensation.cpp
   estimators/test_snr_derivative.cpp
+  estimators/test_snr_reflector_model.cpp
   estimators/test_snr_regression.cpp)
 target_link_libraries(test_estimators PRIVATE gpsatt_test_main gpsatt_estimators gpsatt_warnings)
 

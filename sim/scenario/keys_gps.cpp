@@ -267,12 +267,19 @@ std::vector<KeySpec> software_lut_keys() {
 
 std::vector<KeySpec> snr_keys() {
   const SnrConfig snr;
+  const ReflectorModelConfig& r = snr.reflector;
   const std::string p = "receiver.software.snr.";
+  const std::string q = p + "reflector.";
   return {
       key::section("receiver.software.snr", "SNR compensation (see its section in the README)"),
       key::flag(p + "enabled", snr.enabled,
                 "SNR compensation before the LS attitude (after the table where there is one). "
                 "Single-axis solution only"),
+      key::choice(p + "method", kFixed, name_of(kSnrMethodNames, snr.method),
+                  names_of(kSnrMethodNames),
+                  "the derivative of the differential amplitude (the paper's, with the keys "
+                  "below), or a model of the reflectors fitted to both antennas' C/N0 "
+                  "(`reflector.*`)"),
       key::choice(p + "scaling", kFixed, name_of(kSnrScalingNames, snr.scaling),
                   names_of(kSnrScalingNames),
                   "the per-satellite regression with regions, or the paper's ±`k_abs` "
@@ -333,6 +340,55 @@ std::vector<KeySpec> snr_keys() {
       key::flag(p + "compensate_offset", snr.compensate_offset,
                 "in R2, subtract the fitted offset too (lowers each satellite's multipath a "
                 "little more, but worsens the LS attitude)"),
+      key::section("receiver.software.snr.reflector", "`method: reflector_model`"),
+      key::computed_number(q + "gain_roll_off_db", "dB", "`gps.antennas.gain_roll_off_db`",
+                           Bounds::non_negative(),
+                           "the antenna's gain roll-off the software assumes (its data sheet)"),
+      key::number(q + "decimation_s", "s", r.decimation_s, Bounds::positive(),
+                  "each satellite's C/N0 and direction averaged over this for the fit"),
+      key::number(q + "window_s", "s", r.window_s, Bounds::positive(),
+                  "the fit's window: the samples of the last so many seconds"),
+      key::number(q + "first_fit_s", "s", r.first_fit_s, Bounds::positive(),
+                  "the first fit, after the first epoch; the interval to the next doubles "
+                  "after each fit up to `refit_interval_s`"),
+      key::number(q + "refit_interval_s", "s", r.refit_interval_s, Bounds::positive(),
+                  "the longest interval between refits"),
+      key::number(q + "extent_m", "m", r.extent_m, Bounds::closed(0.5, 20.0),
+                  "the search grid for a new reflector: ± this about each antenna"),
+      key::number(q + "grid_step_m", "m", r.grid_step_m, Bounds::closed(0.02, 1.0),
+                  "its step (the cells, (2 extent / step + 1)³, are at most 101³)"),
+      key::integer(q + "discovery_samples", "samples", r.discovery_samples,
+                   Bounds::closed(100, 100000), "the search's samples at most (evenly spaced)"),
+      key::integer(q + "segment_samples", "samples", r.segment_samples, Bounds::closed(5, 10000),
+                   "the search's coarse stage sums a satellite pass coherently over at most so "
+                   "many consecutive samples"),
+      key::integer(q + "candidates", "", r.candidates, Bounds::closed(1, 20),
+                   "the coarse stage's best peaks of each kind the fine stage searches around"),
+      key::integer(q + "max_reflectors", "", r.max_reflectors, Bounds::closed(1, 8),
+                   "reflectors in the model at most"),
+      key::number(q + "min_gain", "", r.min_gain, Bounds::closed(0.0, 1.0),
+                  "a new reflector is kept when it explains this share of the de-trended C/N0 "
+                  "variance"),
+      key::number(q + "holdout_share", "", r.holdout_share, Bounds::closed(0.05, 0.5),
+                  "the window's last share, held out to validate the model"),
+      key::number(q + "min_validation", "", r.min_validation, Bounds::closed(0.0, 1.0),
+                  "published only if it explains this share of the held-out de-trended C/N0 "
+                  "variance"),
+      key::number(q + "max_coefficient", "", r.max_coefficient, Bounds::open(0.0, 1.0),
+                  "a model with a larger reflection coefficient is not published"),
+      key::number(q + "attitude_smoothing_s", "s", r.attitude_smoothing_s, Bounds::non_negative(),
+                  "the lines of sight are turned into the body frame at the LS attitude through a "
+                  "fading-memory tracker of this memory (0: the epoch's own)"),
+      key::number(q + "gate_time_constant_s", "s", r.gate_time_constant_s, Bounds::positive(),
+                  "the per-satellite gate's memory"),
+      key::number(q + "gate_min_explained", "", r.gate_min_explained, Bounds::closed(-1.0, 1.0),
+                  "a satellite is corrected while the share of its predicted C/N0 deviation "
+                  "that the measured one bears out is above this"),
+      key::number(q + "gate_floor_db", "dB", r.gate_floor_db, Bounds::non_negative(),
+                  "added to the predicted deviation in the gate's share (per antenna): weaker "
+                  "predictions are not corrected"),
+      key::integer(q + "gate_min_samples", "epochs", r.gate_min_samples, Bounds::closed(1, 100000),
+                   "epochs of a pass before it is corrected"),
   };
 }
 

@@ -356,6 +356,38 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
       // Each key's default is SnrConfig's own, through the key table.
       SnrConfig& t = c.snr;
       t.enabled = m.flag("enabled");
+      t.method = m.enum_choice("method", kSnrMethodNames);
+      {
+        MapReader rm = m.map("reflector");
+        ReflectorModelConfig& f = t.reflector;
+        f.gain_roll_off_db = rm.number("gain_roll_off_db", g.antennas.gain_roll_off_db);
+        f.decimation_s = rm.number("decimation_s");
+        f.window_s = rm.number("window_s");
+        f.first_fit_s = rm.number("first_fit_s");
+        f.refit_interval_s = rm.number("refit_interval_s");
+        f.extent_m = rm.number("extent_m");
+        f.grid_step_m = rm.number("grid_step_m");
+        if (2.0 * f.extent_m / f.grid_step_m + 1.0 > 101.0)
+          rm.fail("grid_step_m",
+                  "the grid would have more than 101 cells a side (2 extent_m / "
+                  "grid_step_m + 1)");
+        f.discovery_samples = static_cast<int>(rm.integer("discovery_samples"));
+        f.segment_samples = static_cast<int>(rm.integer("segment_samples"));
+        f.candidates = static_cast<int>(rm.integer("candidates"));
+        f.attitude_smoothing_s = rm.number("attitude_smoothing_s");
+        f.max_reflectors = static_cast<int>(rm.integer("max_reflectors"));
+        f.min_gain = rm.number("min_gain");
+        f.holdout_share = rm.number("holdout_share");
+        f.min_validation = rm.number("min_validation");
+        f.max_coefficient = rm.number("max_coefficient");
+        f.gate_time_constant_s = rm.number("gate_time_constant_s");
+        f.gate_floor_db = rm.number("gate_floor_db");
+        f.gate_min_explained = rm.number("gate_min_explained");
+        f.gate_min_samples = static_cast<int>(rm.integer("gate_min_samples"));
+        if (f.window_s < 4.0 * f.decimation_s)
+          rm.fail("window_s", "must hold at least four samples (4 decimation_s)");
+        rm.finish();
+      }
       t.scaling = m.enum_choice("scaling", kSnrScalingNames);
       t.derivative = m.enum_choice("derivative", kSnrDerivativeNames);
       t.kalman_order = static_cast<int>(m.integer("kalman_order"));

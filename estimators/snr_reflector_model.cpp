@@ -1,0 +1,755 @@
+#include "estimators/snr_reflector_model.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace gpsatt {
+namespace {
+
+constexpr double kLnAmplitudePerDb = 0.11512925464970229;  // ln 10 / 20
+constexpr double kTwoPiOverLambda = 2.0 * std::numbers::pi / kL1WavelengthM;
+constexpr std::size_t kPrnSlots = 64;
+
+std::complex<double> phasor(double magnitude, double delta_m) {
+  const double x = kTwoPiOverLambda * delta_m;
+  return {magnitude * std::cos(x), -magnitude * std::sin(x)};
+}
+
+// A bounded Nelder–Mead simplex in three dimensions. Written here rather than taken from a
+// library (NLopt has one) because the fit needs a fixed evaluation budget per call, so that a
+// refit's cost is bounded and the same on every machine, and it is 40 lines.
+template <class F>
+Eigen::Vector3d nelder_mead(const F& f, const Eigen::Vector3d& start, double step, int budget,
+                            double tolerance) {
+  std::array<Eigen::Vector3d, 4> x;
+  std::array<double, 4> fx{};
+  x[0] = start;
+  for (int i = 0; i < 3; ++i) {
+    x[static_cast<std::size_t>(i + 1)] = start;
+    x[static_cast<std::size_t>(i + 1)](i) += step;
+  }
+  for (std::size_t i = 0; i < 4; ++i) fx[i] = f(x[i]);
+  int evaluations = 4;
+  while (evaluations < budget) {
+    std::array<std::size_t, 4> order = {0, 1, 2, 3};
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return fx[a] < fx[b] || (fx[a] == fx[b] && a < b);
+    });
+    const std::size_t best = order[0], worst = order[3], second = order[2];
+    double size = 0.0;
+    for (std::size_t i = 1; i < 4; ++i) size = std::max(size, (x[order[i]] - x[best]).norm());
+    if (size < tolerance) break;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < 3; ++i) centroid += x[order[i]] / 3.0;
+    const Eigen::Vector3d reflected = centroid + (centroid - x[worst]);
+    const double fr = f(reflected);
+    ++evaluations;
+    if (fr < fx[best]) {
+      const Eigen::Vector3d expanded = centroid + 2.0 * (centroid - x[worst]);
+      const double fe = f(expanded);
+      ++evaluations;
+      if (fe < fr) {
+        x[worst] = expanded;
+        fx[worst] = fe;
+      } else {
+        x[worst] = reflected;
+        fx[worst] = fr;
+      }
+    } else if (fr < fx[second]) {
+      x[worst] = reflected;
+      fx[worst] = fr;
+    } else {
+      const Eigen::Vector3d contracted = centroid + 0.5 * (x[worst] - centroid);
+      const double fc = f(contracted);
+      ++evaluations;
+      if (fc < fx[worst]) {
+        x[worst] = contracted;
+        fx[worst] = fc;
+      } else {  // shrink towards the best
+        for (std::size_t i = 0; i < 4; ++i) {
+          if (i == best) continue;
+          x[i] = x[best] + 0.5 * (x[i] - x[best]);
+          fx[i] = f(x[i]);
+          ++evaluations;
+        }
+      }
+    }
+  }
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < 4; ++i)
+    if (fx[i] < fx[best]) best = i;
+  return x[best];
+}
+
+}  // namespace
+
+std::complex<double> ReflectorGeometry::basis(std::size_t a, const Eigen::Vector3d& s,
+                                              double gamma) const {
+  if (!valid) return {0.0, 0.0};
+  if (kind == Reflector::Kind::point) {
+    const double delta = distance[a] - q[a].dot(s);
+    return phasor(gain_factor[a] * std::exp(-gamma * s.z()), delta);
+  }
+  const double ns = q[a].dot(s);
+  if (ns <= 0.0) return {0.0, 0.0};
+  // The ray arrives from s − 2 (n·s) n: its elevation's sine less the satellite's is −2 (n·s) n_z.
+  return phasor(std::exp(-2.0 * gamma * ns * q[a].z()), 2.0 * distance[a] * ns);
+}
+
+ReflectorModel::ReflectorModel(const Eigen::Vector3d& baseline_body, double gain_roll_off_db)
+    : antennas_{0.5 * baseline_body, -0.5 * baseline_body},
+      gamma_(gain_roll_off_db * kLnAmplitudePerDb) {}
+
+ReflectorGeometry ReflectorModel::geometry(const Reflector& r) const {
+  ReflectorGeometry g;
+  g.kind = r.kind;
+  if (r.kind == Reflector::Kind::point) {
+    for (std::size_t a = 0; a < 2; ++a) {
+      g.q[a] = r.vector - antennas_[a];
+      g.distance[a] = g.q[a].norm();
+      g.valid = g.valid && g.distance[a] > 1e-3;
+      g.gain_factor[a] = g.valid ? std::exp(gamma_ * g.q[a].z() / g.distance[a]) : 0.0;
+    }
+    return g;
+  }
+  const double image = r.vector.norm();
+  if (!(image > 1e-3)) {
+    g.valid = false;
+    return g;
+  }
+  const Eigen::Vector3d n = -r.vector / image;
+  g.q = {n, n};
+  g.distance[0] = 0.5 * image;
+  g.distance[1] = g.distance[0] - (antennas_[0] - antennas_[1]).dot(n);
+  g.valid = g.distance[1] > 0.0;
+  return g;
+}
+
+void ReflectorModel::set(const std::vector<Reflector>& reflectors,
+                         const std::array<Eigen::Vector3d, 2>& trend) {
+  reflectors_ = reflectors;
+  geometry_.clear();
+  for (const Reflector& r : reflectors_) geometry_.push_back(geometry(r));
+  trend_ = trend;
+}
+
+std::array<std::complex<double>, 2> ReflectorModel::reflections(const Eigen::Vector3d& s) const {
+  std::array<std::complex<double>, 2> w{};
+  for (std::size_t i = 0; i < reflectors_.size(); ++i) {
+    for (std::size_t a = 0; a < 2; ++a)
+      w[a] += reflectors_[i].coefficient * geometry_[i].basis(a, s, gamma_);
+  }
+  return w;
+}
+
+double ReflectorModel::trend(std::size_t a, double s_z) const {
+  const double u = 1.0 - s_z;
+  return trend_[a](0) + u * (trend_[a](1) + u * trend_[a](2));
+}
+
+// ---------------------------------------------------------------------------------------------
+
+ReflectorFitter::ReflectorFitter(const ReflectorModelConfig& config,
+                                 const ReflectorModel& prototype)
+    : config_(config), prototype_(prototype), accumulators_(kPrnSlots) {
+  const auto capacity = static_cast<std::size_t>(
+      std::ceil(config.window_s / config.decimation_s) * kMaxTrackedSatellites + 16);
+  ring_.resize(capacity);
+  ordered_.reserve(capacity);
+}
+
+void ReflectorFitter::flush(Accumulator& a) {
+  if (a.count == 0) return;
+  const double n = a.count;
+  Sample& s = ring_[(ring_start_ + ring_count_) % ring_.size()];
+  s.t_s = a.t_sum / n;
+  s.s = a.s.normalized();
+  s.y = {a.y[0] / n, a.y[1] / n};
+  s.prn = a.prn;
+  s.pass = a.pass;
+  if (ring_count_ < ring_.size()) {
+    ++ring_count_;
+  } else {
+    ring_start_ = (ring_start_ + 1) % ring_.size();
+  }
+  a.count = 0;
+  a.active = false;
+}
+
+void ReflectorFitter::add(double t_s, int prn, std::uint32_t pass, const Eigen::Vector3d& s_body,
+                          const std::array<double, 2>& y) {
+  if (prn < 0 || static_cast<std::size_t>(prn) >= kPrnSlots) return;
+  if (!std::isfinite(y[0]) || !std::isfinite(y[1]) || !s_body.allFinite()) return;
+  Accumulator& a = accumulators_[static_cast<std::size_t>(prn)];
+  // A new pass drops the part-filled sample (its C/N0 may have jumped with the new lock).
+  if (a.active && a.pass != pass) {
+    a.count = 0;
+    a.active = false;
+  }
+  if (a.active && t_s - a.t0 >= config_.decimation_s - 1e-6) flush(a);
+  if (!a.active) {
+    a = Accumulator{};
+    a.active = true;
+    a.pass = pass;
+    a.prn = prn;
+    a.t0 = t_s;
+  }
+  a.t_sum += t_s;
+  a.s += s_body;
+  a.y[0] += y[0];
+  a.y[1] += y[1];
+  ++a.count;
+}
+
+bool ReflectorFitter::solve(const std::vector<Reflector>& reflectors, std::size_t begin,
+                            std::size_t end, std::vector<Reflector>* coefficients_out,
+                            std::array<Eigen::Vector3d, 2>* trend_out, double* rss) const {
+  const auto r = static_cast<Eigen::Index>(reflectors.size());
+  const Eigen::Index m = 2 * r + 6;
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(m, m);
+  Eigen::VectorXd right = Eigen::VectorXd::Zero(m);
+  double yy = 0.0;
+  std::vector<ReflectorGeometry> geometry;
+  geometry.reserve(reflectors.size());
+  for (const Reflector& f : reflectors) geometry.push_back(prototype_.geometry(f));
+  Eigen::VectorXd x(m);
+  for (std::size_t k = begin; k < end; ++k) {
+    const Sample& s = ordered_[k];
+    const double u = 1.0 - s.s.z();
+    for (std::size_t a = 0; a < 2; ++a) {
+      x.setZero();
+      for (Eigen::Index i = 0; i < r; ++i) {
+        const std::complex<double> b =
+            geometry[static_cast<std::size_t>(i)].basis(a, s.s, prototype_.gamma());
+        x(2 * i) = b.real();
+        x(2 * i + 1) = -b.imag();
+      }
+      const Eigen::Index t = 2 * r + 3 * static_cast<Eigen::Index>(a);
+      x(t) = 1.0;
+      x(t + 1) = u;
+      x(t + 2) = u * u;
+      normal.selfadjointView<Eigen::Lower>().rankUpdate(x);
+      right += x * s.y[a];
+      yy += s.y[a] * s.y[a];
+    }
+  }
+  normal.triangularView<Eigen::Upper>() = normal.transpose();
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
+  if (ldlt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd c = ldlt.solve(right);
+  if (!c.allFinite()) return false;
+  if (rss) *rss = std::max(0.0, yy - c.dot(right));
+  if (coefficients_out) {
+    *coefficients_out = reflectors;
+    for (Eigen::Index i = 0; i < r; ++i)
+      (*coefficients_out)[static_cast<std::size_t>(i)].coefficient = {c(2 * i), c(2 * i + 1)};
+  }
+  if (trend_out) {
+    for (std::size_t a = 0; a < 2; ++a)
+      (*trend_out)[a] = c.segment<3>(2 * r + 3 * static_cast<Eigen::Index>(a));
+  }
+  return true;
+}
+
+// The coefficients and the trend for the exact model, y = trend + ln|1 + w|, by Gauss–Newton
+// from the linear solution (ln|1 + w| ≈ Re w is the first term of its series; at |w| = 0.4 the
+// next, −Re w²/2, is 0.7 dB, and the exact model's troughs are deeper than its crests):
+// ∂ ln|1 + w| / ∂(Re c, Im c) = (Re q, −Im q), q = b / (1 + w). False when singular.
+bool ReflectorFitter::polish(std::vector<Reflector>& reflectors,
+                             std::array<Eigen::Vector3d, 2>& trend, std::size_t end,
+                             int iterations) const {
+  const auto r = static_cast<Eigen::Index>(reflectors.size());
+  const Eigen::Index m = 2 * r + 6;
+  std::vector<ReflectorGeometry> geometry;
+  geometry.reserve(reflectors.size());
+  for (const Reflector& f : reflectors) geometry.push_back(prototype_.geometry(f));
+  Eigen::MatrixXd normal(m, m);
+  Eigen::VectorXd right(m), x(m);
+  for (int iteration = 0; iteration < iterations; ++iteration) {
+    normal.setZero();
+    right.setZero();
+    for (std::size_t k = 0; k < end; ++k) {
+      const Sample& s = ordered_[k];
+      const double u = 1.0 - s.s.z();
+      for (std::size_t a = 0; a < 2; ++a) {
+        std::complex<double> w(0.0, 0.0);
+        std::array<std::complex<double>, 8> b{};
+        for (Eigen::Index i = 0; i < r; ++i) {
+          const auto ii = static_cast<std::size_t>(i);
+          b[ii] = geometry[ii].basis(a, s.s, prototype_.gamma());
+          w += reflectors[ii].coefficient * b[ii];
+        }
+        const std::complex<double> z = 1.0 + w;
+        if (!(std::norm(z) > 1e-6)) return false;
+        x.setZero();
+        for (Eigen::Index i = 0; i < r; ++i) {
+          const std::complex<double> q = b[static_cast<std::size_t>(i)] / z;
+          x(2 * i) = q.real();
+          x(2 * i + 1) = -q.imag();
+        }
+        const Eigen::Index t = 2 * r + 3 * static_cast<Eigen::Index>(a);
+        x(t) = 1.0;
+        x(t + 1) = u;
+        x(t + 2) = u * u;
+        const double e =
+            s.y[a] - (trend[a](0) + u * (trend[a](1) + u * trend[a](2))) - std::log(std::abs(z));
+        normal.selfadjointView<Eigen::Lower>().rankUpdate(x);
+        right += x * e;
+      }
+    }
+    normal.triangularView<Eigen::Upper>() = normal.transpose();
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
+    if (ldlt.info() != Eigen::Success) return false;
+    const Eigen::VectorXd step = ldlt.solve(right);
+    if (!step.allFinite()) return false;
+    for (Eigen::Index i = 0; i < r; ++i)
+      reflectors[static_cast<std::size_t>(i)].coefficient +=
+          std::complex<double>(step(2 * i), step(2 * i + 1));
+    for (std::size_t a = 0; a < 2; ++a)
+      trend[a] += step.segment<3>(2 * r + 3 * static_cast<Eigen::Index>(a));
+  }
+  return true;
+}
+
+double ReflectorFitter::sum_of_squares(const ReflectorModel& model, std::size_t begin,
+                                       std::size_t end) const {
+  double sum = 0.0;
+  for (std::size_t k = begin; k < end; ++k) {
+    const Sample& s = ordered_[k];
+    const auto w = model.reflections(s.s);
+    for (std::size_t a = 0; a < 2; ++a) {
+      const double e = s.y[a] - model.trend(a, s.s.z()) - std::log(std::abs(1.0 + w[a]));
+      sum += e * e;
+    }
+  }
+  return sum;
+}
+
+// The matched filter over a cube of v (centre c, step h, n cells a side):
+// F_a(v) = Σ_k e_ak e^{−γ s_z} e^{−j2π v·s_k / λ}, e the C/N0 the fitted model leaves, summed
+// coherently within each segment of samples and as powers |F_a|² over the segments. v is a
+// point's p − r_a or a plane's image d_a. The phasors are separable in v's axes, so each sample
+// costs one complex product per cell.
+void ReflectorFitter::matched_filter(std::size_t a, const Eigen::Vector3d& center, double step,
+                                     int n_side, const std::vector<std::size_t>& segment_starts,
+                                     std::vector<float>& power) {
+  const auto n = static_cast<std::size_t>(n_side);
+  const std::size_t cells = n * n * n;
+  const double half = 0.5 * static_cast<double>(n_side - 1);
+  power.assign(cells, 0.0F);
+  grid_re_.resize(cells);
+  grid_im_.resize(cells);
+  for (std::size_t i = 0; i < 3; ++i) {
+    axis_re_[i].resize(n);
+    axis_im_[i].resize(n);
+  }
+  for (std::size_t g = 0; g + 1 < segment_starts.size(); ++g) {
+    std::fill(grid_re_.begin(), grid_re_.end(), 0.0F);
+    std::fill(grid_im_.begin(), grid_im_.end(), 0.0F);
+    for (std::size_t q = segment_starts[g]; q < segment_starts[g + 1]; ++q) {
+      const Sample& s = ordered_[selected_[q]];
+      for (std::size_t i = 0; i < 3; ++i) {
+        const auto ii = static_cast<Eigen::Index>(i);
+        // e^{−j2π x s_i / λ} at x = c_i + (m − half) h.
+        const double first = -kTwoPiOverLambda * (center(ii) - half * step) * s.s(ii);
+        const double turn = -kTwoPiOverLambda * step * s.s(ii);
+        std::complex<double> p = std::polar(1.0, first);
+        const std::complex<double> r = std::polar(1.0, turn);
+        for (std::size_t m = 0; m < n; ++m) {
+          axis_re_[i][m] = static_cast<float>(p.real());
+          axis_im_[i][m] = static_cast<float>(p.imag());
+          p *= r;
+        }
+      }
+      const auto scale = static_cast<float>(residual_[a][q]);
+      const float* zr = axis_re_[2].data();
+      const float* zi = axis_im_[2].data();
+      for (std::size_t ix = 0; ix < n; ++ix) {
+        for (std::size_t iy = 0; iy < n; ++iy) {
+          const float xr = axis_re_[0][ix] * axis_re_[1][iy] - axis_im_[0][ix] * axis_im_[1][iy];
+          const float xi = axis_re_[0][ix] * axis_im_[1][iy] + axis_im_[0][ix] * axis_re_[1][iy];
+          const float ar = scale * xr, ai = scale * xi;
+          float* gr = grid_re_.data() + (ix * n + iy) * n;
+          float* gi = grid_im_.data() + (ix * n + iy) * n;
+          for (std::size_t iz = 0; iz < n; ++iz) {
+            gr[iz] += ar * zr[iz] - ai * zi[iz];
+            gi[iz] += ar * zi[iz] + ai * zr[iz];
+          }
+        }
+      }
+    }
+    for (std::size_t c = 0; c < cells; ++c)
+      power[c] += grid_re_[c] * grid_re_[c] + grid_im_[c] * grid_im_[c];
+  }
+}
+
+// The best candidate on two antennas' power grids: a point at p scores P_1(p − r_1) +
+// P_2(p − r_2), a plane with antenna 1's image d_1 = −2 h_1 n scores P_1(d_1) + P_2(d_2),
+// d_2 = d_1 + 2 (b·n) n. `kinds`: 1 points, 2 planes, 3 both. The `count` best, in order,
+// each more than two steps from those before it (so many separate peaks, not one peak's cells).
+std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
+    const ReflectorModel& fitted, const std::array<Eigen::Vector3d, 2>& center, double step,
+    const std::array<int, 2>& n_side, int kinds, std::size_t count) {
+  const Eigen::Vector3d b = fitted.antennas()[0] - fitted.antennas()[1];
+  const auto lookup = [&](std::size_t a, const Eigen::Vector3d& v, double& out) {
+    const double half = 0.5 * static_cast<double>(n_side[a] - 1);
+    const auto n = static_cast<std::size_t>(n_side[a]);
+    std::size_t cell = 0;
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      const long m = std::lround((v(i) - center[a](i)) / step + half);
+      if (m < 0 || m >= n_side[a]) return false;
+      cell = cell * n + static_cast<std::size_t>(m);
+    }
+    out = power_[a][cell];
+    return true;
+  };
+  scored_.clear();
+  const auto n = static_cast<std::size_t>(n_side[0]);
+  const double half = 0.5 * static_cast<double>(n_side[0] - 1);
+  for (std::size_t ix = 0; ix < n; ++ix) {
+    for (std::size_t iy = 0; iy < n; ++iy) {
+      for (std::size_t iz = 0; iz < n; ++iz) {
+        const Eigen::Vector3d v1 =
+            center[0] + step * Eigen::Vector3d(static_cast<double>(ix) - half,
+                                               static_cast<double>(iy) - half,
+                                               static_cast<double>(iz) - half);
+        const double length = v1.norm();
+        // Nearer than a quarter metre the fringe is as slow as the trend.
+        if (length < 0.25) continue;
+        const double p1 = power_[0][(ix * n + iy) * n + iz];
+        double p2 = 0.0;
+        if ((kinds & 1) != 0 && lookup(1, v1 + b, p2)) {
+          scored_.push_back(
+              {true, p1 + p2, {Reflector::Kind::point, v1 + fitted.antennas()[0], {0.0, 0.0}}});
+        }
+        if ((kinds & 2) == 0) continue;
+        const Eigen::Vector3d normal = -v1 / length;
+        const double bn = b.dot(normal);
+        if (0.5 * length - bn <= 0.0) continue;  // antenna 2 behind the plane
+        if (lookup(1, v1 + 2.0 * bn * normal, p2))
+          scored_.push_back({true, p1 + p2, {Reflector::Kind::plane, v1, {0.0, 0.0}}});
+      }
+    }
+  }
+  std::sort(scored_.begin(), scored_.end(),
+            [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+  std::vector<Candidate> best;
+  for (const Candidate& c : scored_) {
+    if (best.size() >= count) break;
+    bool separate = true;
+    for (const Candidate& k : best)
+      separate = separate && (k.reflector.kind != c.reflector.kind ||
+                              (k.reflector.vector - c.reflector.vector).norm() > 2.0 * step);
+    if (separate) best.push_back(c);
+  }
+  return best;
+}
+
+// The search for one more reflector in two stages: the segments' powers summed over the whole
+// extent on the coarse grid (a pass's segment is coherent at that step, the whole sky would not
+// be), then, around the best point and the best plane, the whole window coherently on a grid
+// a tenth as fine; the stronger of the two.
+bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
+                               Reflector& candidate) {
+  // The samples: every stride-th, grouped by satellite pass in time order, cut into segments.
+  const std::size_t stride = std::max<std::size_t>(
+      1, end / static_cast<std::size_t>(std::max(1, config_.discovery_samples)));
+  selected_.clear();
+  for (std::size_t k = 0; k < end; k += stride) selected_.push_back(k);
+  std::stable_sort(selected_.begin(), selected_.end(), [&](std::size_t x, std::size_t y) {
+    const Sample& a = ordered_[x];
+    const Sample& b = ordered_[y];
+    return a.prn != b.prn ? a.prn < b.prn : a.pass < b.pass;
+  });
+  std::vector<std::size_t> segments{0};
+  for (std::size_t q = 1; q < selected_.size(); ++q) {
+    const Sample& a = ordered_[selected_[q - 1]];
+    const Sample& b = ordered_[selected_[q]];
+    if (a.prn != b.prn || a.pass != b.pass ||
+        q - segments.back() >= static_cast<std::size_t>(config_.segment_samples))
+      segments.push_back(q);
+  }
+  segments.push_back(selected_.size());
+  for (std::size_t a = 0; a < 2; ++a) residual_[a].resize(selected_.size());
+  for (std::size_t q = 0; q < selected_.size(); ++q) {
+    const Sample& s = ordered_[selected_[q]];
+    const auto w = fitted.reflections(s.s);
+    const double weight = std::exp(-fitted.gamma() * s.s.z());
+    for (std::size_t a = 0; a < 2; ++a)
+      residual_[a][q] =
+          weight * (s.y[a] - fitted.trend(a, s.s.z()) - std::log(std::abs(1.0 + w[a])));
+  }
+  const int coarse = 2 * static_cast<int>(std::lround(config_.extent_m / config_.grid_step_m)) + 1;
+  for (std::size_t a = 0; a < 2; ++a)
+    matched_filter(a, Eigen::Vector3d::Zero(), config_.grid_step_m, coarse, segments, power_[a]);
+  std::vector<Candidate> coarse_best = best_candidates(
+      fitted, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, config_.grid_step_m,
+      {coarse, coarse}, 1, static_cast<std::size_t>(config_.candidates));
+  for (const Candidate& c : best_candidates(
+           fitted, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, config_.grid_step_m,
+           {coarse, coarse}, 2, static_cast<std::size_t>(config_.candidates)))
+    coarse_best.push_back(c);
+  // The fine stage: ±1.5 coarse steps at a tenth of one, coherent over the window; antenna 2's
+  // cube centred where the candidate puts it, a little larger (a plane's d_2 is not d_1 shifted).
+  const std::vector<std::size_t> whole{0, selected_.size()};
+  const double step = 0.1 * config_.grid_step_m;
+  const int fine = 31;
+  const Eigen::Vector3d b = fitted.antennas()[0] - fitted.antennas()[1];
+  Candidate best;
+  for (const Candidate& c : coarse_best) {
+    std::array<Eigen::Vector3d, 2> center;
+    if (c.reflector.kind == Reflector::Kind::point) {
+      center = {c.reflector.vector - fitted.antennas()[0],
+                c.reflector.vector - fitted.antennas()[1]};
+    } else {
+      const Eigen::Vector3d normal = -c.reflector.vector.normalized();
+      center = {c.reflector.vector, c.reflector.vector + 2.0 * b.dot(normal) * normal};
+    }
+    const std::array<int, 2> sides = {fine, fine + 10};
+    for (std::size_t a = 0; a < 2; ++a)
+      matched_filter(a, center[a], step, sides[a], whole, power_[a]);
+    const auto f = best_candidates(fitted, center, step, sides,
+                                   c.reflector.kind == Reflector::Kind::point ? 1 : 2, 1);
+    if (!f.empty() && f.front().score > best.score) best = f.front();
+  }
+  if (!best.found) return false;
+  candidate = best.reflector;
+  return true;
+}
+
+void ReflectorFitter::refine(std::vector<Reflector>& reflectors, std::size_t index,
+                             std::size_t end) const {
+  std::vector<Reflector> trial = reflectors;
+  const auto objective = [&](const Eigen::Vector3d& v) {
+    trial[index].vector = v;
+    double rss = 0.0;
+    if (!prototype_.geometry(trial[index]).valid || !solve(trial, 0, end, nullptr, nullptr, &rss))
+      return std::numeric_limits<double>::infinity();
+    return rss;
+  };
+  reflectors[index].vector =
+      nelder_mead(objective, reflectors[index].vector, 0.25 * kL1WavelengthM, 150, 2e-3);
+}
+
+ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
+  ReflectorFitReport report;
+  report.t_s = t_s;
+  ordered_.clear();
+  for (std::size_t i = 0; i < ring_count_; ++i) {
+    const Sample& s = ring_[(ring_start_ + i) % ring_.size()];
+    if (s.t_s >= t_s - config_.window_s) ordered_.push_back(s);
+  }
+  std::sort(ordered_.begin(), ordered_.end(),
+            [](const Sample& a, const Sample& b) { return a.t_s < b.t_s; });
+  const std::size_t total = ordered_.size();
+  report.samples = static_cast<int>(total);
+  if (total < 100) return report;
+  const auto split =
+      static_cast<std::size_t>(static_cast<double>(total) * (1.0 - config_.holdout_share));
+
+  // The trend alone: the variance the reflectors are to explain, in training and held out.
+  ReflectorModel trend_only = prototype_;
+  std::array<Eigen::Vector3d, 2> trend{};
+  double rss_trend = 0.0;
+  if (!solve({}, 0, split, nullptr, &trend, &rss_trend) || !(rss_trend > 0.0)) return report;
+  trend_only.set({}, trend);
+  const double validation_trend = sum_of_squares(trend_only, split, total);
+
+  // Warm start from the published model's geometry, each reflector refined with the others.
+  std::vector<Reflector> reflectors = model.reflectors();
+  for (std::size_t i = 0; i < reflectors.size(); ++i) refine(reflectors, i, split);
+  // Nested models, each with one more reflector, and their held-out scores.
+  std::vector<std::vector<Reflector>> nested;
+  std::vector<std::array<Eigen::Vector3d, 2>> nested_trend;
+  std::vector<double> nested_training;
+  double rss = rss_trend;
+  std::vector<Reflector> fitted_coefficients;
+  {
+    std::vector<Reflector> prefix;
+    for (const Reflector& r : reflectors) {
+      prefix.push_back(r);
+      double prefix_rss = 0.0;
+      if (!solve(prefix, 0, split, &fitted_coefficients, &trend, &prefix_rss)) break;
+      nested.push_back(fitted_coefficients);
+      nested_trend.push_back(trend);
+      nested_training.push_back(prefix_rss);
+      rss = prefix_rss;
+    }
+    reflectors = prefix;
+  }
+  while (static_cast<int>(reflectors.size()) < config_.max_reflectors) {
+    ReflectorModel current = prototype_;
+    current.set(nested.empty() ? std::vector<Reflector>{} : nested.back(),
+                nested.empty() ? trend_only.trend() : nested_trend.back());
+    Reflector candidate;
+    if (!discover(current, split, candidate)) break;
+    reflectors.push_back(candidate);
+    refine(reflectors, reflectors.size() - 1, split);
+    double next_rss = 0.0;
+    if (!solve(reflectors, 0, split, &fitted_coefficients, &trend, &next_rss) ||
+        rss - next_rss < config_.min_gain * rss_trend) {
+      reflectors.pop_back();
+      break;
+    }
+    rss = next_rss;
+    nested.push_back(fitted_coefficients);
+    nested_trend.push_back(trend);
+    nested_training.push_back(next_rss);
+  }
+  // The publish gate: the nested model that explains most of the held-out C/N0.
+  std::size_t chosen = nested.size();
+  double best = 0.0;
+  for (std::size_t k = 0; k < nested.size(); ++k) {
+    bool bounded = true;
+    for (const Reflector& r : nested[k])
+      bounded = bounded && std::abs(r.coefficient) <= config_.max_coefficient;
+    if (!bounded) continue;
+    ReflectorModel candidate = prototype_;
+    candidate.set(nested[k], nested_trend[k]);
+    const double explained = 1.0 - sum_of_squares(candidate, split, total) / validation_trend;
+    if (explained > best) {
+      best = explained;
+      chosen = k;
+    }
+  }
+  report.validation_explained = best;
+  // Not published: the model in use is retracted when it no longer explains the held-out part.
+  const auto keep_or_retract = [&]() {
+    if (model.empty()) return;
+    if (1.0 - sum_of_squares(model, split, total) / validation_trend < config_.min_validation)
+      model.set({}, trend_only.trend());
+  };
+  if (chosen == nested.size()) {
+    keep_or_retract();
+    return report;
+  }
+  report.reflectors = static_cast<int>(chosen + 1);
+  report.training_explained = 1.0 - nested_training[chosen] / rss_trend;
+  if (best < config_.min_validation) {
+    keep_or_retract();
+    return report;
+  }
+  // Published: the chosen geometry with its coefficients from the whole window.
+  std::vector<Reflector> geometry(nested[chosen].begin(), nested[chosen].end());
+  if (!solve(geometry, 0, total, &fitted_coefficients, &trend, nullptr) ||
+      !polish(fitted_coefficients, trend, total, 3))
+    return report;
+  for (const Reflector& r : fitted_coefficients)
+    if (!(std::abs(r.coefficient) <= config_.max_coefficient)) return report;
+  model.set(fitted_coefficients, trend);
+  report.published = true;
+  return report;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+double AngleTracker::update(double t_s, double angle_rad) {
+  const double dt = t_s - t_s_;
+  if (!started_ || !(memory_s_ > 0.0) || !(dt > 0.0) || dt > 10.0 * memory_s_) {
+    started_ = true;
+    t_s_ = t_s;
+    angle_ = angle_rad;
+    rate_ = 0.0;
+    return angle_;
+  }
+  const double zeta = std::exp(-dt / memory_s_);
+  const double predicted = angle_ + rate_ * dt;
+  const double residual = std::remainder(angle_rad - predicted, 2.0 * std::numbers::pi);
+  angle_ = predicted + (1.0 - zeta * zeta) * residual;
+  rate_ += (1.0 - zeta) * (1.0 - zeta) * residual / dt;
+  t_s_ = t_s;
+  return angle_;
+}
+
+double AngleTracker::predict(double t_s, double fallback) const {
+  const double dt = t_s - t_s_;
+  if (!started_ || !(memory_s_ > 0.0) || dt < 0.0 || dt > 10.0 * memory_s_) return fallback;
+  return angle_ + rate_ * dt;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+ReflectorCompensator::ReflectorCompensator(const ReflectorModelConfig& config,
+                                           const Eigen::Vector3d& baseline_body)
+    : config_(config),
+      model_(baseline_body, config.gain_roll_off_db),
+      fitter_(config, model_),
+      gates_(kPrnSlots) {
+  fits_.reserve(64);
+}
+
+int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
+                                 const std::array<Eigen::Vector3d, kMaxTrackedSatellites>& s_body,
+                                 const std::array<bool, kMaxTrackedSatellites>& used,
+                                 std::array<ReflectorPrediction, kMaxTrackedSatellites>& out) {
+  if (!started_) {
+    started_ = true;
+    next_fit_s_ = t_s + config_.first_fit_s;
+    interval_s_ = config_.first_fit_s;
+  }
+  if (t_s >= next_fit_s_) {
+    // On the samples before this epoch; its corrections are the first to use the result.
+    ReflectorFitReport report = fitter_.fit(t_s, model_);
+    const auto& r = model_.reflectors();
+    report.model_reflectors = static_cast<int>(std::min(r.size(), report.model.size()));
+    std::copy_n(r.begin(), report.model_reflectors, report.model.begin());
+    fits_.push_back(report);
+    interval_s_ = std::min(2.0 * interval_s_, config_.refit_interval_s);
+    while (next_fit_s_ <= t_s) next_fit_s_ += interval_s_;
+  }
+  int corrected = 0;
+  for (int j = 0; j < gps.count; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    const GpsObservation& o = gps.observations[jj];
+    const std::array<double, 2> y = {o.cn0_dbhz[0] * kLnAmplitudePerDb,
+                                     o.cn0_dbhz[1] * kLnAmplitudePerDb};
+    const Eigen::Vector3d& s = s_body[jj];
+    fitter_.add(t_s, o.prn, o.pass, s, y);
+    ReflectorPrediction& p = out[jj];
+    p = ReflectorPrediction{};
+    if (model_.empty() || o.prn < 0 || static_cast<std::size_t>(o.prn) >= kPrnSlots) continue;
+    Gate& g = gates_[static_cast<std::size_t>(o.prn)];
+    if (!g.tracking || g.pass != o.pass || t_s - g.last_t_s > 10.0 * config_.decimation_s) {
+      g = Gate{};
+      g.tracking = true;
+      g.pass = o.pass;
+      g.last_t_s = t_s;
+    }
+    const auto w = model_.reflections(s);
+    double raw = 0.0, residual = 0.0, predicted = 0.0;
+    for (std::size_t a = 0; a < 2; ++a) {
+      const double deviation = y[a] - model_.trend(a, s.z());
+      const double reflected = std::log(std::abs(1.0 + w[a]));
+      p.deviation_db[a] = deviation / kLnAmplitudePerDb;
+      p.model_db[a] = reflected / kLnAmplitudePerDb;
+      raw += deviation * deviation;
+      residual += (deviation - reflected) * (deviation - reflected);
+      predicted += reflected * reflected;
+    }
+    // From zero: the share grows with the evidence, (1 − e^{−t/τ}) of the powers against the
+    // constant floor, so a pass's gate opens once its C/N0 has borne the prediction out.
+    const double weight =
+        -std::expm1(-std::max(t_s - g.last_t_s, 1.0) / config_.gate_time_constant_s);
+    g.raw += weight * (raw - g.raw);
+    g.residual += weight * (residual - g.residual);
+    g.predicted += weight * (predicted - g.predicted);
+    g.last_t_s = t_s;
+    ++g.samples;
+    p.modelled = true;
+    const double floor = 2.0 * std::pow(config_.gate_floor_db * kLnAmplitudePerDb, 2);
+    p.gate_explained = (g.raw - g.residual) / (g.predicted + floor);
+    p.abstained =
+        g.samples < config_.gate_min_samples || !(p.gate_explained >= config_.gate_min_explained);
+    if (p.abstained || !used[jj]) continue;
+    // The differential phase error of z_a = 1 + w_a: arg(z_1 z̄_2), cycles.
+    const std::complex<double> product = (1.0 + w[0]) * std::conj(1.0 + w[1]);
+    p.correction_cycles = std::arg(product) / (2.0 * std::numbers::pi);
+    ++corrected;
+  }
+  return corrected;
+}
+
+}  // namespace gpsatt

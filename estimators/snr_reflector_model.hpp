@@ -1,0 +1,271 @@
+// The SNR technique among several reflectors: a sky-wide model of the reflectors around the
+// antennas, fitted blind and causally to both antennas' C/N0, whose quadrature predicts the
+// differential phase error (estimators/SNR.md, "The reflector model").
+//
+// For antenna a and a satellite in the body-frame direction s, the composite signal is
+// z_a = 1 + w_a, w_a = Σ_i c_i g_ia e^{−j2π δ_ia / λ}, with c_i a complex coefficient per
+// reflector, g_ia the antenna's gain towards the reflected ray over its gain towards the
+// satellite, δ_ia the extra path. Then ln|z_a| ≈ Re w_a is what the C/N0 moves by (less the
+// direct signal's trend with elevation), and arg z_a ≈ Im w_a is the phase error: the same
+// fringes in quadrature. Each reflector is one of
+//   point  a scatterer at p (body frame, from the baseline's midpoint), seen by both antennas:
+//          δ_ia = |p − r_a| − (p − r_a)·s, arriving from (p − r_a) / |p − r_a|;
+//   plane  an infinite plane with unit normal n and the antennas at heights h_a over it,
+//          δ_ia = 2 h_a (n·s) where n·s > 0 (the satellite on the antennas' side), arriving
+//          from s − 2 (n·s) n;
+// c_i is shared by the two antennas, so that one antenna's sign ambiguity (a reflector at
+// −v with c̄ gives the same C/N0 as one at v with c) is resolved by the other's.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <complex>
+#include <cstdint>
+#include <vector>
+
+#include "estimators/enum_names.hpp"
+#include "models/measurement_record.hpp"
+
+namespace gpsatt {
+
+enum class SnrMethod { regions, reflector_model };
+inline constexpr std::array<EnumName<SnrMethod>, 2> kSnrMethodNames = {
+    {{SnrMethod::regions, "regions"}, {SnrMethod::reflector_model, "reflector_model"}}};
+
+struct ReflectorModelConfig {
+  // The antenna's gain roll-off the software assumes (dB at the horizon; the data sheet).
+  double gain_roll_off_db = 10.0;
+  // The fit's samples: each satellite's C/N0 and direction averaged over this interval, kept
+  // over the last `window_s`.
+  double decimation_s = 30.0;
+  double window_s = 14400.0;
+  // The first fit, from the start of the run, and the refits after it; each is applied from
+  // the epoch after it only (causal).
+  // The interval to the next fit doubles after each, up to `refit_interval_s`.
+  double first_fit_s = 900.0;
+  double refit_interval_s = 7200.0;
+  // The search for a new reflector: a grid of its position (or image) relative to each
+  // antenna, ±extent_m in steps, on at most discovery_samples of the window.
+  double extent_m = 3.0;
+  double grid_step_m = 0.15;
+  int discovery_samples = 1500;
+  // The coarse stage's coherent segments: a satellite pass's consecutive samples, at most this
+  // many (80 at 30 s: 40 min, over which the line of sight turns about 0.35 rad).
+  int segment_samples = 80;
+  // The coarse stage's best peaks of each kind (points, planes) that the fine stage searches
+  // around; the fine stage's best is the candidate.
+  int candidates = 3;
+  int max_reflectors = 4;
+  // A new reflector is kept when it explains this share of the de-trended C/N0 variance.
+  double min_gain = 0.01;
+  // The publish gate: the last share of the window is held out, and the model published only
+  // when it explains at least `min_validation` of the held-out de-trended C/N0 variance; the
+  // model in use is retracted when a refit finds it explaining less.
+  double holdout_share = 0.25;
+  double min_validation = 0.5;
+  double max_coefficient = 0.5;
+  // The per-satellite gate: over this time constant, the share of its own predicted C/N0
+  // deviation that the model's prediction accounts for, (raw − residual) / (predicted + floor)
+  // powers;
+  // below `gate_min_explained`, or before `gate_min_samples` epochs of the pass, it abstains.
+  double gate_time_constant_s = 600.0;
+  // The attitude the lines of sight are turned into the body frame with: the compensated LS
+  // attitudes of the epochs before, through a fading-memory tracker of this memory, extrapolated
+  // to the epoch (0: the epoch's own uncompensated one). A reflector h away turns its fringe by
+  // 4πh/λ per radian, so the LS attitude's error would enter the model (its multipath part is
+  // slow: the uncompensated attitude's, even smoothed, left 72 % removed where 80 % was in
+  // reach on the single-reflector scenario).
+  double attitude_smoothing_s = 60.0;
+  double gate_min_explained = 0.3;
+  // The share's denominator has this floor added to the predicted deviation (dB, per antenna):
+  // a prediction much weaker than it is not borne out by a noisy C/N0, nor worth a correction.
+  double gate_floor_db = 0.3;
+  int gate_min_samples = 10;
+};
+
+struct Reflector {
+  enum class Kind : std::uint8_t { point, plane };
+  Kind kind = Kind::point;
+  // point: p; plane: the image of antenna 1, d_1 = −2 h_1 n.
+  Eigen::Vector3d vector = Eigen::Vector3d::Zero();
+  std::complex<double> coefficient{0.0, 0.0};
+};
+inline const char* to_string(Reflector::Kind k) {
+  return k == Reflector::Kind::point ? "point" : "plane";
+}
+
+// One reflector's geometry prepared for the two antennas.
+struct ReflectorGeometry {
+  Reflector::Kind kind = Reflector::Kind::point;
+  std::array<Eigen::Vector3d, 2> q{};   // point: p − r_a; plane: the normal n (both)
+  std::array<double, 2> distance{};     // point: |p − r_a|; plane: h_a
+  std::array<double, 2> gain_factor{};  // point: e^{γ u_za}
+  bool valid = true;                    // plane: both heights > 0
+  // Its basis at one direction for antenna a (0: no ray): g e^{−j2πδ/λ}.
+  std::complex<double> basis(std::size_t a, const Eigen::Vector3d& s, double gamma) const;
+};
+
+class ReflectorModel {
+ public:
+  ReflectorModel() = default;
+  ReflectorModel(const Eigen::Vector3d& baseline_body, double gain_roll_off_db);
+  void set(const std::vector<Reflector>& reflectors, const std::array<Eigen::Vector3d, 2>& trend);
+  bool empty() const { return reflectors_.empty(); }
+  const std::vector<Reflector>& reflectors() const { return reflectors_; }
+  const std::array<Eigen::Vector3d, 2>& trend() const { return trend_; }
+  ReflectorGeometry geometry(const Reflector& r) const;
+  // w_a at a direction s (body frame, unit).
+  std::array<std::complex<double>, 2> reflections(const Eigen::Vector3d& s) const;
+  // The direct signal's ln amplitude trend at antenna a (the trend's quadratic in 1 − s_z).
+  double trend(std::size_t a, double s_z) const;
+  double gamma() const { return gamma_; }
+  const std::array<Eigen::Vector3d, 2>& antennas() const { return antennas_; }
+
+ private:
+  std::array<Eigen::Vector3d, 2> antennas_{};  // r_a from the baseline's midpoint
+  double gamma_ = 0.0;                         // the roll-off in ln amplitude per unit sin
+  std::vector<Reflector> reflectors_;
+  std::vector<ReflectorGeometry> geometry_;
+  std::array<Eigen::Vector3d, 2> trend_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+};
+
+// What a fit found, for the summary.
+struct ReflectorFitReport {
+  double t_s = 0.0;
+  int samples = 0;
+  int reflectors = 0;
+  double training_explained = 0.0;
+  double validation_explained = 0.0;
+  bool published = false;
+  // The model in use after it (the new one if published, else the one before).
+  std::array<Reflector, 8> model{};
+  int model_reflectors = 0;
+};
+
+// The fit: a window of decimated samples, the greedy search and the gate.
+class ReflectorFitter {
+ public:
+  ReflectorFitter(const ReflectorModelConfig& config, const ReflectorModel& prototype);
+  // One epoch's observation: C/N0 in ln amplitude (ln 10 / 20 · dB) at each antenna.
+  void add(double t_s, int prn, std::uint32_t pass, const Eigen::Vector3d& s_body,
+           const std::array<double, 2>& ln_amplitude);
+  // Fits the window; the model is set only when the gate passes.
+  ReflectorFitReport fit(double t_s, ReflectorModel& model);
+
+ private:
+  struct Sample {
+    double t_s;
+    Eigen::Vector3d s;
+    std::array<double, 2> y;
+    int prn;
+    std::uint32_t pass;
+  };
+  struct Accumulator {
+    bool active = false;
+    std::uint32_t pass = 0;
+    int prn = 0;
+    double t0 = 0.0, t_sum = 0.0;
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    std::array<double, 2> y{};
+    int count = 0;
+  };
+  void flush(Accumulator& a);
+  // The least squares over the given samples for the reflectors' geometry: the coefficients
+  // and the trend, and the sum of squares left; false when singular.
+  bool solve(const std::vector<Reflector>& reflectors, std::size_t begin, std::size_t end,
+             std::vector<Reflector>* coefficients_out, std::array<Eigen::Vector3d, 2>* trend_out,
+             double* rss) const;
+  bool polish(std::vector<Reflector>& reflectors, std::array<Eigen::Vector3d, 2>& trend,
+              std::size_t end, int iterations) const;
+  // The exact model's sum of squares, y − trend − ln|1 + w|.
+  double sum_of_squares(const ReflectorModel& model, std::size_t begin, std::size_t end) const;
+  struct Candidate {
+    bool found = false;
+    double score = 0.0;
+    Reflector reflector;
+  };
+  void matched_filter(std::size_t a, const Eigen::Vector3d& center, double step, int n_side,
+                      const std::vector<std::size_t>& segment_starts, std::vector<float>& power);
+  std::vector<Candidate> best_candidates(const ReflectorModel& fitted,
+                                         const std::array<Eigen::Vector3d, 2>& center, double step,
+                                         const std::array<int, 2>& n_side, int kinds,
+                                         std::size_t count);
+  bool discover(const ReflectorModel& fitted, std::size_t end, Reflector& candidate);
+  void refine(std::vector<Reflector>& reflectors, std::size_t index, std::size_t end) const;
+
+  ReflectorModelConfig config_;
+  ReflectorModel prototype_;
+  std::vector<Accumulator> accumulators_;  // by PRN
+  std::vector<Sample> ring_;
+  std::size_t ring_start_ = 0, ring_count_ = 0;
+  std::vector<Sample> ordered_;  // the window in time order, for a fit
+  // The discovery's work space: the samples it uses (indices into ordered_), their residuals,
+  // one cube's sums and each antenna's powers.
+  std::vector<std::size_t> selected_;
+  std::array<std::vector<double>, 2> residual_;
+  std::vector<float> grid_re_, grid_im_;
+  std::array<std::vector<float>, 2> power_;
+  std::array<std::vector<float>, 3> axis_re_, axis_im_;
+  std::vector<Candidate> scored_;
+};
+
+// A fading-memory (discounted least squares) α-β tracker of an angle: α = 1 − ζ², β = (1 − ζ)²,
+// ζ = e^{−Δt/T}; no lag on a ramp. Restarts after a gap of more than 10 T.
+class AngleTracker {
+ public:
+  explicit AngleTracker(double memory_s) : memory_s_(memory_s) {}
+  double update(double t_s, double angle_rad);
+  // The angle extrapolated to t_s (`fallback` before the first update or after a gap).
+  double predict(double t_s, double fallback) const;
+
+ private:
+  double memory_s_;
+  bool started_ = false;
+  double t_s_ = 0.0, angle_ = 0.0, rate_ = 0.0;
+};
+
+// What the compensator made of one observation this epoch.
+struct ReflectorPrediction {
+  bool modelled = false;  // a model is published
+  // C/N0 less the model's direct-signal trend, and the model's reflections there, dB.
+  std::array<double, 2> deviation_db{};
+  std::array<double, 2> model_db{};
+  // The per-satellite gate: the share of its predicted C/N0 power the prediction accounts
+  // for, and whether it abstained (no correction).
+  double gate_explained = 0.0;
+  bool abstained = true;
+  double correction_cycles = 0.0;  // the predicted differential phase error (0: none)
+};
+
+// The compensator the solver calls each epoch: the fitter fed, the model refitted on its
+// schedule, and each used observation corrected where its satellite's gate is open.
+class ReflectorCompensator {
+ public:
+  ReflectorCompensator(const ReflectorModelConfig& config, const Eigen::Vector3d& baseline_body);
+  // Directions in the body frame (at the attitude before compensation), index for index with
+  // the record; returns the number corrected.
+  int update(double t_s, const GpsMeasurements& gps,
+             const std::array<Eigen::Vector3d, kMaxTrackedSatellites>& s_body,
+             const std::array<bool, kMaxTrackedSatellites>& used,
+             std::array<ReflectorPrediction, kMaxTrackedSatellites>& out);
+  const std::vector<ReflectorFitReport>& fits() const { return fits_; }
+  const ReflectorModel& model() const { return model_; }
+
+ private:
+  struct Gate {
+    bool tracking = false;
+    std::uint32_t pass = 0;
+    double last_t_s = 0.0;
+    int samples = 0;
+    double raw = 0.0, residual = 0.0, predicted = 0.0;  // exponentially weighted powers
+  };
+  ReflectorModelConfig config_;
+  ReflectorModel model_;
+  ReflectorFitter fitter_;
+  std::vector<Gate> gates_;  // by PRN
+  bool started_ = false;
+  double next_fit_s_ = 0.0, interval_s_ = 0.0;
+  std::vector<ReflectorFitReport> fits_;
+};
+
+}  // namespace gpsatt

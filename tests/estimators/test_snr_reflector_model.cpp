@@ -1,0 +1,344 @@
+// The reflector model's fit on a synthetic sky: satellites on great circles at the GPS
+// satellites' angular rate, both antennas' C/N0 computed here from the image method (an
+// infinite plane: δ_a = 2 h_a n·s, arriving from s − 2(n·s)n) and a point scatterer
+// (δ_a = |p − r_a| − (p − r_a)·s), with the receiver's noise and 0.25 dB steps. The expected
+// values are the truth the samples were made from.
+#include <Eigen/Geometry>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "estimators/snr_reflector_model.hpp"
+
+using gpsatt::Reflector;
+using gpsatt::ReflectorFitter;
+using gpsatt::ReflectorModel;
+using gpsatt::ReflectorModelConfig;
+
+namespace {
+
+constexpr double kLambda = 0.19029367279836488;
+constexpr double kPi = std::numbers::pi;
+constexpr double kDbToLn = 0.11512925464970229;
+
+struct Truth {
+  // A plane: unit normal n, antenna heights h_a over it; a point: p.
+  bool plane = true;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  std::array<double, 2> height{};
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  std::complex<double> coefficient;
+};
+
+// w_a from the truth, written out independently of the code under test.
+std::array<std::complex<double>, 2> truth_reflections(const std::vector<Truth>& truths,
+                                                      const std::array<Eigen::Vector3d, 2>& r,
+                                                      const Eigen::Vector3d& s,
+                                                      double roll_off_db) {
+  const double gamma = roll_off_db * kDbToLn;
+  std::array<std::complex<double>, 2> w{};
+  for (const Truth& t : truths) {
+    for (std::size_t a = 0; a < 2; ++a) {
+      double delta = 0.0, arrival_up = 0.0;
+      if (t.plane) {
+        const double ns = t.normal.dot(s);
+        if (ns <= 0.0) continue;
+        delta = 2.0 * t.height[a] * ns;
+        arrival_up = (s - 2.0 * ns * t.normal).z();
+      } else {
+        const Eigen::Vector3d to = t.point - r[a];
+        delta = to.norm() - to.dot(s);
+        arrival_up = to.z() / to.norm();
+      }
+      const double g = std::exp(gamma * (arrival_up - s.z()));
+      w[a] += t.coefficient * g * std::polar(1.0, -2.0 * kPi * delta / kLambda);
+    }
+  }
+  return w;
+}
+
+struct Sky {
+  struct Track {
+    Eigen::Vector3d start, axis;
+    int prn;
+  };
+  std::vector<Track> tracks;
+  explicit Sky(unsigned seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n;
+    for (int k = 0; k < 10; ++k) {
+      const Eigen::Vector3d a = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+      Eigen::Vector3d p = Eigen::Vector3d(n(rng), n(rng), n(rng));
+      p = (p - p.dot(a) * a).normalized();
+      tracks.push_back({p, a, k + 1});
+    }
+  }
+  // Each track's direction at t (GPS: about 2π per 12 h seen from the ground).
+  Eigen::Vector3d at(const Track& k, double t) const {
+    return Eigen::AngleAxisd(2.0 * kPi / 43082.0 * t, k.axis) * k.start;
+  }
+};
+
+constexpr double kMaskSine = 0.17364817766693033;  // sin 10 deg
+
+// The synthetic receiver: the body frame's baseline along x (1 m), C/N0 in dB at both antennas.
+struct Receiver {
+  Eigen::Vector3d baseline = Eigen::Vector3d::UnitX();
+  std::array<Eigen::Vector3d, 2> r = {0.5 * Eigen::Vector3d::UnitX(),
+                                      -0.5 * Eigen::Vector3d::UnitX()};
+  double noise_db = 0.3, step_db = 0.25, roll_off_db = 10.0;
+  std::mt19937 rng;
+  std::normal_distribution<double> noise{0.0, 1.0};
+  explicit Receiver(unsigned seed) : rng(seed + 100) {}
+  std::array<double, 2> cn0_db(const std::vector<Truth>& truths, const Eigen::Vector3d& s) {
+    const auto w = truth_reflections(truths, r, s, roll_off_db);
+    std::array<double, 2> y{};
+    for (std::size_t a = 0; a < 2; ++a) {
+      const double db = 45.0 - roll_off_db * (1.0 - s.z()) +
+                        20.0 * std::log10(std::abs(1.0 + w[a])) + noise_db * noise(rng);
+      y[a] = step_db > 0.0 ? std::nearbyint(db / step_db) * step_db : db;
+    }
+    return y;
+  }
+};
+
+double truth_phase(const std::vector<Truth>& truths, const Receiver& rx, const Eigen::Vector3d& s) {
+  const auto w = truth_reflections(truths, rx.r, s, rx.roll_off_db);
+  return std::arg((1.0 + w[0]) * std::conj(1.0 + w[1]));
+}
+
+struct Fitted {
+  ReflectorModel model;
+  gpsatt::ReflectorFitReport report;
+  double phase_before_rms = 0.0, phase_after_rms = 0.0;
+};
+
+// `duration_s` of 1 Hz samples into the fitter, one fit, and the model's differential phase
+// against the truth's over the hour after it.
+Fitted fit_synthetic(const std::vector<Truth>& truths, double duration_s, unsigned seed,
+                     double step_db = 0.25) {
+  Receiver rx(seed);
+  rx.step_db = step_db;
+  ReflectorModelConfig config;
+  Fitted out;
+  out.model = ReflectorModel(rx.baseline, config.gain_roll_off_db);
+  ReflectorFitter fitter(config, out.model);
+  Sky sky(seed);
+  for (double t = 0.0; t < duration_s; t += 1.0) {
+    for (const auto& k : sky.tracks) {
+      const Eigen::Vector3d s = sky.at(k, t);
+      if (s.z() < kMaskSine) continue;
+      const auto db = rx.cn0_db(truths, s);
+      fitter.add(t, k.prn, 1, s, {db[0] * kDbToLn, db[1] * kDbToLn});
+    }
+  }
+  out.report = fitter.fit(duration_s, out.model);
+  double before = 0.0, after = 0.0;
+  int n = 0;
+  for (double t = duration_s; t < duration_s + 3600.0; t += 10.0) {
+    for (const auto& k : sky.tracks) {
+      const Eigen::Vector3d s = sky.at(k, t);
+      if (s.z() < kMaskSine) continue;
+      const double truth = truth_phase(truths, rx, s);
+      const auto m = out.model.reflections(s);
+      const double model = std::arg((1.0 + m[0]) * std::conj(1.0 + m[1]));
+      before += truth * truth;
+      after += (truth - model) * (truth - model);
+      ++n;
+    }
+  }
+  out.phase_before_rms = std::sqrt(before / n);
+  out.phase_after_rms = std::sqrt(after / n);
+  return out;
+}
+
+Truth tilted_ground() {
+  // The single-reflector scenario's geometry: ground 1.3 m below the table's axis, the table
+  // turned 20 deg, so that in the body frame the plane's normal is tilted and the antennas'
+  // heights differ by sin 20 deg.
+  Truth ground;
+  ground.plane = true;
+  ground.normal = Eigen::Vector3d(std::sin(0.35), 0.0, std::cos(0.35));
+  ground.height = {1.3 + ground.normal.x() * 0.5, 1.3 - ground.normal.x() * 0.5};
+  ground.coefficient = std::polar(0.4, kPi);
+  return ground;
+}
+
+// The facility's two scatterers (the parapet's edge, the lightning rod) and a weak plane below.
+std::vector<Truth> facility_like() {
+  Truth parapet, rod, casing;
+  parapet.plane = false;
+  parapet.point = {0.0, -2.2, -0.35};
+  parapet.coefficient = std::polar(0.12, 0.0);
+  rod.plane = false;
+  rod.point = {-1.4, 0.3, 0.6};
+  rod.coefficient = std::polar(0.17, 0.0);
+  casing.plane = true;
+  casing.normal = Eigen::Vector3d::UnitZ();
+  casing.height = {0.35, 0.45};  // tilted a little against the baseline
+  casing.coefficient = std::polar(0.1, 2.0);
+  return {parapet, rod, casing};
+}
+
+}  // namespace
+
+TEST_CASE("reflector model: one tilted ground plane is found and its phase predicted",
+          "[snr][reflector]") {
+  const Truth ground = tilted_ground();
+  const Fitted f = fit_synthetic({ground}, 3.0 * 3600.0, 1);
+  INFO("explained " << f.report.validation_explained << ", phase RMS " << f.phase_before_rms
+                    << " -> " << f.phase_after_rms << " rad");
+  CHECK(f.report.published);
+  // Measured 0.993 explained with one reflector (noise 0.3 dB in 0.25 dB steps, 30 s samples).
+  CHECK(f.report.validation_explained > 0.9);
+  REQUIRE(f.model.reflectors().size() >= 1);
+  const Reflector& r = f.model.reflectors()[0];
+  CHECK(r.kind == Reflector::Kind::plane);
+  // Its image of antenna 1, −2 h_1 n, to a centimetre (measured 3 mm), and the coefficient.
+  CHECK((r.vector + 2.0 * ground.height[0] * ground.normal).norm() < 0.01);
+  CHECK(std::abs(std::abs(r.coefficient) - 0.4) < 0.02);
+  // At least 80 % of the differential phase's RMS removed over the next hour (measured 96 %).
+  CHECK(f.phase_after_rms < 0.2 * f.phase_before_rms);
+}
+
+TEST_CASE("reflector model: two scatterers and a plane, in 1 dB steps too", "[snr][reflector]") {
+  const auto truths = facility_like();
+  for (const double step : {0.25, 1.0}) {
+    INFO("C/N0 step " << step << " dB");
+    const Fitted f = fit_synthetic(truths, 4.0 * 3600.0, 2, step);
+    INFO("explained " << f.report.validation_explained << " with " << f.report.reflectors
+                      << ", phase RMS " << f.phase_before_rms << " -> " << f.phase_after_rms);
+    CHECK(f.report.published);
+    CHECK(f.report.reflectors >= 2);
+    // The scatterers are found where they are (a centimetre), in the order of their power.
+    int found = 0;
+    for (const Reflector& r : f.model.reflectors()) {
+      for (const Truth& t : truths)
+        found += !t.plane && r.kind == Reflector::Kind::point && (r.vector - t.point).norm() < 0.01;
+    }
+    CHECK(found == 2);
+    // Measured: 0.25 dB steps 72 % of the phase RMS removed, 1 dB steps 72 % (the two points
+    // kept; the weak plane explains less than `min_gain` after them).
+    CHECK(f.phase_after_rms < 0.3 * f.phase_before_rms);
+  }
+}
+
+TEST_CASE("reflector model: C/N0 with no reflection in it is not modelled", "[snr][reflector]") {
+  // No reflector: what the fit finds in the noise must fail the held-out gate.
+  const Fitted f = fit_synthetic({}, 3.0 * 3600.0, 3);
+  CHECK_FALSE(f.report.published);
+  CHECK(f.model.empty());
+  CHECK(f.report.validation_explained < ReflectorModelConfig{}.min_validation);
+}
+
+TEST_CASE("reflector compensator: causal, corrects where the model holds, abstains elsewhere",
+          "[snr][reflector]") {
+  // The ground plane for every satellite but one, whose C/N0 carries no fringe (as behind an
+  // absorber; the first satellite high at 4 h): its gate must close, the others' stay open and
+  // their corrections remove most of the truth's differential phase.
+  const Truth ground = tilted_ground();
+  Receiver rx(4);
+  ReflectorModelConfig config;
+  gpsatt::ReflectorCompensator compensator(config, rx.baseline);
+  Sky sky(4);
+  // Judged after the fit at 3.75 h (fits at 0.25, 0.75, 1.75, 3.75 h: the interval doubles).
+  constexpr double kJudged = 13500.0;
+  int dark = 0;
+  for (const auto& k : sky.tracks) {
+    if (dark == 0 && sky.at(k, 4.0 * 3600.0).z() > 0.5) dark = k.prn;
+  }
+  REQUIRE(dark != 0);
+  std::array<gpsatt::ReflectorPrediction, gpsatt::kMaxTrackedSatellites> out{};
+  std::array<Eigen::Vector3d, gpsatt::kMaxTrackedSatellites> s_body{};
+  std::array<bool, gpsatt::kMaxTrackedSatellites> used{};
+  double before = 0.0, after = 0.0;
+  int corrected_dark = 0, seen_dark = 0, corrections_before_first_fit = 0, n = 0;
+  for (double t = 0.0; t < 4.5 * 3600.0; t += 1.0) {
+    gpsatt::GpsMeasurements gps;
+    for (const auto& k : sky.tracks) {
+      const Eigen::Vector3d s = sky.at(k, t);
+      if (s.z() < kMaskSine) continue;
+      auto& o = gps.observations[static_cast<std::size_t>(gps.count)];
+      o.prn = k.prn;
+      o.pass = 1;
+      const std::vector<Truth> truths =
+          k.prn == dark ? std::vector<Truth>{} : std::vector<Truth>{ground};
+      o.cn0_dbhz = rx.cn0_db(truths, s);
+      s_body[static_cast<std::size_t>(gps.count)] = s;
+      used[static_cast<std::size_t>(gps.count)] = true;
+      ++gps.count;
+    }
+    compensator.update(t, gps, s_body, used, out);
+    for (int j = 0; j < gps.count; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      const auto& o = gps.observations[jj];
+      if (t < config.first_fit_s) corrections_before_first_fit += out[jj].correction_cycles != 0.0;
+      if (o.prn == dark) {
+        if (t > kJudged) {
+          ++seen_dark;
+          corrected_dark += out[jj].abstained ? 0 : 1;
+        }
+        continue;
+      }
+      if (t <= kJudged) continue;
+      const double truth = truth_phase({ground}, rx, s_body[jj]);
+      const double residual = truth - 2.0 * kPi * out[jj].correction_cycles;
+      before += truth * truth;
+      after += residual * residual;
+      ++n;
+    }
+  }
+  CHECK(corrections_before_first_fit == 0);
+  REQUIRE_FALSE(compensator.fits().empty());
+  CHECK(compensator.fits().back().published);
+  // Measured 76 % of the RMS removed on the satellites with the reflection (less than the fit
+  // alone above: the dark satellite's flat C/N0 is in the window it is fitted to, and each
+  // pass's gate opens only as its C/N0 bears the prediction out).
+  INFO("RMS " << std::sqrt(before / n) << " -> " << std::sqrt(after / n) << " rad; dark PRN "
+              << corrected_dark << " of " << seen_dark << " corrected");
+  CHECK(std::sqrt(after) < 0.3 * std::sqrt(before));
+  // The dark satellite's gate: its C/N0 bears out none of the predicted fringe (measured: closed
+  // for every epoch judged).
+  REQUIRE(seen_dark > 0);
+  CHECK(corrected_dark < seen_dark / 20);
+}
+
+TEST_CASE("attitude tracker: no lag on a ramp, noise cut by the fading memory's ratio",
+          "[snr][reflector]") {
+  // A fading-memory α-β filter (ζ = e^{−Δt/T}) passes a ramp without a bias; on white noise
+  // its position's variance ratio is (1 − ζ)(1 + 4ζ + 5ζ²)/(1 + ζ)³ (Brookner, Tracking and
+  // Kalman Filtering Made Easy, 1998, ch. 1), 0.0207 at T = 60 Δt: σ × 0.144.
+  gpsatt::AngleTracker tracker(60.0);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  double sum = 0.0, sum2 = 0.0, predicted2 = 0.0;
+  int n = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double t = k;
+    // A ramp through ±π, to check the wrap.
+    const double truth = std::remainder(3.0 + 2e-4 * t, 2.0 * kPi);
+    const double ahead = tracker.predict(t, 0.0);
+    const double e = std::remainder(tracker.update(t, truth + noise(rng)) - truth, 2.0 * kPi);
+    if (k < 1000) continue;
+    sum += e;
+    sum2 += e * e;
+    predicted2 += std::pow(std::remainder(ahead - truth, 2.0 * kPi), 2);
+    ++n;
+  }
+  const double zeta = std::exp(-1.0 / 60.0);
+  const double ratio =
+      std::sqrt((1.0 - zeta) * (1.0 + 4.0 * zeta + 5.0 * zeta * zeta) / std::pow(1.0 + zeta, 3));
+  const double rms = std::sqrt(sum2 / n);
+  INFO("rms " << rms << " against " << ratio * 1e-3 << ", mean " << sum / n);
+  // 19000 epochs with a memory of 60: about 160 independent stretches, the rms to ±6 % (1σ);
+  // ±20 % here. The mean: σ_rms / √160 ≈ 1.2e-5; a lag of one epoch on the ramp would be 2e-4.
+  CHECK(std::abs(rms / (ratio * 1e-3) - 1.0) < 0.2);
+  CHECK(std::abs(sum / n) < 5e-5);
+  // One epoch ahead, the prediction is about as good (its error adds the rate's noise).
+  CHECK(std::sqrt(predicted2 / n) < 1.5 * rms);
+  // A gap of more than 10 memories restarts it at the new angle.
+  CHECK(tracker.update(20000.0 + 700.0, 1.0) == 1.0);
+}
