@@ -417,6 +417,7 @@ void GpsAttitudeSolver::begin_epoch(const GpsMeasurements& gps, double t_s) {
   solution_.lut_iterated = false;
   solution_.snr_corrected = 0;
   if (snr_) snr_->observe(t_s, gps, solution_.snr);
+  if (reflector_) solution_.snr.fill(SnrObservation{});  // filled by compensate_snr()
   for (int j = 0; j < gps.count; ++j) {
     const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
     models_[static_cast<std::size_t>(j)] = phase_model(o.line_of_sight, w_, heading_);

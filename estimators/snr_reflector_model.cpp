@@ -12,6 +12,11 @@ namespace {
 constexpr double kLnAmplitudePerDb = 0.11512925464970229;  // ln 10 / 20
 constexpr double kTwoPiOverLambda = 2.0 * std::numbers::pi / kL1WavelengthM;
 constexpr std::size_t kPrnSlots = 64;
+// |1 + w| below which a satellite is not corrected (a composite within 14 dB of a null).
+constexpr double kNullAmplitude = 0.2;
+
+// ln|1 + w|, floored: a model that puts a null on a sample must not make its residual infinite.
+double log_amplitude(std::complex<double> w) { return std::log(std::max(std::abs(1.0 + w), 1e-3)); }
 
 std::complex<double> phasor(double magnitude, double delta_m) {
   const double x = kTwoPiOverLambda * delta_m;
@@ -238,7 +243,9 @@ bool ReflectorFitter::solve(const std::vector<Reflector>& reflectors, std::size_
   }
   normal.triangularView<Eigen::Upper>() = normal.transpose();
   Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
-  if (ldlt.info() != Eigen::Success) return false;
+  // Near-singular systems (two reflectors alike, a basis empty over the window) are rejected:
+  // LDLT reports success on them with coefficients of 1e14.
+  if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return false;
   const Eigen::VectorXd c = ldlt.solve(right);
   if (!c.allFinite()) return false;
   if (rss) *rss = std::max(0.0, yy - c.dot(right));
@@ -302,7 +309,7 @@ bool ReflectorFitter::polish(std::vector<Reflector>& reflectors,
     }
     normal.triangularView<Eigen::Upper>() = normal.transpose();
     Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
-    if (ldlt.info() != Eigen::Success) return false;
+    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12)) return false;
     const Eigen::VectorXd step = ldlt.solve(right);
     if (!step.allFinite()) return false;
     for (Eigen::Index i = 0; i < r; ++i)
@@ -321,7 +328,7 @@ double ReflectorFitter::sum_of_squares(const ReflectorModel& model, std::size_t 
     const Sample& s = ordered_[k];
     const auto w = model.reflections(s.s);
     for (std::size_t a = 0; a < 2; ++a) {
-      const double e = s.y[a] - model.trend(a, s.s.z()) - std::log(std::abs(1.0 + w[a]));
+      const double e = s.y[a] - model.trend(a, s.s.z()) - log_amplitude(w[a]);
       sum += e * e;
     }
   }
@@ -421,7 +428,8 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
         if (length < 0.25) continue;
         const double p1 = power_[0][(ix * n + iy) * n + iz];
         double p2 = 0.0;
-        if ((kinds & 1) != 0 && lookup(1, v1 + b, p2)) {
+        if (!std::isfinite(p1)) continue;
+        if ((kinds & 1) != 0 && lookup(1, v1 + b, p2) && std::isfinite(p2)) {
           scored_.push_back(
               {true, p1 + p2, {Reflector::Kind::point, v1 + fitted.antennas()[0], {0.0, 0.0}}});
         }
@@ -429,7 +437,7 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
         const Eigen::Vector3d normal = -v1 / length;
         const double bn = b.dot(normal);
         if (0.5 * length - bn <= 0.0) continue;  // antenna 2 behind the plane
-        if (lookup(1, v1 + 2.0 * bn * normal, p2))
+        if (lookup(1, v1 + 2.0 * bn * normal, p2) && std::isfinite(p2))
           scored_.push_back({true, p1 + p2, {Reflector::Kind::plane, v1, {0.0, 0.0}}});
       }
     }
@@ -455,8 +463,8 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
 bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
                                Reflector& candidate) {
   // The samples: every stride-th, grouped by satellite pass in time order, cut into segments.
-  const std::size_t stride = std::max<std::size_t>(
-      1, end / static_cast<std::size_t>(std::max(1, config_.discovery_samples)));
+  const auto most = static_cast<std::size_t>(std::max(1, config_.discovery_samples));
+  const std::size_t stride = std::max<std::size_t>(1, (end + most - 1) / most);
   selected_.clear();
   for (std::size_t k = 0; k < end; k += stride) selected_.push_back(k);
   std::stable_sort(selected_.begin(), selected_.end(), [&](std::size_t x, std::size_t y) {
@@ -479,8 +487,7 @@ bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
     const auto w = fitted.reflections(s.s);
     const double weight = std::exp(-fitted.gamma() * s.s.z());
     for (std::size_t a = 0; a < 2; ++a)
-      residual_[a][q] =
-          weight * (s.y[a] - fitted.trend(a, s.s.z()) - std::log(std::abs(1.0 + w[a])));
+      residual_[a][q] = weight * (s.y[a] - fitted.trend(a, s.s.z()) - log_amplitude(w[a]));
   }
   const int coarse = 2 * static_cast<int>(std::lround(config_.extent_m / config_.grid_step_m)) + 1;
   for (std::size_t a = 0; a < 2; ++a)
@@ -572,7 +579,10 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
     for (const Reflector& r : reflectors) {
       prefix.push_back(r);
       double prefix_rss = 0.0;
-      if (!solve(prefix, 0, split, &fitted_coefficients, &trend, &prefix_rss)) break;
+      if (!solve(prefix, 0, split, &fitted_coefficients, &trend, &prefix_rss)) {
+        prefix.pop_back();
+        break;
+      }
       nested.push_back(fitted_coefficients);
       nested_trend.push_back(trend);
       nested_training.push_back(prefix_rss);
@@ -617,29 +627,51 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
   }
   report.validation_explained = best;
   // Not published: the model in use is retracted when it no longer explains the held-out part.
+  const auto held_out_share = [&](const ReflectorModel& m) {
+    return validation_trend > 0.0 ? 1.0 - sum_of_squares(m, split, total) / validation_trend : 0.0;
+  };
   const auto keep_or_retract = [&]() {
-    if (model.empty()) return;
-    if (1.0 - sum_of_squares(model, split, total) / validation_trend < config_.min_validation)
+    if (!model.empty() && !(held_out_share(model) >= config_.min_validation))
       model.set({}, trend_only.trend());
   };
-  if (chosen == nested.size()) {
+  if (chosen == nested.size() || !(best >= config_.min_validation)) {
+    if (chosen < nested.size()) {
+      report.reflectors = static_cast<int>(chosen + 1);
+      report.training_explained = 1.0 - nested_training[chosen] / rss_trend;
+    }
     keep_or_retract();
     return report;
   }
   report.reflectors = static_cast<int>(chosen + 1);
   report.training_explained = 1.0 - nested_training[chosen] / rss_trend;
-  if (best < config_.min_validation) {
+  // The chosen geometry with its coefficients from the whole window, refined on the exact
+  // model where that lowers the window's sum of squares; published when no coefficient is out
+  // of bounds and the result still explains the held-out share.
+  std::vector<Reflector> geometry(nested[chosen].begin(), nested[chosen].end());
+  std::array<Eigen::Vector3d, 2> whole_trend{};
+  if (!solve(geometry, 0, total, &fitted_coefficients, &whole_trend, nullptr)) {
     keep_or_retract();
     return report;
   }
-  // Published: the chosen geometry with its coefficients from the whole window.
-  std::vector<Reflector> geometry(nested[chosen].begin(), nested[chosen].end());
-  if (!solve(geometry, 0, total, &fitted_coefficients, &trend, nullptr) ||
-      !polish(fitted_coefficients, trend, total, 3))
+  ReflectorModel next = prototype_;
+  next.set(fitted_coefficients, whole_trend);
+  {
+    std::vector<Reflector> polished = fitted_coefficients;
+    std::array<Eigen::Vector3d, 2> polished_trend = whole_trend;
+    ReflectorModel exact = prototype_;
+    if (polish(polished, polished_trend, total, 3)) {
+      exact.set(polished, polished_trend);
+      if (sum_of_squares(exact, 0, total) < sum_of_squares(next, 0, total)) next = exact;
+    }
+  }
+  bool bounded = true;
+  for (const Reflector& r : next.reflectors())
+    bounded = bounded && std::abs(r.coefficient) <= config_.max_coefficient;
+  if (!bounded || !(held_out_share(next) >= config_.min_validation)) {
+    keep_or_retract();
     return report;
-  for (const Reflector& r : fitted_coefficients)
-    if (!(std::abs(r.coefficient) <= config_.max_coefficient)) return report;
-  model.set(fitted_coefficients, trend);
+  }
+  model = next;
   report.published = true;
   return report;
 }
@@ -687,11 +719,16 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
                                  std::array<ReflectorPrediction, kMaxTrackedSatellites>& out) {
   if (!started_) {
     started_ = true;
+    // Fits at first_fit_s × 1, 2, 4, … from the start, then every refit_interval_s.
     next_fit_s_ = t_s + config_.first_fit_s;
-    interval_s_ = config_.first_fit_s;
+    interval_s_ = 0.5 * config_.first_fit_s;
   }
   if (t_s >= next_fit_s_) {
-    // On the samples before this epoch; its corrections are the first to use the result.
+    // On the samples before this epoch; its corrections are the first to use the result. The
+    // satellites' gates carry on: the new model passed the held-out gate, and closing every
+    // gate at each refit would stop the corrections for a time constant every two hours.
+    // (A model that fits both antennas' C/N0 with the phase of the wrong sign would need its
+    // mirror at both antennas at once, which a shared coefficient does not give.)
     ReflectorFitReport report = fitter_.fit(t_s, model_);
     const auto& r = model_.reflectors();
     report.model_reflectors = static_cast<int>(std::min(r.size(), report.model.size()));
@@ -719,28 +756,34 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
       g.last_t_s = t_s;
     }
     const auto w = model_.reflections(s);
-    double raw = 0.0, residual = 0.0, predicted = 0.0;
-    for (std::size_t a = 0; a < 2; ++a) {
-      const double deviation = y[a] - model_.trend(a, s.z());
-      const double reflected = std::log(std::abs(1.0 + w[a]));
-      p.deviation_db[a] = deviation / kLnAmplitudePerDb;
-      p.model_db[a] = reflected / kLnAmplitudePerDb;
-      raw += deviation * deviation;
-      residual += (deviation - reflected) * (deviation - reflected);
-      predicted += reflected * reflected;
+    // Near a composite's null the model (and the receiver's tracking) is least to be trusted.
+    if (!(std::abs(1.0 + w[0]) > kNullAmplitude && std::abs(1.0 + w[1]) > kNullAmplitude)) {
+      p.modelled = true;
+      continue;
     }
     // From zero: the share grows with the evidence, (1 − e^{−t/τ}) of the powers against the
     // constant floor, so a pass's gate opens once its C/N0 has borne the prediction out.
-    const double weight =
-        -std::expm1(-std::max(t_s - g.last_t_s, 1.0) / config_.gate_time_constant_s);
-    g.raw += weight * (raw - g.raw);
-    g.residual += weight * (residual - g.residual);
-    g.predicted += weight * (predicted - g.predicted);
+    const double dt = g.samples == 0 ? 1.0 : std::max(t_s - g.last_t_s, 0.0);
+    const double weight = -std::expm1(-dt / config_.gate_time_constant_s);
+    const double floor = std::pow(config_.gate_floor_db * kLnAmplitudePerDb, 2);
+    // Both antennas' powers together: a model wrong at one antenna leaves its residual there.
+    // (The smaller of the two antennas' shares closed the facility's gates on 11 % of the
+    // observations, against 3 %, for 50 % of the multipath removed against 60 %; seed 1, 24 h.)
+    for (std::size_t a = 0; a < 2; ++a) {
+      const double deviation = y[a] - model_.trend(a, s.z());
+      const double reflected = log_amplitude(w[a]);
+      p.deviation_db[a] = deviation / kLnAmplitudePerDb;
+      p.model_db[a] = reflected / kLnAmplitudePerDb;
+      g.raw[a] += weight * (deviation * deviation - g.raw[a]);
+      g.residual[a] += weight * ((deviation - reflected) * (deviation - reflected) - g.residual[a]);
+      g.predicted[a] += weight * (reflected * reflected - g.predicted[a]);
+    }
+    const double share = (g.raw[0] + g.raw[1] - g.residual[0] - g.residual[1]) /
+                         (g.predicted[0] + g.predicted[1] + 2.0 * floor);
     g.last_t_s = t_s;
     ++g.samples;
     p.modelled = true;
-    const double floor = 2.0 * std::pow(config_.gate_floor_db * kLnAmplitudePerDb, 2);
-    p.gate_explained = (g.raw - g.residual) / (g.predicted + floor);
+    p.gate_explained = share;
     p.abstained =
         g.samples < config_.gate_min_samples || !(p.gate_explained >= config_.gate_min_explained);
     if (p.abstained || !used[jj]) continue;

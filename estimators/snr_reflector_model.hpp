@@ -41,7 +41,8 @@ struct ReflectorModelConfig {
   double window_s = 14400.0;
   // The first fit, from the start of the run, and the refits after it; each is applied from
   // the epoch after it only (causal).
-  // The interval to the next fit doubles after each, up to `refit_interval_s`.
+  // Fits at first_fit_s × 1, 2, 4, … after the first epoch (the interval doubling), then every
+  // refit_interval_s once the interval reaches it.
   double first_fit_s = 900.0;
   double refit_interval_s = 7200.0;
   // The search for a new reflector: a grid of its position (or image) relative to each
@@ -66,7 +67,7 @@ struct ReflectorModelConfig {
   double max_coefficient = 0.5;
   // The per-satellite gate: over this time constant, the share of its own predicted C/N0
   // deviation that the model's prediction accounts for, (raw − residual) / (predicted + floor)
-  // powers;
+  // powers, both antennas' together;
   // below `gate_min_explained`, or before `gate_min_samples` epochs of the pass, it abstains.
   double gate_time_constant_s = 600.0;
   // The attitude the lines of sight are turned into the body frame with: the compensated LS
@@ -257,7 +258,9 @@ class ReflectorCompensator {
     std::uint32_t pass = 0;
     double last_t_s = 0.0;
     int samples = 0;
-    double raw = 0.0, residual = 0.0, predicted = 0.0;  // exponentially weighted powers
+    // Exponentially weighted powers per antenna: the C/N0 deviation, what the model leaves of it,
+    // the model's own.
+    std::array<double, 2> raw{}, residual{}, predicted{};
   };
   ReflectorModelConfig config_;
   ReflectorModel model_;

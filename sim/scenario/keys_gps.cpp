@@ -349,8 +349,8 @@ std::vector<KeySpec> snr_keys() {
       key::number(q + "window_s", "s", r.window_s, Bounds::positive(),
                   "the fit's window: the samples of the last so many seconds"),
       key::number(q + "first_fit_s", "s", r.first_fit_s, Bounds::positive(),
-                  "the first fit, after the first epoch; the interval to the next doubles "
-                  "after each fit up to `refit_interval_s`"),
+                  "the first fit, after the first epoch; the next at 2, 4, 8, … times it "
+                  "(the interval doubling) until the interval reaches `refit_interval_s`"),
       key::number(q + "refit_interval_s", "s", r.refit_interval_s, Bounds::positive(),
                   "the longest interval between refits"),
       key::number(q + "extent_m", "m", r.extent_m, Bounds::closed(0.5, 20.0),

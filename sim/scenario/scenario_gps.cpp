@@ -382,6 +382,10 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
         f.max_coefficient = rm.number("max_coefficient");
         f.gate_time_constant_s = rm.number("gate_time_constant_s");
         f.gate_floor_db = rm.number("gate_floor_db");
+        if (f.window_s / f.decimation_s > 1.0e5)
+          rm.fail("window_s",
+                  "holds more than 100000 samples a satellite (window_s / "
+                  "decimation_s); lengthen decimation_s or shorten the window");
         f.gate_min_explained = rm.number("gate_min_explained");
         f.gate_min_samples = static_cast<int>(rm.integer("gate_min_samples"));
         if (f.window_s < 4.0 * f.decimation_s)

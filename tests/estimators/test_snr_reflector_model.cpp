@@ -237,18 +237,20 @@ TEST_CASE("reflector model: C/N0 with no reflection in it is not modelled", "[sn
 TEST_CASE("reflector compensator: causal, corrects where the model holds, abstains elsewhere",
           "[snr][reflector]") {
   // The ground plane for every satellite but one, whose C/N0 carries no fringe (as behind an
-  // absorber; the first satellite high at 4 h): its gate must close, the others' stay open and
+  // absorber; the first satellite high at 5.5 h): its gate must close, the others' stay open and
   // their corrections remove most of the truth's differential phase.
   const Truth ground = tilted_ground();
   Receiver rx(4);
   ReflectorModelConfig config;
   gpsatt::ReflectorCompensator compensator(config, rx.baseline);
   Sky sky(4);
-  // Judged after the fit at 3.75 h (fits at 0.25, 0.75, 1.75, 3.75 h: the interval doubles).
-  constexpr double kJudged = 13500.0;
+  // Judged from 5 h to 6 h (fits at 0.25, 0.5, 1, 2, 4 h, the interval doubling, then every
+  // 2 h; on this sparse sky, 4 satellites up at a time, the first to pass the publish gate is
+  // the one at 4 h, and the passes' gates open as their C/N0 bears it out).
+  constexpr double kJudged = 18000.0;
   int dark = 0;
   for (const auto& k : sky.tracks) {
-    if (dark == 0 && sky.at(k, 4.0 * 3600.0).z() > 0.5) dark = k.prn;
+    if (dark == 0 && sky.at(k, 5.5 * 3600.0).z() > 0.5) dark = k.prn;
   }
   REQUIRE(dark != 0);
   std::array<gpsatt::ReflectorPrediction, gpsatt::kMaxTrackedSatellites> out{};
@@ -256,7 +258,7 @@ TEST_CASE("reflector compensator: causal, corrects where the model holds, abstai
   std::array<bool, gpsatt::kMaxTrackedSatellites> used{};
   double before = 0.0, after = 0.0;
   int corrected_dark = 0, seen_dark = 0, corrections_before_first_fit = 0, n = 0;
-  for (double t = 0.0; t < 4.5 * 3600.0; t += 1.0) {
+  for (double t = 0.0; t < 6.0 * 3600.0; t += 1.0) {
     gpsatt::GpsMeasurements gps;
     for (const auto& k : sky.tracks) {
       const Eigen::Vector3d s = sky.at(k, t);
