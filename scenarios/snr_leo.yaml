@@ -21,8 +21,13 @@ receiver:
     # The per-satellite regression: the joint one (the default) removes less (23.2 % against
     # 24.5 %) and leaves a larger LS attitude error (0.188 deg against 0.182;
     # results/studies.md, SNR compensation).
+    # With `method: reflector_model` (--set receiver.software.snr.method=reflector_model):
+    # shorter samples and windows for the same reason (measured on 6 h: 63 % removed with
+    # these, 62 % at 2 s samples).
     snr: {enabled: true, jerk_psd: 2e-5, regression_samples: 300, smoothing_s: 5,
-          regression: per_satellite}
+          regression: per_satellite,
+          reflector: {decimation_s: 5, window_s: 7200, refit_interval_s: 3600,
+                      gate_time_constant_s: 300}}
 raw_attitude: {source: gps}
 estimators:
   - {name: simple_kin, type: simple_kinematic, process_noise_std_deg: 0.01501,

@@ -47,6 +47,7 @@ add_executable(test_sim
   sim/test_scenario_loader.cpp
   sim/test_scenarios.cpp
   sim/test_snr_loop.cpp
+  sim/test_snr_reflector_loop.cpp
   sim/test_statistics.cpp)
 target_link_libraries(test_sim PRIVATE gpsatt_test_main gpsatt_sim gpsatt_warnings)
 target_compile_definitions(test_sim PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -64,6 +64,61 @@ nlohmann::ordered_json snr_summary(const SnrConfig& config, const RunStatistics&
         reduction(r.multipath_by_region_deg[k], r.multipath_snr_by_region_deg[k]);
     j["regions"][to_string(region)] = m;
   }
+  if (config.method == SnrMethod::reflector_model) {
+    // The reflector model's fits (each: when, its samples, the reflectors kept, the share of
+    // the de-trended C/N0 explained in training and held out, published or not) and, per PRN,
+    // the share of its used observations a published model covered and its gate abstained on.
+    nlohmann::ordered_json m;
+    m["method"] = "reflector_model";
+    nlohmann::ordered_json fits = nlohmann::ordered_json::array();
+    for (const ReflectorFitReport& f : r.reflector_fits) {
+      fits.push_back({{"t_s", f.t_s},
+                      {"samples", f.samples},
+                      {"reflectors", f.reflectors},
+                      {"training_explained", f.training_explained},
+                      {"validation_explained", f.validation_explained},
+                      {"published", f.published}});
+      nlohmann::ordered_json model = nlohmann::ordered_json::array();
+      for (int i = 0; i < f.model_reflectors; ++i) {
+        const Reflector& x = f.model[static_cast<std::size_t>(i)];
+        model.push_back({{"kind", to_string(x.kind)},
+                         {x.kind == Reflector::Kind::point ? "position_m" : "image_m",
+                          {x.vector.x(), x.vector.y(), x.vector.z()}},
+                         {"coefficient", std::abs(x.coefficient)},
+                         {"phase_deg", std::arg(x.coefficient) * 180.0 / std::numbers::pi}});
+      }
+      fits.back()["model"] = model;
+    }
+    m["fits"] = fits;
+    std::int64_t used = 0, modelled = 0, abstained = 0;
+    nlohmann::ordered_json per_prn = nlohmann::ordered_json::object();
+    for (std::size_t prn = 0; prn < r.reflector_gates.size(); ++prn) {
+      const auto& g = r.reflector_gates[prn];
+      if (g.used == 0) continue;
+      used += g.used;
+      modelled += g.modelled;
+      abstained += g.abstained;
+      const auto share = [&](std::int64_t x) {
+        return static_cast<double>(x) / static_cast<double>(g.used);
+      };
+      per_prn[std::to_string(prn)] = {{"modelled_share", share(g.modelled)},
+                                      {"abstained_share", share(g.abstained)},
+                                      {"corrected_share", share(g.modelled - g.abstained)}};
+    }
+    const double u = static_cast<double>(std::max<std::int64_t>(used, 1));
+    m["modelled_share"] = static_cast<double>(modelled) / u;
+    m["abstained_share"] = static_cast<double>(abstained) / u;
+    m["per_prn"] = per_prn;
+    // The short pass: the first 10 min of each pass that rose after the first published fit.
+    nlohmann::ordered_json rise;
+    rise["observations"] = r.rise_multipath_deg.count();
+    rise["multipath_before"] = r.rise_multipath_deg.to_json("deg");
+    rise["multipath_after"] = r.rise_multipath_snr_deg.to_json("deg");
+    rise["reduction_percent"] = reduction(r.rise_multipath_deg, r.rise_multipath_snr_deg);
+    m["first_10_min_after_rise"] = rise;
+    j["reflector_model"] = m;
+    return j;
+  }
   if (config.scaling == SnrScaling::automatic) {
     nlohmann::ordered_json k;
     // Per R1 observation, the fitted k over the geometry's −A ω_mp at that epoch: its median and

@@ -21,6 +21,7 @@ RunCsvWriter::RunCsvWriter(const Scenario& scenario, std::optional<OutputFile>& 
       gps_(scenario.gps.enabled),
       lut_(scenario.gps.enabled && scenario.gps.software.lut.table != nullptr),
       snr_(scenario.gps.enabled && scenario.gps.software.snr.enabled),
+      reflector_(snr_ && scenario.gps.software.snr.method == SnrMethod::reflector_model),
       directions_(lut_ || (scenario.gps.enabled && scenario.gps.software.attitude_known)),
       statistical_raw_(scenario.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
   if (timeseries_) timeseries_->write(timeseries_header(scenario));
@@ -58,6 +59,9 @@ std::string RunCsvWriter::observations_header(const Scenario& scenario) {
     h += ",differential_amplitude,amplitude_rate,snr_region,snr_correlation,snr_k,"
          "snr_offset_deg,snr_correction_deg,truth_direct_amplitude,truth_dominant_coefficient,"
          "truth_fringe_rate_rad_s,snr_residual_deg";
+    if (scenario.gps.software.snr.method == SnrMethod::reflector_model)
+      h += ",snr_deviation_db_1,snr_deviation_db_2,snr_model_db_1,snr_model_db_2,"
+           "snr_gate_explained,snr_abstained";
   }
   return h + "\n";
 }
@@ -234,6 +238,21 @@ void RunCsvWriter::write_observations(const EpochRecord& e) {
         add(r.residual_cycles * 360.0);
       else
         add_text("");
+      if (reflector_) {
+        // The C/N0 less the model's trend and the model's reflections there (empty while no
+        // model is published), the satellite's gate and whether it abstained.
+        const ReflectorPrediction& p = r.reflector;
+        if (p.modelled) {
+          add(p.deviation_db[0]);
+          add(p.deviation_db[1]);
+          add(p.model_db[0]);
+          add(p.model_db[1]);
+          add(p.gate_explained);
+        } else {
+          add_text(",,,,");
+        }
+        add_text(p.abstained ? "1" : "0");
+      }
     }
     line_ += '\n';
   }

@@ -43,6 +43,7 @@ class RunCsvWriter {
   bool gps_;
   bool lut_;
   bool snr_;
+  bool reflector_;  // snr.method: reflector_model
   bool directions_;
   bool statistical_raw_;
   std::int64_t epoch_index_ = 0;

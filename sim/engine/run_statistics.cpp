@@ -19,6 +19,11 @@ RunStatistics::RunStatistics(const Scenario& scenario)
       statistical_raw_(scenario.raw_attitude.source == RawAttitudeConfig::Source::statistical) {}
 
 void RunStatistics::on_epoch(const EpochRecord& e) {
+  if (e.has_gps && e.gps_solution.snr_fits > static_cast<int>(reflector_fits.size())) {
+    reflector_fits.push_back(e.gps_solution.snr_fit);
+    if (e.gps_solution.snr_fit.published)
+      first_publish_s_ = std::min(first_publish_s_, e.gps_solution.snr_fit.t_s);
+  }
   if (e.t_ns < skip_until_ns_) return;
   feedback_error_deg.add((e.feedback.theta_rad - e.truth.theta_rad) * kToDeg);
   pointing_error_deg.add((e.truth.theta_rad - e.reference.theta_rad) * kToDeg);
@@ -63,6 +68,17 @@ void RunStatistics::accumulate_gps(const EpochRecord& e) {
     }
     if (sol.valid) residual_rms_deg.add(sol.residual_rms_cycles * 360.0);
   }
+  epoch_t_s_ = to_seconds(e.t_ns);
+  for (int j = 0; j < e.measurements.gps.count; ++j) {
+    const GpsObservation& o = e.measurements.gps.observations[static_cast<std::size_t>(j)];
+    if (o.prn < 0 || o.prn >= 33) continue;
+    const auto p = static_cast<std::size_t>(o.prn);
+    if (!pass_seen_[p] || pass_[p] != o.pass) {
+      pass_seen_[p] = true;
+      pass_[p] = o.pass;
+      pass_start_s_[p] = epoch_t_s_;
+    }
+  }
   // A fix is right when it differs from the truth integer by the same whole number as the
   // bias the software applies differs from the true bias.
   int wrong_here = 0;
@@ -72,9 +88,8 @@ void RunStatistics::accumulate_gps(const EpochRecord& e) {
     truth_phase_multipath_deg.add(tr.multipath_cycles * 360.0);
     if (!sol.fixed[static_cast<std::size_t>(j)]) continue;
     ++fixed_observations;
-    const auto offset =
-        static_cast<std::int64_t>(std::nearbyint(sol.line_bias_cycles - tr.bias_cycles -
-                                                 tr.clock_cycles));
+    const auto offset = static_cast<std::int64_t>(
+        std::nearbyint(sol.line_bias_cycles - tr.bias_cycles - tr.clock_cycles));
     if (sol.integer[static_cast<std::size_t>(j)] != tr.integer + offset) ++wrong_here;
     const double error =
         (sol.corrected_phase_cycles[static_cast<std::size_t>(j)] - tr.geometric_cycles) * 360.0;
@@ -126,6 +141,17 @@ void RunStatistics::accumulate_multipath(const GpsAttitudeSolution& sol,
   const auto region = static_cast<std::size_t>(o.region);
   multipath_by_region_deg[region].add(before);
   multipath_snr_by_region_deg[region].add(after);
+  if (tr.prn >= 0 && tr.prn < 33) {
+    const double start = pass_start_s_[static_cast<std::size_t>(tr.prn)];
+    if (start > first_publish_s_ && epoch_t_s_ - start < 600.0) {
+      rise_multipath_deg.add(before);
+      rise_multipath_snr_deg.add(after);
+    }
+    auto& gate = reflector_gates[static_cast<std::size_t>(tr.prn)];
+    ++gate.used;
+    gate.modelled += o.reflector.modelled ? 1 : 0;
+    gate.abstained += o.reflector.modelled && o.reflector.abstained ? 1 : 0;
+  }
   snr_corrected_observations += o.correction_cycles != 0.0 ? 1 : 0;
   // The fitted k = 1 / (2π slope) against the geometry's −A ω_mp (dΔA/dt = −A ω_mp Δψ).
   if (o.region == SnrRegion::r1 && o.k_slope != 0.0 && std::isfinite(tr.fringe_rate_rad_s) &&

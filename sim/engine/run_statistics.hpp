@@ -5,6 +5,8 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
+#include <vector>
 
 #include "models/measurement_record.hpp"
 #include "sim/engine/closed_loop.hpp"
@@ -54,10 +56,20 @@ class RunStatistics {
   // The ratio's quantile p from the histogram.
   double ratio_quantile(double p) const;
   std::int64_t snr_corrected_observations = 0;
+  // method reflector_model: every fit (counted from the run's start), and per PRN the used
+  // observations, those a published model predicted, and those its gate abstained on.
+  std::vector<ReflectorFitReport> reflector_fits;
+  struct ReflectorGateCounts {
+    std::int64_t used = 0, modelled = 0, abstained = 0;
+  };
+  std::array<ReflectorGateCounts, 33> reflector_gates{};
+  // The short pass: the multipath before and after over each pass's first 10 min, for the passes
+  // that rose after the first published fit.
+  RunningStatistics rise_multipath_deg, rise_multipath_snr_deg;
   RunningStatistics truth_phase_noise_deg;
   RunningStatistics truth_phase_multipath_deg;
   RunningStatistics adop;
-  RunningStatistics residual_rms_deg;   // recorded data: the LS residuals' RMS per epoch
+  RunningStatistics residual_rms_deg;           // recorded data: the LS residuals' RMS per epoch
   RunningStatistics baseline_length_m;          // the 3-D solution's |b|, valid epochs
   std::array<RunningStatistics, 3> baseline_m;  // and its components (reference frame)
   RunningStatistics tracked;
@@ -77,6 +89,12 @@ class RunStatistics {
                             std::size_t j);
 
   TimeNs skip_until_ns_;
+  // Each PRN's pass and when it was first seen; the first published fit's time.
+  std::array<std::uint32_t, 33> pass_{};
+  std::array<double, 33> pass_start_s_{};
+  std::array<bool, 33> pass_seen_{};
+  double first_publish_s_ = std::numeric_limits<double>::infinity();
+  double epoch_t_s_ = 0.0;
   bool lut_;
   bool snr_;
   bool statistical_raw_;

@@ -75,11 +75,18 @@ void single_run(const std::filesystem::path& scenario, const std::vector<std::st
   report_run(folder);
 }
 
+// The SNR scenarios' overrides with the reflector model in place of the regions.
+std::vector<std::string> with_reflector_model(std::vector<std::string> overrides) {
+  overrides.push_back("receiver.software.snr.method=reflector_model");
+  return overrides;
+}
+
 // Removes a reproduction's studies and files from `out` (its marker stays).
 void remove_reproduction(const std::filesystem::path& out) {
   std::error_code ec;
-  for (const char* d : {"ground", "leo", "lut", "kinematic_run", "kinematic", "dynamical",
-                        "snr_single", "snr_facility", "inertia"})
+  for (const char* d :
+       {"ground", "leo", "lut", "kinematic_run", "kinematic", "dynamical", "snr_single",
+        "snr_facility", "snr_facility_reflector", "snr_single_reflector_model", "inertia"})
     std::filesystem::remove_all(out / d, ec);
   for (const char* f : {"report.md", "paper.json", "timing.json"})
     std::filesystem::remove(out / f, ec);
@@ -178,6 +185,16 @@ std::string reproduce_into(const PaperOptions& o) {
        [&] { single_run(sc / "snr_facility.yaml", overrides, out / "snr_facility", false); }},
       {"SNR, one reflector",
        [&] { single_run(sc / "snr_single_reflector.yaml", overrides, out / "snr_single", false); }},
+      {"SNR, facility, reflector model",
+       [&] {
+         single_run(sc / "snr_facility.yaml", with_reflector_model(overrides),
+                    out / "snr_facility_reflector", false);
+       }},
+      {"SNR, one reflector, reflector model",
+       [&] {
+         single_run(sc / "snr_single_reflector.yaml", with_reflector_model(overrides),
+                    out / "snr_single_reflector_model", false);
+       }},
       {"kinematic filters, one run",
        [&] { single_run(sc / "paper_kinematic.yaml", overrides, out / "kinematic_run", false); }},
   };

@@ -304,7 +304,9 @@ Table snr_table(const std::filesystem::path& out, const std::string& span,
   const auto one = read_json(out / "snr_single" / "summary.json");
   const auto fac = read_json(out / "snr_facility" / "summary.json");
   Table t;
-  t.title = "SNR compensation (the paper's Fig. 17; automatic regions and causal derivative)";
+  t.title =
+      "SNR compensation (the paper's Fig. 17; automatic regions and causal derivative; the "
+      "reflector model beside them)";
   t.setting =
       "snr_single_reflector.yaml (one dominant reflector) and snr_facility.yaml (the facility's "
       "reflectors), " +
@@ -346,14 +348,44 @@ Table snr_table(const std::filesystem::path& out, const std::string& span,
       "only where one reflector dominates (R1, the next row), and is left off in R3.";
   Entry in1 = ours_only("facility: multipath removed inside R1", "%", 1);
   in1.ours = number(fac, {"snr", "regions", "R1", "reduction_percent"});
-  t.entries = {k, r1, share, s2, s3, all, in1};
+  // The reflector model on the same scenarios (`snr.method: reflector_model`).
+  const auto one_rm = read_json(out / "snr_single_reflector_model" / "summary.json");
+  const auto fac_rm = read_json(out / "snr_facility_reflector" / "summary.json");
+  Entry rm1 = paper_range("one reflector: multipath removed, reflector model",
+                          "— (not the paper's: our target ≥ 80)", 80.0, 100.0, "%", 1);
+  rm1.ours = number(one_rm, {"snr", "reduction_percent"});
+  rm1.why =
+      "The model is fitted blind from the start: until its first published fit (15 or 30 min) it "
+      "corrects nothing, and each pass's gate opens only as its C/N0 bears the model out.";
+  Entry rmf =
+      paper_range("facility: multipath removed, reflector model",
+                  "— (not the paper's: Comp & Axelrad ≈ 47; our target ≥ 50)", 50.0, 100.0, "%", 1);
+  rmf.ours = number(fac_rm, {"snr", "reduction_percent"});
+  rmf.why =
+      "It finds the lightning rod and the parapet's edge (points within its search's ±3 m); "
+      "the wall, 7.5 m away, and the motor casing's finite plate (seen by one antenna at a "
+      "time) are left.";
+  Entry rmr = ours_only("facility: raw LS attitude error, regions / reflector model", "deg", 3);
+  rmr.ours = number(fac_rm, {"metrics", "raw", "sigma_deg"});
+  char regions_raw[32];
+  std::snprintf(regions_raw, sizeof regions_raw, "%.3f",
+                number(fac, {"metrics", "raw", "sigma_deg"}));
+  rmr.why =
+      std::string("Against ") + regions_raw + " deg with the regions (the same observations).";
+  t.entries = {k, r1, share, s2, s3, all, in1, rm1, rmf, rmr};
   t.figures = {
       {"Fig. 17: the derivative of the differential amplitude over ±k and the multipath error, "
        "the regions marked (the facility)",
        "snr_facility/figures/fig17_snr_derivative.png"},
       {"The same, one dominant reflector", "snr_single/figures/fig17_snr_derivative.png"},
       {"Per satellite before and after (one reflector)",
-       "snr_single/figures/snr_per_satellite.png"}};
+       "snr_single/figures/snr_per_satellite.png"},
+      {"Reflector model, facility: one pass's C/N0 deviation and the fitted reflections",
+       "snr_facility_reflector/figures/snr_reflector_model.png"},
+      {"Reflector model, facility: the multipath error before and after (same pass)",
+       "snr_facility_reflector/figures/snr_reflector_phase.png"},
+      {"Reflector model, facility: share of the multipath removed over the sky",
+       "snr_facility_reflector/figures/snr_reflector_sky.png"}};
   return t;
 }
 

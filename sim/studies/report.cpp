@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <initializer_list>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -89,6 +90,30 @@ class FiguresFolder {
 
 namespace {
 
+// The multipath per satellite before and after the SNR compensation (summary.json's rms).
+void per_satellite_figure(const std::filesystem::path& dir, const std::filesystem::path& data,
+                          const std::filesystem::path& figures, std::ostringstream& gp) {
+  {
+    check_input_file(dir / "summary.json", kMaxJsonBytes, "run's summary.json");
+    std::ifstream in(dir / "summary.json");
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    std::ofstream out(data / "per_prn.dat");
+    const auto& before = summary["metrics"]["multipath_phase"]["per_prn"];
+    const auto& after = summary["metrics"]["multipath_phase_snr"]["per_prn"];
+    for (const auto& [prn, m] : before.items()) {
+      out << prn << ' ' << format_double(m["rms_deg"].get<double>()) << ' '
+          << format_double(after[prn]["rms_deg"].get<double>()) << '\n';
+    }
+  }
+  gp << "set output " << gnuplot_quote(figures / "snr_per_satellite.png") << "\n"
+     << "set title 'Multipath differential-phase error per satellite, before and after SNR "
+        "compensation (rms)'\nset xlabel 'PRN'\nset ylabel 'rms (deg)'\nset style data histogram\n"
+     << "set style histogram clustered\nset style fill solid 0.6\nset boxwidth 0.9\n"
+     << "plot " << gnuplot_quote(data / "per_prn.dat") << " using 2:xtic(1) title 'before', "
+     << gnuplot_quote(data / "per_prn.dat") << " using 3 title 'after'\nset style data lines\n"
+     << "set style fill empty\nset key outside right\n";
+}
+
 // The SNR technique's figures from a run's observations.csv (with SNR compensation): the
 // paper's Fig. 17 for the satellite pass with the most R1 time (the multipath error, the
 // paper's non-causal ±100 s derivative of the differential amplitude scaled by ±k with the
@@ -118,7 +143,8 @@ bool snr_figures(const std::filesystem::path& dir, const std::filesystem::path& 
   while (csv.next()) {
     const auto& f = csv.fields();
     const int prn = std::stoi(f[c_prn]);
-    if (prn < 1 || prn > 32) continue;
+    // Recorded data has no truth: no figure of the multipath error.
+    if (prn < 1 || prn > 32 || f[c_mp].empty() || f[c_da].empty()) continue;
     const double t = std::stod(f[c_t]);
     int& index = current[static_cast<std::size_t>(prn)];
     if (index < 0 || t - last_t[static_cast<std::size_t>(prn)] > 10.0) {
@@ -167,18 +193,6 @@ bool snr_figures(const std::filesystem::path& dir, const std::filesystem::path& 
           << ' ' << format_double(pass[i].mp - pass[i].corr) << ' ' << pass[i].region << '\n';
     }
   }
-  {
-    check_input_file(dir / "summary.json", kMaxJsonBytes, "run's summary.json");
-    std::ifstream in(dir / "summary.json");
-    const nlohmann::json summary = nlohmann::json::parse(in);
-    std::ofstream out(data / "per_prn.dat");
-    const auto& before = summary["metrics"]["multipath_phase"]["per_prn"];
-    const auto& after = summary["metrics"]["multipath_phase_snr"]["per_prn"];
-    for (const auto& [prn, m] : before.items()) {
-      out << prn << ' ' << format_double(m["rms_deg"].get<double>()) << ' '
-          << format_double(after[prn]["rms_deg"].get<double>()) << '\n';
-    }
-  }
   gp << "unset logscale\nset output " << gnuplot_quote(figures / "fig17_snr_derivative.png") << "\n"
      << "set key inside top left\nset title sprintf('Fig. 17: d(diff. amplitude)/dt (+-100 s fit) "
         "over +-k, k = %.3g, and the multipath error', "
@@ -191,13 +205,130 @@ bool snr_figures(const std::filesystem::path& dir, const std::filesystem::path& 
      << gnuplot_quote(data / "fig17.dat")
      << " using 1:5 axes x1y2 with steps lw 2 title 'region (software)'\n"
      << "unset y2label\nunset y2tics\nset y2range [*:*]\n";
-  gp << "set output " << gnuplot_quote(figures / "snr_per_satellite.png") << "\n"
-     << "set title 'Multipath differential-phase error per satellite, before and after SNR "
-        "compensation (rms)'\nset xlabel 'PRN'\nset ylabel 'rms (deg)'\nset style data histogram\n"
-     << "set style histogram clustered\nset style fill solid 0.6\nset boxwidth 0.9\n"
-     << "plot " << gnuplot_quote(data / "per_prn.dat") << " using 2:xtic(1) title 'before', "
-     << gnuplot_quote(data / "per_prn.dat") << " using 3 title 'after'\nset style data lines\n"
-     << "set style fill empty\nset key outside right\n";
+  per_satellite_figure(dir, data, figures, gp);
+  return true;
+}
+
+// The reflector model's figures from a run's observations.csv (`snr.method: reflector_model`):
+// for the satellite pass with the most corrected epochs, both antennas' C/N0 deviation from the
+// model's trend with the model's reflections (what was fitted) and the multipath error before
+// and after the correction; over the sky (15 deg of azimuth by 10 of elevation), the share of
+// the multipath's rms the correction removed; and the multipath per satellite. Returns false
+// when the run has no reflector-model columns.
+bool reflector_figures(const std::filesystem::path& dir, const std::filesystem::path& data,
+                       const std::filesystem::path& figures, std::ostringstream& gp) {
+  const std::filesystem::path observations = dir / "observations.csv";
+  if (!std::filesystem::exists(observations)) return false;
+  CsvReader csv(observations);
+  const auto& h = csv.header();
+  if (std::find(h.begin(), h.end(), "snr_model_db_1") == h.end()) return false;
+  const std::size_t c_t = csv.column("t_s"), c_prn = csv.column("prn"),
+                    c_az = csv.column("azimuth_deg"), c_el = csv.column("elevation_deg"),
+                    c_mp = csv.column("truth_multipath_deg"),
+                    c_corr = csv.column("snr_correction_deg"),
+                    c_dev1 = csv.column("snr_deviation_db_1"),
+                    c_dev2 = csv.column("snr_deviation_db_2"),
+                    c_mod1 = csv.column("snr_model_db_1"), c_mod2 = csv.column("snr_model_db_2"),
+                    c_fixed = csv.column("fixed");
+  struct Row {
+    double t, dev1, dev2, mod1, mod2, mp, corr;
+  };
+  constexpr int kAz = 24, kEl = 9;
+  std::array<std::array<double, 3>, kAz * kEl> sky{};  // Σ before², Σ after², count
+  std::vector<std::vector<Row>> passes;
+  std::vector<int> corrected;
+  std::array<int, 33> current{};
+  current.fill(-1);
+  std::array<double, 33> last_t{};
+  const auto number = [](const std::string& f) {
+    return f.empty() ? std::numeric_limits<double>::quiet_NaN() : std::stod(f);
+  };
+  while (csv.next()) {
+    const auto& f = csv.fields();
+    const int prn = std::stoi(f[c_prn]);
+    if (prn < 1 || prn > 32 || f[c_fixed] != "1" || f[c_mp].empty()) continue;
+    const double t = std::stod(f[c_t]);
+    int& index = current[static_cast<std::size_t>(prn)];
+    if (index < 0 || t - last_t[static_cast<std::size_t>(prn)] > 10.0) {
+      index = static_cast<int>(passes.size());
+      passes.emplace_back();
+      corrected.push_back(0);
+    }
+    last_t[static_cast<std::size_t>(prn)] = t;
+    const Row r{t,
+                number(f[c_dev1]),
+                number(f[c_dev2]),
+                number(f[c_mod1]),
+                number(f[c_mod2]),
+                std::stod(f[c_mp]),
+                number(f[c_corr])};
+    passes[static_cast<std::size_t>(index)].push_back(r);
+    corrected[static_cast<std::size_t>(index)] += r.corr != 0.0 ? 1 : 0;
+    double az = std::fmod(std::stod(f[c_az]), 360.0);
+    if (az < 0.0) az += 360.0;
+    const int ia = std::clamp(static_cast<int>(az / 15.0), 0, kAz - 1);
+    const int ie = std::clamp(static_cast<int>(std::stod(f[c_el]) / 10.0), 0, kEl - 1);
+    auto& cell = sky[static_cast<std::size_t>(ia * kEl + ie)];
+    const double after = r.mp - (std::isfinite(r.corr) ? r.corr : 0.0);
+    cell[0] += r.mp * r.mp;
+    cell[1] += after * after;
+    cell[2] += 1.0;
+  }
+  const auto most = std::max_element(corrected.begin(), corrected.end());
+  if (most == corrected.end() || *most == 0) return false;
+  const std::vector<Row>& pass = passes[static_cast<std::size_t>(most - corrected.begin())];
+  {
+    std::ofstream out(data / "reflector_pass.dat");
+    const auto put = [&](double x) {
+      out << (std::isfinite(x) ? format_double(x) : std::string("NaN")) << ' ';
+    };
+    for (const Row& r : pass) {
+      put(r.t);
+      put(r.dev1);
+      put(r.mod1);
+      put(r.dev2);
+      put(r.mod2);
+      put(r.mp);
+      put(r.mp - (std::isfinite(r.corr) ? r.corr : 0.0));
+      out << '\n';
+    }
+  }
+  {
+    // Polar: the angle the azimuth (north up, clockwise), the radius 90 − elevation.
+    std::ofstream out(data / "reflector_sky.dat");
+    for (int ia = 0; ia < kAz; ++ia) {
+      for (int ie = 0; ie < kEl; ++ie) {
+        const auto& cell = sky[static_cast<std::size_t>(ia * kEl + ie)];
+        if (cell[2] < 30.0 || !(cell[0] > 0.0)) continue;
+        out << format_double(15.0 * ia + 7.5) << ' ' << format_double(90.0 - (10.0 * ie + 5.0))
+            << ' ' << format_double(100.0 * (1.0 - std::sqrt(cell[1] / cell[0]))) << '\n';
+      }
+    }
+  }
+  const std::string pd = gnuplot_quote(data / "reflector_pass.dat");
+  gp << "unset logscale\nset output " << gnuplot_quote(figures / "snr_reflector_model.png") << "\n"
+     << "set key inside top left\nset title 'C/N0 less the fitted direct-signal trend, and the "
+        "fitted reflections (one pass)'\nset xlabel 'time (s)'\nset ylabel 'dB'\n"
+     << "plot " << pd << " using 1:2 with lines title 'antenna 1, measured', " << pd
+     << " using 1:3 with lines lw 2 title 'antenna 1, model', " << pd
+     << " using 1:4 with lines title 'antenna 2, measured', " << pd
+     << " using 1:5 with lines lw 2 title 'antenna 2, model'\n";
+  gp << "set output " << gnuplot_quote(figures / "snr_reflector_phase.png") << "\n"
+     << "set title 'Multipath differential-phase error, before and after the reflector model "
+        "(same pass)'\nset ylabel 'deg'\n"
+     << "plot " << pd << " using 1:6 with lines lw 2 title 'before', " << pd
+     << " using 1:7 with lines title 'after'\n";
+  gp << "set output " << gnuplot_quote(figures / "snr_reflector_sky.png") << "\n"
+     << "set title 'Share of the multipath rms removed, by sky cell (%)'\nunset key\n"
+     << "unset xlabel\nunset ylabel\n"
+     << "set polar\nset angles degrees\nset theta clockwise top\nset rrange [0:90]\n"
+     << "set rtics 30\nset grid polar 30\nunset xtics\nunset ytics\nunset border\n"
+     << "set size square\nset cbrange [-50:100]\nset palette rgbformulae 33,13,10\n"
+     << "plot " << gnuplot_quote(data / "reflector_sky.dat")
+     << " using 1:2:3 with points pt 5 ps 2.5 palette\n"
+     << "unset polar\nset size nosquare\nset xtics\nset ytics\nset border\nunset grid\n"
+     << "set key\n";
+  per_satellite_figure(dir, data, figures, gp);
   return true;
 }
 
@@ -476,12 +607,13 @@ std::string report_run(const std::filesystem::path& dir,
   }
   gp << "unset logscale\nset autoscale\n";
   phase_figure(dir, data, figures, gp);
-  snr_figures(dir, data, figures, gp);
+  if (!reflector_figures(dir, data, figures, gp)) snr_figures(dir, data, figures, gp);
   run_gnuplot(gp.str(), data);
-  return folder.publish({"fig2_differential_phase_error.png", "fig10_raw_attitude_error.png",
-                         "fig11_psd_segments.png", "fig12_psd_fit.png",
-                         "fig15_estimation_errors.png", "error_vs_process_noise.png",
-                         "fig17_snr_derivative.png", "snr_per_satellite.png"});
+  return folder.publish(
+      {"fig2_differential_phase_error.png", "fig10_raw_attitude_error.png",
+       "fig11_psd_segments.png", "fig12_psd_fit.png", "fig15_estimation_errors.png",
+       "error_vs_process_noise.png", "fig17_snr_derivative.png", "snr_per_satellite.png",
+       "snr_reflector_model.png", "snr_reflector_phase.png", "snr_reflector_sky.png"});
 }
 
 }  // namespace gpsatt

@@ -153,8 +153,10 @@ void BM_LutSoftwareEpoch(benchmark::State& state) {
 
 // The receiver software without the SNR compensation (0), with it (automatic: differentiator,
 // regressions, region, one more LS solution) and the joint regression (1, the default) or the
-// per-satellite one (2), on 6000 recorded epochs of the same chain, the
-// software made anew (outside the timing) each time the records start again.
+// per-satellite one (2), or with the reflector model (3, snr_leo.yaml's settings: its fits at
+// 900, 1800 and 3600 s inside the 6000 epochs, their cost spread over them), on 6000 recorded
+// epochs of the same chain, the software made anew (outside the timing) each time the records start
+// again.
 void BM_SnrSoftwareEpoch(benchmark::State& state) {
   const gpsatt::Scenario s = bench_gps_scenario();
   const gpsatt::GpsConfig& g = s.gps;
@@ -162,6 +164,13 @@ void BM_SnrSoftwareEpoch(benchmark::State& state) {
   gpsatt::GpsAttitudeConfig config = g.software;
   config.snr.enabled = state.range(0) >= 1;
   if (state.range(0) == 2) config.snr.regression = gpsatt::SnrRegression::per_satellite;
+  if (state.range(0) == 3) {
+    config.snr.method = gpsatt::SnrMethod::reflector_model;
+    config.snr.reflector.decimation_s = 5.0;
+    config.snr.reflector.window_s = 7200.0;
+    config.snr.reflector.refit_interval_s = 3600.0;
+    config.snr.reflector.gate_time_constant_s = 300.0;
+  }
   auto software = std::make_unique<gpsatt::GpsAttitudeSolver>(config);
   std::size_t k = 0;
   double corrected = 0.0;
@@ -179,7 +188,8 @@ void BM_SnrSoftwareEpoch(benchmark::State& state) {
   state.counters["corrected"] = corrected / static_cast<double>(state.iterations());
   state.SetLabel(!config.snr.enabled   ? "none"
                  : state.range(0) == 1 ? "SNR compensation, joint regression"
-                                       : "SNR compensation, per-satellite regression");
+                 : state.range(0) == 2 ? "SNR compensation, per-satellite regression"
+                                       : "SNR compensation, reflector model");
 }
 
 // The LEO closed loop for 24 h with everything on (no files).
@@ -257,7 +267,7 @@ BENCHMARK(BM_Day_CvodeBdfDeviation)->Unit(benchmark::kMillisecond)->MinTime(3.0)
 BENCHMARK(BM_FilterEpoch)->DenseRange(0, 4)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_GpsChainEpoch)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 BENCHMARK(BM_LutSoftwareEpoch)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
-BENCHMARK(BM_SnrSoftwareEpoch)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK(BM_SnrSoftwareEpoch)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_LeoDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_LeoDay_CvodeAdams)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 

@@ -1,0 +1,141 @@
+// The SNR technique's reflector model (`snr.method: reflector_model`) in the closed loop: the
+// physical multipath moves both antennas' C/N0 with the phases, the software fits its model to
+// the C/N0 alone and corrects the phases it predicts. Reduced versions of the 24 h targets.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "run_summary.hpp"
+
+namespace {
+
+using gpsatt::test::summary_of_file;
+
+std::string scenario(const char* name) {
+  return std::string(GPSATT_SOURCE_DIR) + "/scenarios/" + name;
+}
+
+const std::string kMethod = "receiver.software.snr.method=reflector_model";
+const std::string kOff = "receiver.software.snr.enabled=false";
+
+double removed(const nlohmann::ordered_json& s) {
+  return s["snr"]["reduction_percent"].get<double>();
+}
+double raw(const nlohmann::ordered_json& s) {
+  return s["metrics"]["raw"]["sigma_deg"].get<double>();
+}
+
+}  // namespace
+
+TEST_CASE("reflector model, reduced: one reflector, the facility, LEO") {
+  // Seed 1 of each scenario, shortened, with the reflector model, the regions (the scenario as
+  // it is) and no compensation. The 20 seeds of each (`gpsatt run scenarios/<s>.yaml --seed N
+  // --set duration_s=D --set receiver.software.snr.method=reflector_model`, N = 1 … 20) give
+  // the bands, their smallest and largest reduction widened by 3 points (a distribution, not a
+  // normal one: one reflector is 84 % on the 14 seeds whose first fit publishes at 15 min and
+  // 76 % on the 6 whose second does):
+  //   one reflector, 6 h: 81.5 % mean, sd 3.6, 76.1 … 84.1 (seed 1: 83.8; regions 67.2);
+  //   facility, 6 h: 49.6 %, sd 1.6, 46.1 … 51.6 (seed 1: 46.8; regions 7.1 over 8 h);
+  //   LEO, 3 h: 68.4 %, sd 0.04, 68.37 … 68.51 (seed 1: 68.38; regions 24.5).
+  // The 24 h figures over 20 seeds (scripts/figures): 89.0, 60.6, 79.4 % against the targets
+  // 80, 50, 50.
+  struct Expected {
+    const char* scenario;
+    std::string duration;
+    double low, high;  // the 20 seeds' range of the reduction, %, widened by 3 points
+    double first_publish_s;
+  };
+  for (const Expected& x :
+       {Expected{"snr_single_reflector.yaml", "duration_s=21600", 73.1, 87.1, 900.0},
+        Expected{"snr_facility.yaml", "duration_s=21600", 43.1, 54.6, 1800.0},
+        Expected{"snr_leo.yaml", "duration_s=10800", 65.4, 71.5, 900.0}}) {
+    const std::vector<std::string> base = {x.duration, "output.timeseries=false",
+                                           "output.observations=false"};
+    auto with = base;
+    with.push_back(kMethod);
+    auto off_set = base;
+    off_set.push_back(kOff);
+    const auto on = summary_of_file(scenario(x.scenario), with);
+    const auto regions = summary_of_file(scenario(x.scenario), base);
+    const auto off = summary_of_file(scenario(x.scenario), off_set);
+    const auto& m = on["snr"]["reflector_model"];
+    INFO(x.scenario << ": removed " << removed(on) << " % (regions " << removed(regions)
+                    << " %), LS attitude " << raw(off) << " -> " << raw(on) << " deg (regions "
+                    << raw(regions) << "), modelled " << m["modelled_share"] << ", abstained "
+                    << m["abstained_share"]);
+    CHECK(removed(on) > x.low);
+    CHECK(removed(on) < x.high);
+    // The same observations before; the reflector model well beyond the regions, and the LS
+    // attitude better than with either.
+    CHECK(on["metrics"]["multipath_phase"]["rms_deg"] ==
+          off["metrics"]["multipath_phase"]["rms_deg"]);
+    CHECK(removed(on) > removed(regions) + 15.0);
+    CHECK(raw(on) < raw(regions));
+    CHECK(raw(on) < 0.9 * raw(off));
+    // The first published fit (measured: at the first or second scheduled fit on seed 1), and
+    // few abstentions where the model holds (measured 1.7, 3.0, 1.1 %).
+    double first = -1.0;
+    for (const auto& f : m["fits"]) {
+      if (f["published"].get<bool>()) {
+        first = f["t_s"].get<double>();
+        break;
+      }
+    }
+    CHECK(first == x.first_publish_s);
+    CHECK(m["abstained_share"].get<double>() < 0.05);
+    CHECK(m["modelled_share"].get<double>() > 0.9);
+    // The short pass: each pass's first 10 min, after the first published fit (measured on seed
+    // 1: 86, 41, 73 %), at least 30 % removed.
+    CHECK(m["first_10_min_after_rise"]["observations"].get<double>() > 1000);
+    CHECK(m["first_10_min_after_rise"]["reduction_percent"].get<double>() > 30.0);
+  }
+}
+
+TEST_CASE("reflector model: where the C/N0 shows no reflector it can model, it corrects nothing") {
+  // The facility's geometry, 6 h, seed 1, with one reflector the model cannot hold (a point
+  // 19 m away, beyond its ±3 m search: fringes of a minute; measured 7.3 deg of multipath) and
+  // with the paper's first-order generator on the phase alone (no C/N0 signature at all): no
+  // model is published, no phase corrected, the LS attitude is the one without compensation to
+  // the last bit.
+  for (const std::string& multipath :
+       {std::string("multipath=[{type: point, frame: site, position_m: [12, -15, 3], "
+                    "coefficient: 0.2}]"),
+        std::string("multipath=[{type: phase_ar1, a_mp: 0.98, b_mp_deg: 2}]")}) {
+    INFO(multipath);
+    const std::vector<std::string> base = {"duration_s=21600", "output.timeseries=false",
+                                           "output.observations=false", multipath};
+    auto with = base;
+    with.push_back(kMethod);
+    auto off_set = base;
+    off_set.push_back(kOff);
+    const auto on = summary_of_file(scenario("snr_facility.yaml"), with);
+    const auto off = summary_of_file(scenario("snr_facility.yaml"), off_set);
+    CHECK(on["metrics"]["multipath_phase"]["rms_deg"].get<double>() > 5.0);
+    CHECK(on["snr"]["corrected_observations"].get<double>() == 0);
+    CHECK(removed(on) == 0.0);
+    CHECK(raw(on) == raw(off));
+    for (const auto& f : on["snr"]["reflector_model"]["fits"])
+      CHECK_FALSE(f["published"].get<bool>());
+  }
+}
+
+TEST_CASE("reflector model: C/N0 in 1 dB steps, a gain pattern 1 dB off") {
+  // The facility, 8 h, seed 1: nominal 49.2 % removed; measured 52.4 % with C/N0 in 1 dB steps
+  // (the receiver's, against 0.25), 48.9 / 53.1 % with the software's roll-off at 9 / 11 dB
+  // (the truth's 10). Each within 6 points of the nominal, none worse than uncompensated.
+  const std::vector<std::string> base = {"duration_s=28800", "output.timeseries=false",
+                                         "output.observations=false", kMethod};
+  const double nominal = removed(summary_of_file(scenario("snr_facility.yaml"), base));
+  for (const std::string& change :
+       {std::string("receiver.cn0_resolution_db=1"),
+        std::string("receiver.software.snr.reflector.gain_roll_off_db=9"),
+        std::string("receiver.software.snr.reflector.gain_roll_off_db=11")}) {
+    auto set = base;
+    set.push_back(change);
+    const double r = removed(summary_of_file(scenario("snr_facility.yaml"), set));
+    INFO(change << ": " << r << " % against " << nominal);
+    CHECK(std::abs(r - nominal) < 6.0);
+    CHECK(r > 40.0);
+  }
+}
