@@ -295,11 +295,14 @@ void GpsAttitudeSolver::compensate_snr(const GpsMeasurements& gps, double bias, 
       s_body[jj] = body_from_reference * gps.observations[jj].line_of_sight;
     }
     corrected = reflector_->update(t_s_, gps, s_body, solution_.fixed, reflector_out_);
-    solution_.snr_fits = static_cast<int>(reflector_->fits().size());
-    if (!reflector_->fits().empty()) solution_.snr_fit = reflector_->fits().back();
+    // The report copied once per fit, not every epoch.
+    if (static_cast<int>(reflector_->fits().size()) != solution_.snr_fits) {
+      solution_.snr_fits = static_cast<int>(reflector_->fits().size());
+      solution_.snr_fit = reflector_->fits().back();
+    }
+    // solution_.snr was reset by begin_epoch().
     for (int j = 0; j < n; ++j) {
       const auto jj = static_cast<std::size_t>(j);
-      solution_.snr[jj] = SnrObservation{};
       solution_.snr[jj].reflector = reflector_out_[jj];
       solution_.snr[jj].correction_cycles = reflector_out_[jj].correction_cycles;
     }

@@ -209,6 +209,35 @@ void ReflectorFitter::add(double t_s, int prn, std::uint32_t pass, const Eigen::
   ++a.count;
 }
 
+// One sample's regressor row for antenna a: per reflector (Re q, −Im q), q = b / z, then the
+// trend's 1, u, u² (u = 1 − s_z) in antenna a's columns; z = 1 + Σ c b at the coefficients
+// given (the Jacobian of ln|z| there), or 1 (the linear model ln|z| ≈ Re w). Returns z.
+std::complex<double> ReflectorFitter::regressors(const std::vector<ReflectorGeometry>& geometry,
+                                                 const std::vector<Reflector>* at, std::size_t a,
+                                                 const Sample& s, Eigen::VectorXd& x) const {
+  const auto r = static_cast<Eigen::Index>(geometry.size());
+  std::array<std::complex<double>, 8> b{};
+  std::complex<double> w(0.0, 0.0);
+  for (Eigen::Index i = 0; i < r; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    b[ii] = geometry[ii].basis(a, s.s, prototype_.gamma());
+    if (at != nullptr) w += (*at)[ii].coefficient * b[ii];
+  }
+  const std::complex<double> z = 1.0 + w;
+  x.setZero();
+  for (Eigen::Index i = 0; i < r; ++i) {
+    const std::complex<double> q = b[static_cast<std::size_t>(i)] / z;
+    x(2 * i) = q.real();
+    x(2 * i + 1) = -q.imag();
+  }
+  const double u = 1.0 - s.s.z();
+  const Eigen::Index t = 2 * r + 3 * static_cast<Eigen::Index>(a);
+  x(t) = 1.0;
+  x(t + 1) = u;
+  x(t + 2) = u * u;
+  return z;
+}
+
 bool ReflectorFitter::solve(const std::vector<Reflector>& reflectors, std::size_t begin,
                             std::size_t end, std::vector<Reflector>* coefficients_out,
                             std::array<Eigen::Vector3d, 2>* trend_out, double* rss) const {
@@ -223,19 +252,8 @@ bool ReflectorFitter::solve(const std::vector<Reflector>& reflectors, std::size_
   Eigen::VectorXd x(m);
   for (std::size_t k = begin; k < end; ++k) {
     const Sample& s = ordered_[k];
-    const double u = 1.0 - s.s.z();
     for (std::size_t a = 0; a < 2; ++a) {
-      x.setZero();
-      for (Eigen::Index i = 0; i < r; ++i) {
-        const std::complex<double> b =
-            geometry[static_cast<std::size_t>(i)].basis(a, s.s, prototype_.gamma());
-        x(2 * i) = b.real();
-        x(2 * i + 1) = -b.imag();
-      }
-      const Eigen::Index t = 2 * r + 3 * static_cast<Eigen::Index>(a);
-      x(t) = 1.0;
-      x(t + 1) = u;
-      x(t + 2) = u * u;
+      regressors(geometry, nullptr, a, s, x);
       normal.selfadjointView<Eigen::Lower>().rankUpdate(x);
       right += x * s.y[a];
       yy += s.y[a] * s.y[a];
@@ -282,25 +300,8 @@ bool ReflectorFitter::polish(std::vector<Reflector>& reflectors,
       const Sample& s = ordered_[k];
       const double u = 1.0 - s.s.z();
       for (std::size_t a = 0; a < 2; ++a) {
-        std::complex<double> w(0.0, 0.0);
-        std::array<std::complex<double>, 8> b{};
-        for (Eigen::Index i = 0; i < r; ++i) {
-          const auto ii = static_cast<std::size_t>(i);
-          b[ii] = geometry[ii].basis(a, s.s, prototype_.gamma());
-          w += reflectors[ii].coefficient * b[ii];
-        }
-        const std::complex<double> z = 1.0 + w;
+        const std::complex<double> z = regressors(geometry, &reflectors, a, s, x);
         if (!(std::norm(z) > 1e-6)) return false;
-        x.setZero();
-        for (Eigen::Index i = 0; i < r; ++i) {
-          const std::complex<double> q = b[static_cast<std::size_t>(i)] / z;
-          x(2 * i) = q.real();
-          x(2 * i + 1) = -q.imag();
-        }
-        const Eigen::Index t = 2 * r + 3 * static_cast<Eigen::Index>(a);
-        x(t) = 1.0;
-        x(t + 1) = u;
-        x(t + 2) = u * u;
         const double e =
             s.y[a] - (trend[a](0) + u * (trend[a](1) + u * trend[a](2))) - std::log(std::abs(z));
         normal.selfadjointView<Eigen::Lower>().rankUpdate(x);

@@ -171,6 +171,9 @@ class ReflectorFitter {
     int count = 0;
   };
   void flush(Accumulator& a);
+  std::complex<double> regressors(const std::vector<ReflectorGeometry>& geometry,
+                                  const std::vector<Reflector>* at, std::size_t a, const Sample& s,
+                                  Eigen::VectorXd& x) const;
   // The least squares over the given samples for the reflectors' geometry: the coefficients
   // and the trend, and the sum of squares left; false when singular.
   bool solve(const std::vector<Reflector>& reflectors, std::size_t begin, std::size_t end,
