@@ -89,14 +89,42 @@ Eigen::Vector3d nelder_mead(const F& f, const Eigen::Vector3d& start, double ste
   return x[best];
 }
 
+// One sample's separable phasors, times its residual, added to the first `slabs` x-slabs of an
+// n³ cube. The loop over z is the vectorised one; it is cloned for AVX2 where the processor has
+// it. Each lane does the same operations as the scalar code and nothing is contracted into FMA
+// (ISO C++: -ffp-contract=off), so both clones give the same bits.
+__attribute__((target_clones("avx2", "default"))) void add_to_cube(
+    const float* __restrict xr, const float* __restrict xi, const float* __restrict yr,
+    const float* __restrict yi, const float* __restrict zr, const float* __restrict zi, float scale,
+    std::size_t slabs, std::size_t n, float* __restrict grid_re, float* __restrict grid_im) {
+  for (std::size_t ix = 0; ix < slabs; ++ix) {
+    for (std::size_t iy = 0; iy < n; ++iy) {
+      const float ar = scale * (xr[ix] * yr[iy] - xi[ix] * yi[iy]);
+      const float ai = scale * (xr[ix] * yi[iy] + xi[ix] * yr[iy]);
+      float* gr = grid_re + (ix * n + iy) * n;
+      float* gi = grid_im + (ix * n + iy) * n;
+      for (std::size_t iz = 0; iz < n; ++iz) {
+        gr[iz] += ar * zr[iz] - ai * zi[iz];
+        gi[iz] += ar * zi[iz] + ai * zr[iz];
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::complex<double> ReflectorGeometry::basis(std::size_t a, const Eigen::Vector3d& s,
                                               double gamma) const {
   if (!valid) return {0.0, 0.0};
+  return basis(a, s, gamma, kind == Reflector::Kind::point ? std::exp(-gamma * s.z()) : 0.0);
+}
+
+std::complex<double> ReflectorGeometry::basis(std::size_t a, const Eigen::Vector3d& s, double gamma,
+                                              double point_weight) const {
+  if (!valid) return {0.0, 0.0};
   if (kind == Reflector::Kind::point) {
     const double delta = distance[a] - q[a].dot(s);
-    return phasor(gain_factor[a] * std::exp(-gamma * s.z()), delta);
+    return phasor(gain_factor[a] * point_weight, delta);
   }
   const double ns = q[a].dot(s);
   if (ns <= 0.0) return {0.0, 0.0};
@@ -341,12 +369,16 @@ double ReflectorFitter::sum_of_squares(const ReflectorModel& model, std::size_t 
 // coherently within each segment of samples and as powers |F_a|² over the segments. v is a
 // point's p − r_a or a plane's image d_a. The phasors are separable in v's axes, so each sample
 // costs one complex product per cell.
+// The residuals are real, so F_a(−v) is the conjugate of F_a(v) and its power the same: on a
+// cube centred at zero only the slabs x ≤ 0 are summed and the others mirrored (half the cost).
 void ReflectorFitter::matched_filter(std::size_t a, const Eigen::Vector3d& center, double step,
                                      int n_side, const std::vector<std::size_t>& segment_starts,
                                      std::vector<float>& power) {
   const auto n = static_cast<std::size_t>(n_side);
   const std::size_t cells = n * n * n;
   const double half = 0.5 * static_cast<double>(n_side - 1);
+  const bool mirrored = center.isZero(0.0) && n_side % 2 == 1;
+  const std::size_t slabs = mirrored ? n / 2 + 1 : n;  // the x ≤ 0 slabs, the centre's included
   power.assign(cells, 0.0F);
   grid_re_.resize(cells);
   grid_im_.resize(cells);
@@ -373,24 +405,15 @@ void ReflectorFitter::matched_filter(std::size_t a, const Eigen::Vector3d& cente
         }
       }
       const auto scale = static_cast<float>(residual_[a][q]);
-      const float* zr = axis_re_[2].data();
-      const float* zi = axis_im_[2].data();
-      for (std::size_t ix = 0; ix < n; ++ix) {
-        for (std::size_t iy = 0; iy < n; ++iy) {
-          const float xr = axis_re_[0][ix] * axis_re_[1][iy] - axis_im_[0][ix] * axis_im_[1][iy];
-          const float xi = axis_re_[0][ix] * axis_im_[1][iy] + axis_im_[0][ix] * axis_re_[1][iy];
-          const float ar = scale * xr, ai = scale * xi;
-          float* gr = grid_re_.data() + (ix * n + iy) * n;
-          float* gi = grid_im_.data() + (ix * n + iy) * n;
-          for (std::size_t iz = 0; iz < n; ++iz) {
-            gr[iz] += ar * zr[iz] - ai * zi[iz];
-            gi[iz] += ar * zi[iz] + ai * zr[iz];
-          }
-        }
-      }
+      add_to_cube(axis_re_[0].data(), axis_im_[0].data(), axis_re_[1].data(), axis_im_[1].data(),
+                  axis_re_[2].data(), axis_im_[2].data(), scale, slabs, n, grid_re_.data(),
+                  grid_im_.data());
     }
-    for (std::size_t c = 0; c < cells; ++c)
+    for (std::size_t c = 0; c < slabs * n * n; ++c)
       power[c] += grid_re_[c] * grid_re_[c] + grid_im_[c] * grid_im_[c];
+  }
+  if (mirrored) {
+    for (std::size_t c = (n / 2 + 1) * n * n; c < cells; ++c) power[c] = power[cells - 1 - c];
   }
 }
 
@@ -443,15 +466,23 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
       }
     }
   }
-  std::sort(scored_.begin(), scored_.end(),
-            [](const Candidate& x, const Candidate& y) { return x.score > y.score; });
+  // The best in order of score: the first few hundred sorted (a peak's neighbours come first),
+  // more only if those hold too few separate peaks.
+  const auto higher = [](const Candidate& x, const Candidate& y) { return x.score > y.score; };
   std::vector<Candidate> best;
-  for (const Candidate& c : scored_) {
-    if (best.size() >= count) break;
+  std::size_t sorted = 0;
+  for (std::size_t k = 0; k < scored_.size() && best.size() < count; ++k) {
+    if (k == sorted) {
+      sorted = std::min(scored_.size(), std::max<std::size_t>(256, 4 * sorted));
+      std::partial_sort(scored_.begin() + static_cast<std::ptrdiff_t>(k),
+                        scored_.begin() + static_cast<std::ptrdiff_t>(sorted), scored_.end(),
+                        higher);
+    }
+    const Candidate& c = scored_[k];
     bool separate = true;
-    for (const Candidate& k : best)
-      separate = separate && (k.reflector.kind != c.reflector.kind ||
-                              (k.reflector.vector - c.reflector.vector).norm() > 2.0 * step);
+    for (const Candidate& kept : best)
+      separate = separate && (kept.reflector.kind != c.reflector.kind ||
+                              (kept.reflector.vector - c.reflector.vector).norm() > 2.0 * step);
     if (separate) best.push_back(c);
   }
   return best;
@@ -500,11 +531,13 @@ bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
            fitted, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, config_.grid_step_m,
            {coarse, coarse}, 2, static_cast<std::size_t>(config_.candidates)))
     coarse_best.push_back(c);
-  // The fine stage: ±1.5 coarse steps at a tenth of one, coherent over the window; antenna 2's
+  // The fine stage: ±1.6 coarse steps at a fifth of one, coherent over the window; antenna 2's
   // cube centred where the candidate puts it, a little larger (a plane's d_2 is not d_1 shifted).
+  // A fifth of the coarse step (3 cm) is a sixth of the wavelength: the candidate is within
+  // half of it of the peak, well inside the simplex's first step (λ/4) that refines it.
   const std::vector<std::size_t> whole{0, selected_.size()};
-  const double step = 0.1 * config_.grid_step_m;
-  const int fine = 31;
+  const double step = 0.2 * config_.grid_step_m;
+  const int fine = 17;
   const Eigen::Vector3d b = fitted.antennas()[0] - fitted.antennas()[1];
   Candidate best;
   for (const Candidate& c : coarse_best) {
@@ -516,7 +549,7 @@ bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
       const Eigen::Vector3d normal = -c.reflector.vector.normalized();
       center = {c.reflector.vector, c.reflector.vector + 2.0 * b.dot(normal) * normal};
     }
-    const std::array<int, 2> sides = {fine, fine + 10};
+    const std::array<int, 2> sides = {fine, fine + 4};
     for (std::size_t a = 0; a < 2; ++a)
       matched_filter(a, center[a], step, sides[a], whole, power_[a]);
     const auto f = best_candidates(fitted, center, step, sides,
@@ -528,15 +561,102 @@ bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
   return true;
 }
 
+// The simplex's objective is solve()'s sum of squares with one reflector's position varied, on
+// at most refine_samples of the training window (evenly spaced: 150 least squares over the
+// whole window were a third of a fit's time).
+// The other reflectors' columns and the trend's do not change between its evaluations, so their
+// rows and their block of the normal equations are formed once, and each evaluation forms only
+// the varied reflector's two columns against them: one basis per sample and antenna instead of
+// one per reflector, and 2 (2r + 4) products instead of the whole (2r + 6)² update.
 void ReflectorFitter::refine(std::vector<Reflector>& reflectors, std::size_t index,
-                             std::size_t end) const {
-  std::vector<Reflector> trial = reflectors;
+                             std::size_t end) {
+  const std::size_t r = reflectors.size();
+  const std::size_t held = 2 * (r - 1) + 6;
+  const auto h = static_cast<Eigen::Index>(held);
+  const double gamma = prototype_.gamma();
+  std::vector<ReflectorGeometry> others;
+  for (std::size_t i = 0; i < r; ++i)
+    if (i != index) others.push_back(prototype_.geometry(reflectors[i]));
+  const auto most = static_cast<std::size_t>(std::max(1, config_.refine_samples));
+  const std::size_t stride = std::max<std::size_t>(1, (end + most - 1) / most);
+  const std::size_t used = (end + stride - 1) / stride;
+  held_rows_.assign(2 * used * held, 0.0);
+  point_weight_.resize(used);
+  Eigen::MatrixXd held_normal = Eigen::MatrixXd::Zero(h, h);
+  Eigen::VectorXd held_right = Eigen::VectorXd::Zero(h);
+  double yy = 0.0;
+  for (std::size_t k = 0; k < used; ++k) {
+    const Sample& s = ordered_[k * stride];
+    point_weight_[k] = std::exp(-gamma * s.s.z());
+    const double u = 1.0 - s.s.z();
+    for (std::size_t a = 0; a < 2; ++a) {
+      double* row = held_rows_.data() + (2 * k + a) * held;
+      for (std::size_t i = 0; i < others.size(); ++i) {
+        const std::complex<double> b = others[i].basis(a, s.s, gamma, point_weight_[k]);
+        row[2 * i] = b.real();
+        row[2 * i + 1] = -b.imag();
+      }
+      const std::size_t t = 2 * (r - 1) + 3 * a;
+      row[t] = 1.0;
+      row[t + 1] = u;
+      row[t + 2] = u * u;
+      const Eigen::Map<const Eigen::VectorXd> x(row, h);
+      held_normal.selfadjointView<Eigen::Lower>().rankUpdate(x);
+      held_right += x * s.y[a];
+      yy += s.y[a] * s.y[a];
+    }
+  }
+  held_normal.triangularView<Eigen::Upper>() = held_normal.transpose();
+  const Eigen::Index m = h + 2;
+  Eigen::MatrixXd normal(m, m);
+  Eigen::VectorXd right(m);
+  normal.topLeftCorner(h, h) = held_normal;
+  right.head(h) = held_right;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(m);
+  std::vector<double> cross(2 * held);
+  Reflector trial = reflectors[index];
   const auto objective = [&](const Eigen::Vector3d& v) {
-    trial[index].vector = v;
-    double rss = 0.0;
-    if (!prototype_.geometry(trial[index]).valid || !solve(trial, 0, end, nullptr, nullptr, &rss))
+    trial.vector = v;
+    const ReflectorGeometry g = prototype_.geometry(trial);
+    if (!g.valid) return std::numeric_limits<double>::infinity();
+    std::fill(cross.begin(), cross.end(), 0.0);
+    double c00 = 0.0, c01 = 0.0, c11 = 0.0, r0 = 0.0, r1 = 0.0;
+    for (std::size_t k = 0; k < used; ++k) {
+      const Sample& s = ordered_[k * stride];
+      for (std::size_t a = 0; a < 2; ++a) {
+        const std::complex<double> b = g.basis(a, s.s, gamma, point_weight_[k]);
+        const double u0 = b.real(), u1 = -b.imag();
+        if (u0 == 0.0 && u1 == 0.0) continue;  // a plane the satellite is behind
+        const double* row = held_rows_.data() + (2 * k + a) * held;
+        for (std::size_t c = 0; c < held; ++c) {
+          cross[c] += row[c] * u0;
+          cross[held + c] += row[c] * u1;
+        }
+        c00 += u0 * u0;
+        c01 += u0 * u1;
+        c11 += u1 * u1;
+        r0 += u0 * s.y[a];
+        r1 += u1 * s.y[a];
+      }
+    }
+    for (std::size_t c = 0; c < held; ++c) {
+      const auto cc = static_cast<Eigen::Index>(c);
+      normal(h, cc) = normal(cc, h) = cross[c];
+      normal(h + 1, cc) = normal(cc, h + 1) = cross[held + c];
+    }
+    normal(h, h) = c00;
+    normal(h, h + 1) = normal(h + 1, h) = c01;
+    normal(h + 1, h + 1) = c11;
+    right(h) = r0;
+    right(h + 1) = r1;
+    ldlt.compute(normal);
+    // As in solve(): near-singular systems are rejected.
+    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-12))
       return std::numeric_limits<double>::infinity();
-    return rss;
+    const Eigen::VectorXd c = ldlt.solve(right);
+    if (!c.allFinite()) return std::numeric_limits<double>::infinity();
+    const double out = std::max(0.0, yy - c.dot(right));
+    return out;
   };
   reflectors[index].vector =
       nelder_mead(objective, reflectors[index].vector, 0.25 * kL1WavelengthM, 150, 2e-3);

@@ -50,6 +50,10 @@ struct ReflectorModelConfig {
   double extent_m = 3.0;
   double grid_step_m = 0.15;
   int discovery_samples = 1500;
+  // A reflector's position is refined (the simplex, each evaluation a least squares over the
+  // training window) on at most this many of the window's samples, evenly spaced; the
+  // coefficients are then fitted on all of them.
+  int refine_samples = 2000;
   // The coarse stage's coherent segments: a satellite pass's consecutive samples, at most this
   // many (80 at 30 s: 40 min, over which the line of sight turns about 0.35 rad).
   int segment_samples = 80;
@@ -104,6 +108,9 @@ struct ReflectorGeometry {
   bool valid = true;                    // plane: both heights > 0
   // Its basis at one direction for antenna a (0: no ray): g e^{−j2πδ/λ}.
   std::complex<double> basis(std::size_t a, const Eigen::Vector3d& s, double gamma) const;
+  // The same with a point's e^{−γ s_z} given (the same for every point and both antennas).
+  std::complex<double> basis(std::size_t a, const Eigen::Vector3d& s, double gamma,
+                             double point_weight) const;
 };
 
 class ReflectorModel {
@@ -195,7 +202,7 @@ class ReflectorFitter {
                                          const std::array<int, 2>& n_side, int kinds,
                                          std::size_t count);
   bool discover(const ReflectorModel& fitted, std::size_t end, Reflector& candidate);
-  void refine(std::vector<Reflector>& reflectors, std::size_t index, std::size_t end) const;
+  void refine(std::vector<Reflector>& reflectors, std::size_t index, std::size_t end);
 
   ReflectorModelConfig config_;
   ReflectorModel prototype_;
@@ -211,6 +218,9 @@ class ReflectorFitter {
   std::array<std::vector<float>, 2> power_;
   std::array<std::vector<float>, 3> axis_re_, axis_im_;
   std::vector<Candidate> scored_;
+  // The refinement's held regressor rows (each sample and antenna) and e^{−γ s_z} per sample.
+  std::vector<double> held_rows_;
+  std::vector<double> point_weight_;
 };
 
 // A fading-memory (discounted least squares) α-β tracker of an angle: α = 1 − ζ², β = (1 − ζ)²,

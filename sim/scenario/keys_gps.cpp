@@ -359,6 +359,9 @@ std::vector<KeySpec> snr_keys() {
                   "its step (the cells, (2 extent / step + 1)³, are at most 101³)"),
       key::integer(q + "discovery_samples", "samples", r.discovery_samples,
                    Bounds::closed(100, 100000), "the search's samples at most (evenly spaced)"),
+      key::integer(q + "refine_samples", "samples", r.refine_samples, Bounds::closed(100, 100000),
+                   "a reflector's position is refined on at most so many samples (evenly "
+                   "spaced; its coefficients are then fitted on all)"),
       key::integer(q + "segment_samples", "samples", r.segment_samples, Bounds::closed(5, 10000),
                    "the search's coarse stage sums a satellite pass coherently over at most so "
                    "many consecutive samples"),

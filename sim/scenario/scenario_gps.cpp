@@ -372,6 +372,7 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
                   "the grid would have more than 101 cells a side (2 extent_m / "
                   "grid_step_m + 1)");
         f.discovery_samples = static_cast<int>(rm.integer("discovery_samples"));
+        f.refine_samples = static_cast<int>(rm.integer("refine_samples"));
         f.segment_samples = static_cast<int>(rm.integer("segment_samples"));
         f.candidates = static_cast<int>(rm.integer("candidates"));
         f.attitude_smoothing_s = rm.number("attitude_smoothing_s");
