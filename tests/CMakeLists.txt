@@ -43,6 +43,7 @@ add_executable(test_sim
   sim/test_recorded_loop.cpp
   sim/test_rinex_output.cpp
   sim/test_rtklib_crosscheck.cpp
+  sim/test_run_csv.cpp
   sim/test_scenario_aliases.cpp
   sim/test_scenario_loader.cpp
   sim/test_scenarios.cpp

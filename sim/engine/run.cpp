@@ -33,6 +33,9 @@ class RunRecorder final : public EpochObserver {
     statistics.on_epoch(e);
   }
 
+  // The CSV rows all written (the files still to be finished).
+  void finish() { csv_.finish(); }
+
   RunStatistics statistics;
 
  private:
@@ -368,6 +371,7 @@ RunReport run_scenario(const LoadedScenario& loaded, const std::filesystem::path
 
   const auto start = std::chrono::steady_clock::now();
   const LoopResult loop = run_closed_loop(s, s.run_index, recorder);
+  recorder.finish();
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const nlohmann::ordered_json summary = make_summary(s, loop, recorder.statistics);

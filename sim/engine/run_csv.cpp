@@ -1,6 +1,7 @@
 #include "sim/engine/run_csv.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <numbers>
 
@@ -10,6 +11,12 @@ namespace gpsatt {
 namespace {
 
 constexpr double kToDeg = 180.0 / std::numbers::pi;
+// The field that ends a row (its address, not its text, tells it).
+constexpr char kEndOfRow[] = "\n";
+// A chunk's fields (16 bytes each: 256 kB, about 650 rows of timeseries.csv) and the chunks
+// queued at most, ahead of the writing thread.
+constexpr std::size_t kChunkFields = 16384;
+constexpr std::size_t kQueuedChunks = 8;
 
 }  // namespace
 
@@ -26,6 +33,108 @@ RunCsvWriter::RunCsvWriter(const Scenario& scenario, std::optional<OutputFile>& 
       statistical_raw_(scenario.raw_attitude.source == RawAttitudeConfig::Source::statistical) {
   if (timeseries_) timeseries_->write(timeseries_header(scenario));
   if (observations_) observations_->write(observations_header(scenario));
+  if (!timeseries_ && !observations_) return;
+  timeseries_chunk_.file = timeseries_ ? &*timeseries_ : nullptr;
+  observations_chunk_.file = observations_ ? &*observations_ : nullptr;
+  timeseries_chunk_.fields.reserve(kChunkFields + 256);
+  observations_chunk_.fields.reserve(kChunkFields + 256);
+  thread_ = std::thread([this] { run_writer(); });
+}
+
+RunCsvWriter::~RunCsvWriter() {
+  if (!thread_.joinable()) return;
+  {
+    const std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  thread_.join();
+}
+
+void RunCsvWriter::finish() {
+  if (!thread_.joinable()) return;
+  for (Chunk* c : {&timeseries_chunk_, &observations_chunk_})
+    if (!c->fields.empty()) hand_over(*c);
+  {
+    const std::lock_guard lock(mutex_);
+    closing_ = true;
+  }
+  changed_.notify_all();
+  thread_.join();
+  if (failure_) std::rethrow_exception(failure_);
+}
+
+void RunCsvWriter::end_row() {
+  current_->push_back({0.0, kEndOfRow});
+  Chunk& chunk = current_ == &timeseries_chunk_.fields ? timeseries_chunk_ : observations_chunk_;
+  if (chunk.fields.size() >= kChunkFields) hand_over(chunk);
+}
+
+void RunCsvWriter::hand_over(Chunk& chunk) {
+  std::unique_lock lock(mutex_);
+  changed_.wait(lock, [&] { return queue_.size() < kQueuedChunks || failure_; });
+  if (failure_) {
+    chunk.fields.clear();  // the run is to fail at finish(); nothing more is written
+    return;
+  }
+  queue_.push_back({std::move(chunk.fields), chunk.file});
+  if (spare_.empty()) {
+    chunk.fields = {};
+    chunk.fields.reserve(kChunkFields + 256);
+  } else {
+    chunk.fields = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  lock.unlock();
+  changed_.notify_all();
+}
+
+void RunCsvWriter::run_writer() {
+  std::string text;
+  text.reserve(32 * kChunkFields);
+  for (;;) {
+    Chunk c;
+    {
+      std::unique_lock lock(mutex_);
+      changed_.wait(lock, [&] { return !queue_.empty() || closing_ || stopping_; });
+      if (stopping_ || queue_.empty()) return;  // stopped, or closing with all written
+      c = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    changed_.notify_all();
+    try {
+      format(c.fields, text);
+      c.file->write(text);
+    } catch (...) {
+      const std::lock_guard lock(mutex_);
+      failure_ = std::current_exception();
+      changed_.notify_all();
+      return;
+    }
+    c.fields.clear();
+    const std::lock_guard lock(mutex_);
+    spare_.push_back(std::move(c.fields));
+  }
+}
+
+// Numbers in the shortest text that reads back as the same double (std::to_chars, as
+// format_double), straight into the text: no string per value, no locale. A comma before every
+// field but a row's first.
+void RunCsvWriter::format(const std::vector<Field>& fields, std::string& text) {
+  text.clear();
+  char buffer[32];
+  for (const Field& f : fields) {
+    if (f.text == kEndOfRow) {
+      text += '\n';
+      continue;
+    }
+    if (!text.empty() && text.back() != '\n') text += ',';
+    if (f.text == nullptr) {
+      text.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, f.number).ptr);
+    } else {
+      text += f.text;
+    }
+  }
 }
 
 std::string RunCsvWriter::timeseries_header(const Scenario& scenario) {
@@ -89,17 +198,8 @@ void RunCsvWriter::on_epoch(const EpochRecord& e) {
   ++epoch_index_;
 }
 
-void RunCsvWriter::add(double v) {
-  if (!line_.empty() && line_.back() != '\n') line_ += ',';
-  line_ += format_double(v);
-}
-void RunCsvWriter::add_text(const char* text) {
-  if (!line_.empty() && line_.back() != '\n') line_ += ',';
-  line_ += text;
-}
-
 void RunCsvWriter::write_row(const EpochRecord& e) {
-  line_.clear();
+  current_ = &timeseries_chunk_.fields;
   add(to_seconds(e.t_ns));
   if (e.has_truth) {
     add(e.truth.theta_rad * kToDeg);
@@ -160,12 +260,11 @@ void RunCsvWriter::write_row(const EpochRecord& e) {
       add_text("");
     }
   }
-  line_ += '\n';
-  timeseries_->write(line_);
+  end_row();
 }
 
 void RunCsvWriter::write_observations(const EpochRecord& e) {
-  line_.clear();
+  current_ = &observations_chunk_.fields;
   const double t = to_seconds(e.t_ns);
   for (int j = 0; j < e.measurements.gps.count; ++j) {
     const auto& o = e.measurements.gps.observations[static_cast<std::size_t>(j)];
@@ -254,9 +353,8 @@ void RunCsvWriter::write_observations(const EpochRecord& e) {
         add_text(p.abstained ? "1" : "0");
       }
     }
-    line_ += '\n';
+    end_row();
   }
-  observations_->write(line_);
 }
 
 }  // namespace gpsatt

@@ -15,6 +15,8 @@
 #include "models/gps/receiver_model.hpp"
 #include "sim/campaign/campaign.hpp"
 #include "sim/engine/closed_loop.hpp"
+#include "sim/engine/run_csv.hpp"
+#include "sim/io/output_files.hpp"
 #include "sim/scenario/scenario_loader.hpp"
 
 namespace {
@@ -192,10 +194,12 @@ void BM_SnrSoftwareEpoch(benchmark::State& state) {
                                        : "SNR compensation, reflector model");
 }
 
-// The LEO closed loop for 24 h with everything on (no files).
-void run_leo_day(benchmark::State& state, const std::string& method) {
+// The LEO closed loop for 24 h with everything on (no files): leo_closed_loop.yaml (two
+// filters) and leo_filters.yaml (four).
+void run_leo_day(benchmark::State& state, const std::string& method,
+                 const std::string& file = "leo_closed_loop.yaml") {
   const gpsatt::Scenario scenario =
-      gpsatt::load_scenario_file(std::string(GPSATT_SOURCE_DIR) + "/scenarios/leo_closed_loop.yaml",
+      gpsatt::load_scenario_file(std::string(GPSATT_SOURCE_DIR) + "/scenarios/" + file,
                                  {"integrator.method=" + method})
           .scenario;
   NullObserver observer;
@@ -205,6 +209,44 @@ void run_leo_day(benchmark::State& state, const std::string& method) {
 }
 void BM_LeoDay_ArkodeErk(benchmark::State& s) { run_leo_day(s, "erk"); }
 void BM_LeoDay_CvodeAdams(benchmark::State& s) { run_leo_day(s, "adams"); }
+void BM_LeoFiltersDay_ArkodeErk(benchmark::State& s) { run_leo_day(s, "erk", "leo_filters.yaml"); }
+void BM_LeoFiltersDay_CvodeAdams(benchmark::State& s) {
+  run_leo_day(s, "adams", "leo_filters.yaml");
+}
+
+// The run's CSV files, formatted and written: the epochs of an hour of leo_filters.yaml (GPS
+// chain, four filters) recorded once, then written each iteration to timeseries.csv
+// (range(0) = 0) or observations.csv (1) in a temporary folder, closed and flushed. Counter
+// bytes_per_second: the file's bytes over the wall time.
+void BM_CsvWrite(benchmark::State& state) {
+  const bool observations = state.range(0) == 1;
+  const gpsatt::Scenario scenario =
+      gpsatt::load_scenario_file(std::string(GPSATT_SOURCE_DIR) + "/scenarios/leo_filters.yaml",
+                                 {"duration_s=3600", "integrator.method=erk"})
+          .scenario;
+  class Recorder final : public gpsatt::EpochObserver {
+   public:
+    void on_epoch(const gpsatt::EpochRecord& e) override { epochs.push_back(e); }
+    std::vector<gpsatt::EpochRecord> epochs;
+  } recorder;
+  gpsatt::run_closed_loop(scenario, 0, recorder);
+  const auto folder = std::filesystem::temp_directory_path() / "gpsatt-bench-csv";
+  std::filesystem::create_directories(folder);
+  const std::string name = observations ? "observations.csv" : "timeseries.csv";
+  double bytes = 0.0;
+  for (auto _ : state) {
+    std::optional<gpsatt::OutputFile> timeseries_file, observations_file;
+    (observations ? observations_file : timeseries_file).emplace(folder, name);
+    gpsatt::RunCsvWriter writer(scenario, timeseries_file, observations_file);
+    for (const auto& e : recorder.epochs) writer.on_epoch(e);
+    writer.finish();
+    (observations ? observations_file : timeseries_file)->commit();
+    bytes += static_cast<double>(std::filesystem::file_size(folder / name));
+  }
+  std::filesystem::remove_all(folder);
+  state.counters["bytes_per_second"] = benchmark::Counter(bytes, benchmark::Counter::kIsRate);
+  state.SetLabel(name + ", 3600 epochs");
+}
 
 // One epoch of each attitude filter (predict + update), and of the four together.
 void BM_FilterEpoch(benchmark::State& state) {
@@ -224,21 +266,25 @@ void BM_FilterEpoch(benchmark::State& state) {
   state.SetLabel(which == 4 ? "all four" : filter_names[which]);
 }
 
-// A campaign of the paper's kinematic scenario (24 h at 1 s, the statistical raw attitude):
-// 16 runs per iteration on range(0) threads, with the fast integrator (exact, range(1) = 0) or
-// the default CVODE Adams (1). Counter "runs_per_s"; wall time (UseRealTime). The parallel
+// A campaign: 16 runs per iteration on range(0) threads of the paper's kinematic scenario (24 h
+// at 1 s, the statistical raw attitude) with the fast integrator (exact, range(1) = 0) or the
+// default CVODE Adams (1), or of leo_filters.yaml (2: the physical GPS chain and four filters,
+// 24 h, its default CVODE Adams). Counter "runs_per_s"; wall time (UseRealTime). The parallel
 // efficiency is runs_per_s on 2 threads over twice that on 1, from one invocation.
 void BM_Campaign(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
-  const bool exact = state.range(1) == 0;
+  const int kind = static_cast<int>(state.range(1));
   const auto folder = std::filesystem::temp_directory_path() / "gpsatt-bench-campaign";
   constexpr int kRuns = 16;
   for (auto _ : state) {
     state.PauseTiming();
     std::filesystem::remove_all(folder);
     gpsatt::CampaignOptions o;
-    o.scenario_path = std::string(GPSATT_SOURCE_DIR) + "/scenarios/paper_kinematic.yaml";
-    o.overrides = {std::string("integrator.method=") + (exact ? "exact" : "adams")};
+    o.scenario_path =
+        std::string(GPSATT_SOURCE_DIR) +
+        (kind == 2 ? "/scenarios/leo_filters.yaml" : "/scenarios/paper_kinematic.yaml");
+    if (kind < 2)
+      o.overrides = {std::string("integrator.method=") + (kind == 0 ? "exact" : "adams")};
     o.runs = kRuns;
     o.threads = threads;
     o.out = folder;
@@ -250,11 +296,13 @@ void BM_Campaign(benchmark::State& state) {
   state.counters["runs_per_s"] = benchmark::Counter(kRuns * static_cast<double>(state.iterations()),
                                                     benchmark::Counter::kIsRate);
   state.SetLabel(std::to_string(threads) + (threads == 1 ? " thread, " : " threads, ") +
-                 (exact ? "exact" : "CVODE Adams"));
+                 (kind == 0   ? "exact"
+                  : kind == 1 ? "CVODE Adams"
+                              : "leo_filters, CVODE Adams"));
 }
 
 BENCHMARK(BM_Campaign)
-    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(3.0);
@@ -264,11 +312,14 @@ BENCHMARK(BM_Day_CvodeAdamsDeviation)->Unit(benchmark::kMillisecond)->MinTime(3.
 BENCHMARK(BM_Day_CvodeAdamsRestart)->Unit(benchmark::kMillisecond)->MinTime(5.0);
 BENCHMARK(BM_Day_CvodeBdfDeviation)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
+BENCHMARK(BM_CsvWrite)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FilterEpoch)->DenseRange(0, 4)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_GpsChainEpoch)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 BENCHMARK(BM_LutSoftwareEpoch)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_SnrSoftwareEpoch)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_LeoDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_LeoDay_CvodeAdams)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_LeoFiltersDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_LeoFiltersDay_CvodeAdams)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 BENCHMARK_MAIN();
