@@ -36,23 +36,33 @@ Eigen::Matrix3d enu_from_ecef(double lat, double lon) {
 }
 
 PlatformState circular_orbit_state(const CircularOrbitParams& o, double t_s) {
-  const double radius = kWgs84A + o.altitude_m;
-  const double n = std::sqrt(kGpsMu / (radius * radius * radius));
-  const double u = o.argument_of_latitude_rad + n * t_s;
+  return CircularOrbit(o).state(t_s);
+}
+
+CircularOrbit::CircularOrbit(const CircularOrbitParams& o)
+    : radius_(kWgs84A + o.altitude_m),
+      mean_motion_(std::sqrt(kGpsMu / (radius_ * radius_ * radius_))),
+      argument_of_latitude_rad_(o.argument_of_latitude_rad),
+      cos_i_(std::cos(o.inclination_rad)),
+      sin_i_(std::sin(o.inclination_rad)),
+      cos_raan_(std::cos(o.raan_rad)),
+      sin_raan_(std::sin(o.raan_rad)) {}
+
+PlatformState CircularOrbit::state(double t_s) const {
+  const double u = argument_of_latitude_rad_ + mean_motion_ * t_s;
   const double cu = std::cos(u), su = std::sin(u);
-  const double ci = std::cos(o.inclination_rad), si = std::sin(o.inclination_rad);
-  const double co = std::cos(o.raan_rad), so = std::sin(o.raan_rad);
+  const double ci = cos_i_, si = sin_i_, co = cos_raan_, so = sin_raan_;
   // Inertial (ECEF at t = 0): radial, along-track and normal unit vectors.
   const Eigen::Vector3d radial(co * cu - so * su * ci, so * cu + co * su * ci, su * si);
   const Eigen::Vector3d along(-co * su - so * cu * ci, -so * su + co * cu * ci, cu * si);
   const Eigen::Vector3d normal(so * si, -co * si, ci);
   // To ECEF: the Earth has turned by Ω̇e t since t = 0.
   const double g = kEarthRotationRate * t_s;
+  const double cg = std::cos(g), sg = std::sin(g);
   Eigen::Matrix3d ecef_from_inertial;
-  ecef_from_inertial << std::cos(g), std::sin(g), 0.0, -std::sin(g), std::cos(g), 0.0, 0.0, 0.0,
-      1.0;
+  ecef_from_inertial << cg, sg, 0.0, -sg, cg, 0.0, 0.0, 0.0, 1.0;
   PlatformState state;
-  state.receiver_ecef = ecef_from_inertial * (radius * radial);
+  state.receiver_ecef = ecef_from_inertial * (radius_ * radial);
   state.reference_from_ecef.row(0) = (ecef_from_inertial * along).transpose();
   state.reference_from_ecef.row(1) = (ecef_from_inertial * normal).transpose();
   state.reference_from_ecef.row(2) = (ecef_from_inertial * radial).transpose();

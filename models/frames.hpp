@@ -37,6 +37,18 @@ struct CircularOrbitParams {
 // by θ about y, the orbit normal.
 PlatformState circular_orbit_state(const CircularOrbitParams& orbit, double t_s);
 
+// The same orbit with its constants computed once (the radius, the mean motion, the sines and
+// cosines of the plane's angles), for a state every epoch: the same values, bit for bit.
+class CircularOrbit {
+ public:
+  explicit CircularOrbit(const CircularOrbitParams& orbit);
+  PlatformState state(double t_s) const;
+
+ private:
+  double radius_, mean_motion_, argument_of_latitude_rad_;
+  double cos_i_, sin_i_, cos_raan_, sin_raan_;
+};
+
 // True if the Earth (radius + `margin_m`, a sphere) lies between the two points.
 bool earth_blocks(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double margin_m);
 

@@ -21,6 +21,7 @@ GpsReceiverModel::GpsReceiverModel(const Almanac& almanac, int start_week, doubl
                                    const AntennaMount& mount, const MultipathParams& multipath,
                                    const ReceiverModelParams& receiver, StreamKey streams)
     : platform_(platform),
+      leo_orbit_(platform.orbit),
       antennas_(antennas),
       mount_(mount),
       multipath_(multipath),
@@ -45,6 +46,12 @@ GpsReceiverModel::GpsReceiverModel(const Almanac& almanac, int start_week, doubl
   inner_tilt_ = body_from_table(mount);
   heading_ = table_from_reference(mount);
   mask_rad_ = antennas.elevation_mask_rad;
+  sin_mask_ = std::sin(antennas.elevation_mask_rad);
+  ground_state_.receiver_ecef =
+      geodetic_to_ecef(platform_.site.latitude_rad, platform_.site.longitude_rad,
+                       platform_.site.height_m + platform_.table_height_m);
+  ground_state_.reference_from_ecef =
+      enu_from_ecef(platform_.site.latitude_rad, platform_.site.longitude_rad);
   // Bound on how fast a line of sight turns in the reference frame: the frame's own rotation
   // (LEO: the orbit rate; ground: none in ECEF) plus the satellite's transverse velocity
   // relative to the receiver over the shortest range, with a factor 2 of margin.
@@ -84,15 +91,7 @@ GpsReceiverModel::GpsReceiverModel(const Almanac& almanac, int start_week, doubl
 }
 
 PlatformState GpsReceiverModel::platform_state(double t_s) const {
-  if (platform_.kind == PlatformParams::Kind::leo) {
-    return circular_orbit_state(platform_.orbit, t_s);
-  }
-  PlatformState state;
-  state.receiver_ecef = geodetic_to_ecef(platform_.site.latitude_rad, platform_.site.longitude_rad,
-                                         platform_.site.height_m + platform_.table_height_m);
-  state.reference_from_ecef =
-      enu_from_ecef(platform_.site.latitude_rad, platform_.site.longitude_rad);
-  return state;
+  return platform_.kind == PlatformParams::Kind::leo ? leo_orbit_.state(t_s) : ground_state_;
 }
 
 void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_reference,
@@ -216,7 +215,7 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
       Eigen::Vector3d(origin + c_br.transpose() * antennas_.position_body[1])};
   const double noise_cycles = receiver_.phase_noise_std_m / kL1WavelengthM;
   const double bias_cycles = antennas_.line_bias_m / kL1WavelengthM;
-  const double sin_mask = std::sin(antennas_.elevation_mask_rad);
+  const double sin_mask = sin_mask_;
 
   // Attitude-level generators: one common rotation error of the baseline.
   double attitude_error = 0.0;

@@ -116,6 +116,10 @@ class GpsReceiverModel {
 
   std::vector<GpsSatelliteOrbit> orbits_;
   PlatformParams platform_;
+  // The platform's state: a LEO orbit's constants, or the ground site's fixed state; computed
+  // once.
+  CircularOrbit leo_orbit_;
+  PlatformState ground_state_;
   AntennaParams antennas_;
   AntennaMount mount_;
   MultipathParams multipath_;
@@ -136,6 +140,7 @@ class GpsReceiverModel {
   Eigen::Matrix3d inner_tilt_ = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d heading_ = Eigen::Matrix3d::Identity();
   double mask_rad_ = 0.0;
+  double sin_mask_ = 0.0;
   double platform_rate_bound_ = 0.0;
   double travel_rad_ = 0.0;
   double previous_t_s_ = 0.0;
