@@ -260,7 +260,7 @@ std::string execute_run(const Definition& d, std::int64_t index,
 // The campaign over MPI ranks: rank r runs the runs i with i mod P = r (on its threads, into
 // its own journal in its folder), then every rank's journal is gathered at rank 0, which
 // appends them to runs.jsonl and writes the final files: the same bytes as on one process.
-// A rank's journal is removed only once rank 0 has appended it.
+// A rank's journal is removed only once rank 0 has appended it, and before rank 0 goes on.
 CampaignOutcome execute_mpi(const Definition& d, const std::filesystem::path& folder,
                             const CampaignOptions& options, const MpiWorld& world) {
   Definition mine = d;
@@ -294,11 +294,16 @@ CampaignOutcome execute_mpi(const Definition& d, const std::filesystem::path& fo
     ok = all_file.close() && ok;
     if (!ok) throw OutputError("cannot write " + (folder / "runs.jsonl").string());
   });
-  if (world.rank() != 0) {
+  // Every rank's journal is removed, now that rank 0 has appended it, before rank 0 reads the
+  // folder's journals to make the final files: one that went while rank 0 read it (its lines
+  // are in runs.jsonl too, and a run's second line is compared with its first) failed the
+  // campaign with "cannot read runs.rankN.jsonl", now and then.
+  on_all_ranks(world, "removing the ranks' journals", [&] {
+    if (world.rank() == 0) return;
     std::error_code ignored;
     std::filesystem::remove(folder / journal, ignored);
-    return {"", true, interrupted()};
-  }
+  });
+  if (world.rank() != 0) return {"", true, interrupted()};
   for (std::size_t r = 1; r < texts.size(); ++r)
     part.finished += static_cast<std::size_t>(std::count(texts[r].begin(), texts[r].end(), '\n'));
   return conclude(d, folder, part, world.size());
