@@ -32,7 +32,8 @@ GpsReceiverModel::GpsReceiverModel(const Almanac& almanac, int start_week, doubl
       cn0_streams_{RandomStream(streams, "receiver.cn0_noise.antenna1"),
                    RandomStream(streams, "receiver.cn0_noise.antenna2")},
       slip_stream_(streams, "receiver.cycle_slips"),
-      ambiguity_stream_(streams, "receiver.ambiguity") {
+      ambiguity_stream_(streams, "receiver.ambiguity"),
+      cn0_jump_stream_(streams, "receiver.cn0_jumps") {
   for (const AlmanacEntry& entry : almanac.satellites) {
     if (entry.health == 0) orbits_.emplace_back(entry, start_week, start_tow_s);
   }
@@ -304,6 +305,7 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
       channel.dominant = -1;
       ++channel.pass;
       ++used_channels;
+      channel.cn0_jump_db = {0.0, 0.0};
       channel.integer = static_cast<std::int64_t>(std::floor(geometric)) +
                         static_cast<std::int64_t>(std::lround(3.0 * ambiguity_stream_.normal()));
       for (std::size_t g = 0; g < channel.phase_ar1.size(); ++g) {
@@ -361,8 +363,12 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     }
     const double gain_db = antennas_.gain_db(s_body.z());
     for (std::size_t a = 0; a < 2; ++a) {
+      if (receiver_.cn0_jump_probability > 0.0 &&
+          cn0_jump_stream_.uniform() < receiver_.cn0_jump_probability)
+        channel.cn0_jump_db[a] += receiver_.cn0_jump_std_db * cn0_jump_stream_.normal();
       const double cn0 = antennas_.cn0_zenith_dbhz + gain_db + kTenOverLn10 * std::log(power[a]) +
-                         receiver_.cn0_noise_std_db * cn0_streams_[a].normal();
+                         receiver_.cn0_noise_std_db * cn0_streams_[a].normal() +
+                         channel.cn0_jump_db[a];
       o.cn0_dbhz[a] =
           receiver_.cn0_resolution_db > 0.0
               ? std::nearbyint(cn0 / receiver_.cn0_resolution_db) * receiver_.cn0_resolution_db

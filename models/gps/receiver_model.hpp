@@ -32,6 +32,11 @@ struct ReceiverModelParams {
   double phase_noise_std_m = 2.5e-3;  // white, on the differential phase (1σ)
   double cn0_noise_std_db = 0.3;
   double cn0_resolution_db = 0.25;
+  // C/N0 jumps (the receiver's estimator, not the signal): at each epoch, a satellite's C/N0 at
+  // each antenna steps with this probability by a normal jump of this 1σ, and keeps it for the
+  // pass.
+  double cn0_jump_probability = 0.0;
+  double cn0_jump_std_db = 2.0;
   double cycle_slip_probability = 0.0;  // per epoch and satellite, ±1 cycle, not flagged
   int channels = 12;
   // Undifferenced observables (code, phase, Doppler per antenna) for the RINEX output: computed
@@ -94,7 +99,8 @@ class GpsReceiverModel {
     bool tracked = false;
     std::uint32_t pass = 0;
     std::int64_t integer = 0;
-    std::vector<Ar1Process> phase_ar1;  // one per phase-level generator, cycles
+    std::vector<Ar1Process> phase_ar1;    // one per phase-level generator, cycles
+    std::array<double, 2> cn0_jump_db{};  // the pass's C/N0 jumps so far, per antenna
     // The dominant reflection at the last epoch: its index, mean phase (cycles) and time.
     int dominant = -1;
     double dominant_phase_cycles = 0.0;
@@ -131,6 +137,7 @@ class GpsReceiverModel {
   std::array<RandomStream, 2> cn0_streams_;
   RandomStream slip_stream_;
   RandomStream ambiguity_stream_;
+  RandomStream cn0_jump_stream_;
   std::vector<std::vector<RandomStream>> phase_ar1_streams_;  // [generator][prn]
   std::vector<RandomStream> attitude_ar1_streams_;
   std::optional<ReceiverClockModel> clocks_;  // with undifferenced or separate clocks

@@ -296,6 +296,8 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
     g.receiver.phase_noise_std_m = r.number("phase_noise_std_mm") * 1e-3;
     g.receiver.cn0_noise_std_db = r.number("cn0_noise_std_db");
     g.receiver.cn0_resolution_db = r.number("cn0_resolution_db");
+    g.receiver.cn0_jump_probability = r.number("cn0_jump_probability");
+    g.receiver.cn0_jump_std_db = r.number("cn0_jump_std_db");
     g.receiver.cycle_slip_probability = r.number("cycle_slip_probability");
     g.receiver.code_noise_std_m = r.number("code_noise_std_m");
     g.receiver.clock.clocks =
