@@ -89,6 +89,21 @@ Eigen::Vector3d nelder_mead(const F& f, const Eigen::Vector3d& start, double ste
   return x[best];
 }
 
+// At most `most` of the indices 0 … end − 1, evenly spread: one in each run of `stride`, at an
+// offset that turns through the run by the golden ratio. The window holds one sample per
+// satellite and interval, in the same order every interval, so a fixed offset would take the
+// same satellites every time when the stride and their number share a factor.
+void spread(std::size_t end, int most, std::vector<std::size_t>& out) {
+  out.clear();
+  const auto m = static_cast<std::size_t>(std::max(1, most));
+  const std::size_t stride = std::max<std::size_t>(1, (end + m - 1) / m);
+  for (std::size_t k = 0; k * stride < end; ++k) {
+    const double turn = std::fmod(0.6180339887498949 * static_cast<double>(k), 1.0);
+    const std::size_t i = k * stride + static_cast<std::size_t>(turn * static_cast<double>(stride));
+    out.push_back(std::min(i, end - 1));
+  }
+}
+
 // One sample's separable phasors, times its residual, added to the first `slabs` x-slabs of an
 // n³ cube. The loop over z is the vectorised one; it is cloned for AVX2 where the processor has
 // it. Each lane does the same operations as the scalar code and nothing is contracted into FMA
@@ -494,11 +509,9 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
 // a tenth as fine; the stronger of the two.
 bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
                                Reflector& candidate) {
-  // The samples: every stride-th, grouped by satellite pass in time order, cut into segments.
-  const auto most = static_cast<std::size_t>(std::max(1, config_.discovery_samples));
-  const std::size_t stride = std::max<std::size_t>(1, (end + most - 1) / most);
-  selected_.clear();
-  for (std::size_t k = 0; k < end; k += stride) selected_.push_back(k);
+  // The samples: at most discovery_samples, spread, grouped by satellite pass in time order,
+  // cut into segments.
+  spread(end, config_.discovery_samples, selected_);
   std::stable_sort(selected_.begin(), selected_.end(), [&](std::size_t x, std::size_t y) {
     const Sample& a = ordered_[x];
     const Sample& b = ordered_[y];
@@ -562,7 +575,7 @@ bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
 }
 
 // The simplex's objective is solve()'s sum of squares with one reflector's position varied, on
-// at most refine_samples of the training window (evenly spaced: 150 least squares over the
+// at most refine_samples of the training window (spread: 150 least squares over the
 // whole window were a third of a fit's time).
 // The other reflectors' columns and the trend's do not change between its evaluations, so their
 // rows and their block of the normal equations are formed once, and each evaluation forms only
@@ -577,16 +590,15 @@ void ReflectorFitter::refine(std::vector<Reflector>& reflectors, std::size_t ind
   std::vector<ReflectorGeometry> others;
   for (std::size_t i = 0; i < r; ++i)
     if (i != index) others.push_back(prototype_.geometry(reflectors[i]));
-  const auto most = static_cast<std::size_t>(std::max(1, config_.refine_samples));
-  const std::size_t stride = std::max<std::size_t>(1, (end + most - 1) / most);
-  const std::size_t used = (end + stride - 1) / stride;
+  spread(end, config_.refine_samples, refine_index_);
+  const std::size_t used = refine_index_.size();
   held_rows_.assign(2 * used * held, 0.0);
   point_weight_.resize(used);
   Eigen::MatrixXd held_normal = Eigen::MatrixXd::Zero(h, h);
   Eigen::VectorXd held_right = Eigen::VectorXd::Zero(h);
   double yy = 0.0;
   for (std::size_t k = 0; k < used; ++k) {
-    const Sample& s = ordered_[k * stride];
+    const Sample& s = ordered_[refine_index_[k]];
     point_weight_[k] = std::exp(-gamma * s.s.z());
     const double u = 1.0 - s.s.z();
     for (std::size_t a = 0; a < 2; ++a) {
@@ -622,7 +634,7 @@ void ReflectorFitter::refine(std::vector<Reflector>& reflectors, std::size_t ind
     std::fill(cross.begin(), cross.end(), 0.0);
     double c00 = 0.0, c01 = 0.0, c11 = 0.0, r0 = 0.0, r1 = 0.0;
     for (std::size_t k = 0; k < used; ++k) {
-      const Sample& s = ordered_[k * stride];
+      const Sample& s = ordered_[refine_index_[k]];
       for (std::size_t a = 0; a < 2; ++a) {
         const std::complex<double> b = g.basis(a, s.s, gamma, point_weight_[k]);
         const double u0 = b.real(), u1 = -b.imag();

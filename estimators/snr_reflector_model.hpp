@@ -51,7 +51,7 @@ struct ReflectorModelConfig {
   double grid_step_m = 0.15;
   int discovery_samples = 1500;
   // A reflector's position is refined (the simplex, each evaluation a least squares over the
-  // training window) on at most this many of the window's samples, evenly spaced; the
+  // training window) on at most this many of the window's samples, spread; the
   // coefficients are then fitted on all of them.
   int refine_samples = 2000;
   // The coarse stage's coherent segments: a satellite pass's consecutive samples, at most this
@@ -218,9 +218,10 @@ class ReflectorFitter {
   std::array<std::vector<float>, 2> power_;
   std::array<std::vector<float>, 3> axis_re_, axis_im_;
   std::vector<Candidate> scored_;
-  // The refinement's held regressor rows (each sample and antenna) and e^{−γ s_z} per sample.
+  // The refinement's held regressor rows (each sample and antenna), e^{−γ s_z} per sample.
   std::vector<double> held_rows_;
   std::vector<double> point_weight_;
+  std::vector<std::size_t> refine_index_;  // the samples it uses
 };
 
 // A fading-memory (discounted least squares) α-β tracker of an angle: α = 1 − ζ², β = (1 − ζ)²,

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "sim/io/yaml_reader.hpp"
 
@@ -71,6 +72,7 @@ void RunCsvWriter::end_row() {
 }
 
 void RunCsvWriter::hand_over(Chunk& chunk) {
+  if (!thread_.joinable()) throw std::logic_error("RunCsvWriter: a row after finish()");
   std::unique_lock lock(mutex_);
   changed_.wait(lock, [&] { return queue_.size() < kQueuedChunks || failure_; });
   if (failure_) {
@@ -90,30 +92,31 @@ void RunCsvWriter::hand_over(Chunk& chunk) {
 }
 
 void RunCsvWriter::run_writer() {
-  std::string text;
-  text.reserve(32 * kChunkFields);
-  for (;;) {
-    Chunk c;
-    {
-      std::unique_lock lock(mutex_);
-      changed_.wait(lock, [&] { return !queue_.empty() || closing_ || stopping_; });
-      if (stopping_ || queue_.empty()) return;  // stopped, or closing with all written
-      c = std::move(queue_.front());
-      queue_.pop_front();
-    }
-    changed_.notify_all();
-    try {
+  try {
+    std::string text;
+    text.reserve(32 * kChunkFields);
+    for (;;) {
+      Chunk c;
+      {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return !queue_.empty() || closing_ || stopping_; });
+        if (stopping_ || queue_.empty()) return;  // stopped, or closing with all written
+        c = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      changed_.notify_all();
       format(c.fields, text);
       c.file->write(text);
-    } catch (...) {
+      c.fields.clear();
+      const std::lock_guard lock(mutex_);
+      spare_.push_back(std::move(c.fields));
+    }
+  } catch (...) {
+    {
       const std::lock_guard lock(mutex_);
       failure_ = std::current_exception();
-      changed_.notify_all();
-      return;
     }
-    c.fields.clear();
-    const std::lock_guard lock(mutex_);
-    spare_.push_back(std::move(c.fields));
+    changed_.notify_all();
   }
 }
 

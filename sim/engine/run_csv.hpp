@@ -48,7 +48,8 @@ class RunCsvWriter {
   void finish();
 
  private:
-  // A row's field: a number, or text (a literal, kept as its pointer); kEndOfRow ends a row.
+  // A row's field: a number, or text, kept as its pointer and read later by the writing
+  // thread, so a literal (or a static table's entry) only; kEndOfRow ends a row.
   struct Field {
     double number = 0.0;
     const char* text = nullptr;

@@ -363,10 +363,11 @@ std::vector<KeySpec> snr_keys() {
       key::number(q + "grid_step_m", "m", r.grid_step_m, Bounds::closed(0.02, 1.0),
                   "its step (the cells, (2 extent / step + 1)³, are at most 101³)"),
       key::integer(q + "discovery_samples", "samples", r.discovery_samples,
-                   Bounds::closed(100, 100000), "the search's samples at most (evenly spaced)"),
+                   Bounds::closed(100, 100000),
+                   "the search's samples at most (spread over the window)"),
       key::integer(q + "refine_samples", "samples", r.refine_samples, Bounds::closed(100, 100000),
-                   "a reflector's position is refined on at most so many samples (evenly "
-                   "spaced; its coefficients are then fitted on all)"),
+                   "a reflector's position is refined on at most so many samples (spread "
+                   "over the window; its coefficients are then fitted on all)"),
       key::integer(q + "segment_samples", "samples", r.segment_samples, Bounds::closed(5, 10000),
                    "the search's coarse stage sums a satellite pass coherently over at most so "
                    "many consecutive samples"),
