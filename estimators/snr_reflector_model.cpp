@@ -130,7 +130,6 @@ __attribute__((target_clones("avx2", "default"))) void add_to_cube(
 
 std::complex<double> ReflectorGeometry::basis(std::size_t a, const Eigen::Vector3d& s,
                                               double gamma) const {
-  if (!valid) return {0.0, 0.0};
   return basis(a, s, gamma, kind == Reflector::Kind::point ? std::exp(-gamma * s.z()) : 0.0);
 }
 
@@ -842,7 +841,8 @@ ReflectorCompensator::ReflectorCompensator(const ReflectorModelConfig& config,
     : config_(config),
       model_(baseline_body, config.gain_roll_off_db),
       fitter_(config, model_),
-      gates_(kPrnSlots) {
+      gates_(kPrnSlots),
+      gate_floor_(std::pow(config.gate_floor_db * kLnAmplitudePerDb, 2)) {
   fits_.reserve(64);
 }
 
@@ -898,7 +898,6 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
     // constant floor, so a pass's gate opens once its C/N0 has borne the prediction out.
     const double dt = g.samples == 0 ? 1.0 : std::max(t_s - g.last_t_s, 0.0);
     const double weight = -std::expm1(-dt / config_.gate_time_constant_s);
-    const double floor = std::pow(config_.gate_floor_db * kLnAmplitudePerDb, 2);
     // Both antennas' powers together: a model wrong at one antenna leaves its residual there.
     // (The smaller of the two antennas' shares closed the facility's gates on 11 % of the
     // observations, against 3 %, for 50 % of the multipath removed against 60 %; seed 1, 24 h.)
@@ -912,7 +911,7 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
       g.predicted[a] += weight * (reflected * reflected - g.predicted[a]);
     }
     const double share = (g.raw[0] + g.raw[1] - g.residual[0] - g.residual[1]) /
-                         (g.predicted[0] + g.predicted[1] + 2.0 * floor);
+                         (g.predicted[0] + g.predicted[1] + 2.0 * gate_floor_);
     g.last_t_s = t_s;
     ++g.samples;
     p.modelled = true;

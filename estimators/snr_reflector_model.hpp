@@ -280,6 +280,7 @@ class ReflectorCompensator {
   ReflectorModel model_;
   ReflectorFitter fitter_;
   std::vector<Gate> gates_;  // by PRN
+  double gate_floor_;        // the gate's floor, (gate_floor_db in ln amplitude)²
   bool started_ = false;
   double next_fit_s_ = 0.0, interval_s_ = 0.0;
   std::vector<ReflectorFitReport> fits_;

@@ -6,8 +6,6 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "sim/io/yaml_reader.hpp"
-
 namespace gpsatt {
 namespace {
 
