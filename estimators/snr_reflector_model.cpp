@@ -378,6 +378,26 @@ double ReflectorFitter::sum_of_squares(const ReflectorModel& model, std::size_t 
   return sum;
 }
 
+double ReflectorFitter::explained_after(const ReflectorModel& model, double t_s,
+                                        int* samples) const {
+  double left = 0.0, variance = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < ring_count_; ++i) {
+    const Sample& s = ring_[(ring_start_ + i) % ring_.size()];
+    if (!(s.t_s > t_s)) continue;
+    const auto w = model.reflections(s.s);
+    for (std::size_t a = 0; a < 2; ++a) {
+      const double d = s.y[a] - model.trend(a, s.s.z());
+      const double e = d - log_amplitude(w[a]);
+      variance += d * d;
+      left += e * e;
+    }
+    ++count;
+  }
+  if (samples != nullptr) *samples = count;
+  return variance > 0.0 ? 1.0 - left / variance : std::numeric_limits<double>::quiet_NaN();
+}
+
 // The matched filter over a cube of v (centre c, step h, n cells a side):
 // F_a(v) = Σ_k e_ak e^{−γ s_z} e^{−j2π v·s_k / λ}, e the C/N0 the fitted model leaves, summed
 // coherently within each segment of samples and as powers |F_a|² over the segments. v is a
@@ -544,28 +564,32 @@ bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
            {coarse, coarse}, 2, static_cast<std::size_t>(config_.candidates)))
     coarse_best.push_back(c);
   // The fine stage: ±1.6 coarse steps at a fifth of one, coherent over the window; antenna 2's
-  // cube centred where the candidate puts it, a little larger (a plane's d_2 is not d_1 shifted).
+  // cube centred where the candidate puts it: a point's d_2 is d_1 + b, antenna 1's cube
+  // shifted, a plane's is not d_1 shifted, so its cube is a little larger.
   // A fifth of the coarse step (3 cm) is a sixth of the wavelength: the candidate is within
   // half of it of the peak, well inside the simplex's first step (λ/4) that refines it.
+  // (Two levels, at a third of the step and then a sixth around the two best cells, cost less,
+  // but their candidates were not the same: on C/N0 with 2 dB steps every 2 h they published a
+  // model that this stage holds back, and the LS attitude was 2.6 % worse than uncompensated.)
   const std::vector<std::size_t> whole{0, selected_.size()};
   const double step = 0.2 * config_.grid_step_m;
   const int fine = 17;
   const Eigen::Vector3d b = fitted.antennas()[0] - fitted.antennas()[1];
   Candidate best;
   for (const Candidate& c : coarse_best) {
+    const bool point = c.reflector.kind == Reflector::Kind::point;
     std::array<Eigen::Vector3d, 2> center;
-    if (c.reflector.kind == Reflector::Kind::point) {
+    if (point) {
       center = {c.reflector.vector - fitted.antennas()[0],
                 c.reflector.vector - fitted.antennas()[1]};
     } else {
       const Eigen::Vector3d normal = -c.reflector.vector.normalized();
       center = {c.reflector.vector, c.reflector.vector + 2.0 * b.dot(normal) * normal};
     }
-    const std::array<int, 2> sides = {fine, fine + 4};
+    const std::array<int, 2> sides = {fine, point ? fine : fine + 4};
     for (std::size_t a = 0; a < 2; ++a)
       matched_filter(a, center[a], step, sides[a], whole, power_[a]);
-    const auto f = best_candidates(fitted, center, step, sides,
-                                   c.reflector.kind == Reflector::Kind::point ? 1 : 2, 1);
+    const auto f = best_candidates(fitted, center, step, sides, point ? 1 : 2, 1);
     if (!f.empty() && f.front().score > best.score) best = f.front();
   }
   if (!best.found) return false;
@@ -688,6 +712,7 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
   if (total < 100) return report;
   const auto split =
       static_cast<std::size_t>(static_cast<double>(total) * (1.0 - config_.holdout_share));
+  holdout_start_s_ = ordered_[split].t_s;
 
   // The trend alone: the variance the reflectors are to explain, in training and held out.
   ReflectorModel trend_only = prototype_;
@@ -846,6 +871,32 @@ ReflectorCompensator::ReflectorCompensator(const ReflectorModelConfig& config,
   fits_.reserve(64);
 }
 
+// A scheduled refit replaced by a check of the model in use on the samples since the last fit
+// or check (a held-out test of its own: none of them was fitted): the model kept when it
+// explains them as well as its fit's held-out samples, less the margin. Only after a fit on a
+// full window: the fits before it, on fewer samples, may not yet have found or validated every
+// reflector that more of the sky would show.
+// A refit that finds nothing new costs a search of the reflectors' positions (the matched
+// filter over the ±extent_m cube), a check one evaluation of the model per sample.
+bool ReflectorCompensator::confirm(double t_s) {
+  if (model_.empty() || confirmations_ >= config_.max_confirmations ||
+      last_fit_s_ - start_s_ < config_.window_s || !std::isfinite(reference_explained_))
+    return false;
+  ReflectorFitReport report;
+  report.t_s = t_s;
+  report.validation_explained = fitter_.explained_after(model_, last_check_s_, &report.samples);
+  if (!(report.validation_explained >= reference_explained_ - config_.confirm_margin)) return false;
+  report.confirmed = true;
+  const auto& r = model_.reflectors();
+  report.reflectors = static_cast<int>(r.size());
+  report.model_reflectors = static_cast<int>(std::min(r.size(), report.model.size()));
+  std::copy_n(r.begin(), report.model_reflectors, report.model.begin());
+  fits_.push_back(report);
+  ++confirmations_;
+  last_check_s_ = t_s;
+  return true;
+}
+
 int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
                                  const std::array<Eigen::Vector3d, kMaxTrackedSatellites>& s_body,
                                  const std::array<bool, kMaxTrackedSatellites>& used,
@@ -853,10 +904,14 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
   if (!started_) {
     started_ = true;
     // Fits at first_fit_s × 1, 2, 4, … from the start, then every refit_interval_s.
+    start_s_ = t_s;
     next_fit_s_ = t_s + config_.first_fit_s;
     interval_s_ = 0.5 * config_.first_fit_s;
   }
-  if (t_s >= next_fit_s_) {
+  if (t_s >= next_fit_s_ && confirm(t_s)) {
+    interval_s_ = std::min(2.0 * interval_s_, config_.refit_interval_s);
+    while (next_fit_s_ <= t_s) next_fit_s_ += interval_s_;
+  } else if (t_s >= next_fit_s_) {
     // On the samples before this epoch; its corrections are the first to use the result. The
     // satellites' gates carry on: the new model passed the held-out gate, and closing every
     // gate at each refit would stop the corrections for a time constant every two hours.
@@ -867,6 +922,13 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
     report.model_reflectors = static_cast<int>(std::min(r.size(), report.model.size()));
     std::copy_n(r.begin(), report.model_reflectors, report.model.begin());
     fits_.push_back(report);
+    confirmations_ = 0;
+    last_fit_s_ = last_check_s_ = t_s;
+    // What the model in use explains of the fit's held-out samples, with its own trend: the
+    // share the checks that may replace the next refits hold it to.
+    reference_explained_ =
+        model_.empty() ? std::numeric_limits<double>::quiet_NaN()
+                       : fitter_.explained_after(model_, fitter_.holdout_start_s(), nullptr);
     interval_s_ = std::min(2.0 * interval_s_, config_.refit_interval_s);
     while (next_fit_s_ <= t_s) next_fit_s_ += interval_s_;
   }

@@ -86,6 +86,12 @@ struct ReflectorModelConfig {
   // a prediction much weaker than it is not borne out by a noisy C/N0, nor worth a correction.
   double gate_floor_db = 0.3;
   int gate_min_samples = 10;
+  // After a fit on a full window, a scheduled refit is replaced by a check of the model in use on
+  // the samples since the last fit or check: when it explains at least the share it explained
+  // of its fit's held-out samples less `confirm_margin`, it is kept as it is (confirmed), at
+  // most `max_confirmations` times in a row (0: every refit done).
+  double confirm_margin = 0.05;
+  int max_confirmations = 12;
 };
 
 struct Reflector {
@@ -145,6 +151,9 @@ struct ReflectorFitReport {
   double training_explained = 0.0;
   double validation_explained = 0.0;
   bool published = false;
+  // A check instead of a refit: `samples` the new samples, `validation_explained` the share of
+  // their de-trended C/N0 the model in use explains; kept when `published` is false.
+  bool confirmed = false;
   // The model in use after it (the new one if published, else the one before).
   std::array<Reflector, 8> model{};
   int model_reflectors = 0;
@@ -159,6 +168,14 @@ class ReflectorFitter {
            const std::array<double, 2>& ln_amplitude);
   // Fits the window; the model is set only when the gate passes.
   ReflectorFitReport fit(double t_s, ReflectorModel& model);
+  // The share of the de-trended C/N0 variance (the model's own trend) the model explains on
+  // the window's samples after t_s, 1 − Σ(y − trend − ln|1 + w|)² / Σ(y − trend)², and how
+  // many they are (NaN when their variance is zero).
+  double explained_after(const ReflectorModel& model, double t_s, int* samples) const;
+  // The last fit's first held-out sample's time.
+  double holdout_start_s() const { return holdout_start_s_; }
+  // The oldest sample's time in the window (the first sample's before it is full).
+  double oldest_s() const { return ring_count_ == 0 ? 0.0 : ring_[ring_start_].t_s; }
 
  private:
   struct Sample {
@@ -222,6 +239,7 @@ class ReflectorFitter {
   std::vector<double> held_rows_;
   std::vector<double> point_weight_;
   std::vector<std::size_t> refine_index_;  // the samples it uses
+  double holdout_start_s_ = 0.0;
 };
 
 // A fading-memory (discounted least squares) α-β tracker of an angle: α = 1 − ζ², β = (1 − ζ)²,
@@ -276,13 +294,20 @@ class ReflectorCompensator {
     // the model's own.
     std::array<double, 2> raw{}, residual{}, predicted{};
   };
+  bool confirm(double t_s);
   ReflectorModelConfig config_;
   ReflectorModel model_;
   ReflectorFitter fitter_;
   std::vector<Gate> gates_;  // by PRN
   double gate_floor_;        // the gate's floor, (gate_floor_db in ln amplitude)²
   bool started_ = false;
+  double start_s_ = 0.0;
   double next_fit_s_ = 0.0, interval_s_ = 0.0;
+  // The confirmations: in a row, the model's held-out share at its last fit, the last fit's
+  // time and the last fit's or check's.
+  int confirmations_ = 0;
+  double reference_explained_ = 0.0;
+  double last_fit_s_ = 0.0, last_check_s_ = 0.0;
   std::vector<ReflectorFitReport> fits_;
 };
 

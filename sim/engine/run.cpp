@@ -80,7 +80,8 @@ nlohmann::ordered_json snr_summary(const SnrConfig& config, const RunStatistics&
                       {"reflectors", f.reflectors},
                       {"training_explained", f.training_explained},
                       {"validation_explained", f.validation_explained},
-                      {"published", f.published}});
+                      {"published", f.published},
+                      {"confirmed", f.confirmed}});
       nlohmann::ordered_json model = nlohmann::ordered_json::array();
       for (int i = 0; i < f.model_reflectors; ++i) {
         const Reflector& x = f.model[static_cast<std::size_t>(i)];

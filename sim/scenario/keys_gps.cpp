@@ -358,6 +358,12 @@ std::vector<KeySpec> snr_keys() {
                   "(the interval doubling) until the interval reaches `refit_interval_s`"),
       key::number(q + "refit_interval_s", "s", r.refit_interval_s, Bounds::positive(),
                   "the longest interval between refits"),
+      key::number(q + "confirm_margin", "", r.confirm_margin, Bounds::closed(0.0, 1.0),
+                  "after a fit on a full window, a refit is replaced by a check: the model in "
+                  "use kept when it explains of the samples since the last fit or check at "
+                  "least its fit's held-out share less this"),
+      key::integer(q + "max_confirmations", "", r.max_confirmations, Bounds::closed(0, 1000),
+                   "checks in a row at most before a refit (0: every refit done)"),
       key::number(q + "extent_m", "m", r.extent_m, Bounds::closed(0.5, 20.0),
                   "the search grid for a new reflector: ± this about each antenna"),
       key::number(q + "grid_step_m", "m", r.grid_step_m, Bounds::closed(0.02, 1.0),

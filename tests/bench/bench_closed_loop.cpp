@@ -159,20 +159,27 @@ void BM_LutSoftwareEpoch(benchmark::State& state) {
 // 900, 1800 and 3600 s inside the 6000 epochs, their cost spread over them), on 6000 recorded
 // epochs of the same chain, the software made anew (outside the timing) each time the records start
 // again.
-void BM_SnrSoftwareEpoch(benchmark::State& state) {
-  const gpsatt::Scenario s = bench_gps_scenario();
-  const gpsatt::GpsConfig& g = s.gps;
-  const std::vector<gpsatt::MeasurementRecord> records = bench_records(g, 6000);
+// The software's SNR settings by the benchmarks' argument: none (0), the regions with the joint
+// (1) or the per-satellite regression (2), the reflector model at snr_leo.yaml's settings (3).
+gpsatt::GpsAttitudeConfig snr_config(const gpsatt::GpsConfig& g, std::int64_t mode) {
   gpsatt::GpsAttitudeConfig config = g.software;
-  config.snr.enabled = state.range(0) >= 1;
-  if (state.range(0) == 2) config.snr.regression = gpsatt::SnrRegression::per_satellite;
-  if (state.range(0) == 3) {
+  config.snr.enabled = mode >= 1;
+  if (mode == 2) config.snr.regression = gpsatt::SnrRegression::per_satellite;
+  if (mode == 3) {
     config.snr.method = gpsatt::SnrMethod::reflector_model;
     config.snr.reflector.decimation_s = 5.0;
     config.snr.reflector.window_s = 7200.0;
     config.snr.reflector.refit_interval_s = 3600.0;
     config.snr.reflector.gate_time_constant_s = 300.0;
   }
+  return config;
+}
+
+void BM_SnrSoftwareEpoch(benchmark::State& state) {
+  const gpsatt::Scenario s = bench_gps_scenario();
+  const gpsatt::GpsConfig& g = s.gps;
+  const std::vector<gpsatt::MeasurementRecord> records = bench_records(g, 6000);
+  const gpsatt::GpsAttitudeConfig config = snr_config(g, state.range(0));
   auto software = std::make_unique<gpsatt::GpsAttitudeSolver>(config);
   std::size_t k = 0;
   double corrected = 0.0;
@@ -192,6 +199,31 @@ void BM_SnrSoftwareEpoch(benchmark::State& state) {
                  : state.range(0) == 1 ? "SNR compensation, joint regression"
                  : state.range(0) == 2 ? "SNR compensation, per-satellite regression"
                                        : "SNR compensation, reflector model");
+}
+
+// The same software over a whole day of recorded epochs (86,400 at 1 Hz, generated
+// beforehand), from its start each iteration: the mean epoch over 24 h, where the first 100 min
+// above hold the reflector model's first fits on a growing window and none of its checks.
+void BM_SnrSoftwareDay(benchmark::State& state) {
+  const gpsatt::Scenario s = bench_gps_scenario();
+  const gpsatt::GpsConfig& g = s.gps;
+  const std::vector<gpsatt::MeasurementRecord> records = bench_records(g, 86400);
+  const gpsatt::GpsAttitudeConfig config = snr_config(g, state.range(0));
+  double corrected = 0.0;
+  for (auto _ : state) {
+    gpsatt::GpsAttitudeSolver software(config);
+    for (const gpsatt::MeasurementRecord& r : records) {
+      const auto& sol = software.update(r);
+      benchmark::DoNotOptimize(sol.theta_rad);
+      corrected += sol.snr_corrected;
+    }
+  }
+  const auto epochs = static_cast<double>(records.size()) * static_cast<double>(state.iterations());
+  state.counters["corrected"] = corrected / epochs;
+  // Seconds per epoch.
+  state.counters["epoch"] =
+      benchmark::Counter(epochs, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetLabel(state.range(0) == 0 ? "none" : "SNR compensation, reflector model");
 }
 
 // The LEO closed loop for 24 h with everything on (no files): leo_closed_loop.yaml (two
@@ -317,6 +349,7 @@ BENCHMARK(BM_FilterEpoch)->DenseRange(0, 4)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_GpsChainEpoch)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 BENCHMARK(BM_LutSoftwareEpoch)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_SnrSoftwareEpoch)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK(BM_SnrSoftwareDay)->Arg(0)->Arg(3)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_LeoDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_LeoDay_CvodeAdams)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_LeoFiltersDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);

@@ -344,3 +344,68 @@ TEST_CASE("attitude tracker: no lag on a ramp, noise cut by the fading memory's 
   // A gap of more than 10 memories restarts it at the new angle.
   CHECK(tracker.update(20000.0 + 700.0, 1.0) == 1.0);
 }
+
+TEST_CASE("reflector compensator: a check replaces the refit while the model holds, not after",
+          "[snr][reflector]") {
+  // The tilted ground plane, then from 24000 s the same plane 0.3 m lower (the fringes of every
+  // satellite change). Default schedule: fits at 0.25, 0.5, 1, 2 h and at 4 h on the first full
+  // window, then every 2 h a check of the model on the samples since the last fit or check.
+  // The check at 6 h holds it (the plane unchanged); the one at 8 h, on samples two-thirds of
+  // which are from the lower plane, fails and the refit is done: on a window two-thirds the
+  // plane as it was, it does not pass the held-out gate (the held-out quarter is the lower
+  // plane) and the model in use, explaining less of it than `min_validation`, is retracted;
+  // the fit at 10 h, on a window mostly the lower plane, publishes it.
+  Truth ground = tilted_ground();
+  Truth lower = ground;
+  lower.height = {ground.height[0] + 0.3, ground.height[1] + 0.3};
+  Receiver rx(5);
+  ReflectorModelConfig config;
+  gpsatt::ReflectorCompensator compensator(config, rx.baseline);
+  Sky sky(5);
+  std::array<gpsatt::ReflectorPrediction, gpsatt::kMaxTrackedSatellites> out{};
+  std::array<Eigen::Vector3d, gpsatt::kMaxTrackedSatellites> s_body{};
+  std::array<bool, gpsatt::kMaxTrackedSatellites> used{};
+  for (double t = 0.0; t <= 10.0 * 3600.0; t += 1.0) {
+    gpsatt::GpsMeasurements gps;
+    const std::vector<Truth> truths = {t < 24000.0 ? ground : lower};
+    for (const auto& k : sky.tracks) {
+      const Eigen::Vector3d s = sky.at(k, t);
+      if (s.z() < kMaskSine) continue;
+      auto& o = gps.observations[static_cast<std::size_t>(gps.count)];
+      o.prn = k.prn;
+      o.pass = 1;
+      o.cn0_dbhz = rx.cn0_db(truths, s);
+      s_body[static_cast<std::size_t>(gps.count)] = s;
+      used[static_cast<std::size_t>(gps.count)] = true;
+      ++gps.count;
+    }
+    compensator.update(t, gps, s_body, used, out);
+  }
+  const auto& fits = compensator.fits();
+  for (const auto& f : fits) {
+    UNSCOPED_INFO("t " << f.t_s << " samples " << f.samples << " reflectors " << f.reflectors
+                       << " explained " << f.validation_explained << " published " << f.published
+                       << " confirmed " << f.confirmed);
+  }
+  REQUIRE(fits.size() == 8);
+  for (std::size_t k = 0; k < 5; ++k) CHECK_FALSE(fits[k].confirmed);
+  CHECK(fits[4].t_s == 14400.0);
+  CHECK(fits[4].published);
+  // 6 h: confirmed, the model in use as it was.
+  CHECK(fits[5].t_s == 21600.0);
+  CHECK(fits[5].confirmed);
+  CHECK_FALSE(fits[5].published);
+  CHECK(fits[5].validation_explained > 0.9);
+  // 8 h: the check fails, the refit is done, the model retracted.
+  CHECK(fits[6].t_s == 28800.0);
+  CHECK_FALSE(fits[6].confirmed);
+  CHECK_FALSE(fits[6].published);
+  CHECK(fits[6].model_reflectors == 0);
+  // 10 h: the lower plane, its image −2 h_1 n to a centimetre.
+  CHECK(fits[7].t_s == 36000.0);
+  CHECK(fits[7].published);
+  REQUIRE(fits[7].model_reflectors >= 1);
+  const Reflector& r = fits[7].model[0];
+  CHECK(r.kind == Reflector::Kind::plane);
+  CHECK((r.vector + 2.0 * lower.height[0] * lower.normal).norm() < 0.01);
+}
