@@ -14,6 +14,8 @@ constexpr double kTwoPiOverLambda = 2.0 * std::numbers::pi / kL1WavelengthM;
 constexpr std::size_t kPrnSlots = 64;
 // |1 + w| below which a satellite is not corrected (a composite within 14 dB of a null).
 constexpr double kNullAmplitude = 0.2;
+// A fit needs at least so many samples in its window, a check as many since the last one.
+constexpr int kMinFitSamples = 100;
 
 // ln|1 + w|, floored: a model that puts a null on a sample must not make its residual infinite.
 double log_amplitude(std::complex<double> w) { return std::log(std::max(std::abs(1.0 + w), 1e-3)); }
@@ -378,24 +380,45 @@ double ReflectorFitter::sum_of_squares(const ReflectorModel& model, std::size_t 
   return sum;
 }
 
-double ReflectorFitter::explained_after(const ReflectorModel& model, double t_s,
-                                        int* samples) const {
+namespace {
+
+// 1 − Σ(y − trend − ln|1 + w|)² / Σ(y − trend)² over the samples `each` visits.
+template <typename Visit>
+double explained_share(const ReflectorModel& model, Visit each) {
   double left = 0.0, variance = 0.0;
-  int count = 0;
-  for (std::size_t i = 0; i < ring_count_; ++i) {
-    const Sample& s = ring_[(ring_start_ + i) % ring_.size()];
-    if (!(s.t_s > t_s)) continue;
-    const auto w = model.reflections(s.s);
+  each([&](const Eigen::Vector3d& s, const std::array<double, 2>& y) {
+    const auto w = model.reflections(s);
     for (std::size_t a = 0; a < 2; ++a) {
-      const double d = s.y[a] - model.trend(a, s.s.z());
+      const double d = y[a] - model.trend(a, s.z());
       const double e = d - log_amplitude(w[a]);
       variance += d * d;
       left += e * e;
     }
-    ++count;
-  }
-  if (samples != nullptr) *samples = count;
+  });
   return variance > 0.0 ? 1.0 - left / variance : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+double ReflectorFitter::explained_after(const ReflectorModel& model, double t_s,
+                                        int* samples) const {
+  int count = 0;
+  const double share = explained_share(model, [&](const auto& add) {
+    for (std::size_t i = 0; i < ring_count_; ++i) {
+      const Sample& s = ring_[(ring_start_ + i) % ring_.size()];
+      if (!(s.t_s > t_s)) continue;
+      add(s.s, s.y);
+      ++count;
+    }
+  });
+  if (samples != nullptr) *samples = count;
+  return share;
+}
+
+double ReflectorFitter::held_out_explained(const ReflectorModel& model) const {
+  return explained_share(model, [&](const auto& add) {
+    for (std::size_t k = holdout_begin_; k < holdout_end_; ++k) add(ordered_[k].s, ordered_[k].y);
+  });
 }
 
 // The matched filter over a cube of v (centre c, step h, n cells a side):
@@ -524,8 +547,8 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
 
 // The search for one more reflector in two stages: the segments' powers summed over the whole
 // extent on the coarse grid (a pass's segment is coherent at that step, the whole sky would not
-// be), then, around the best point and the best plane, the whole window coherently on a grid
-// a tenth as fine; the stronger of the two.
+// be), then, around the `candidates` best points and best planes, the whole window coherently
+// on a grid a fifth as fine; the strongest.
 bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
                                Reflector& candidate) {
   // The samples: at most discovery_samples, spread, grouped by satellite pass in time order,
@@ -568,9 +591,6 @@ bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
   // shifted, a plane's is not d_1 shifted, so its cube is a little larger.
   // A fifth of the coarse step (3 cm) is a sixth of the wavelength: the candidate is within
   // half of it of the peak, well inside the simplex's first step (λ/4) that refines it.
-  // (Two levels, at a third of the step and then a sixth around the two best cells, cost less,
-  // but their candidates were not the same: on C/N0 with 2 dB steps every 2 h they published a
-  // model that this stage holds back, and the LS attitude was 2.6 % worse than uncompensated.)
   const std::vector<std::size_t> whole{0, selected_.size()};
   const double step = 0.2 * config_.grid_step_m;
   const int fine = 17;
@@ -700,6 +720,7 @@ void ReflectorFitter::refine(std::vector<Reflector>& reflectors, std::size_t ind
 ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
   ReflectorFitReport report;
   report.t_s = t_s;
+  holdout_begin_ = holdout_end_ = 0;
   ordered_.clear();
   for (std::size_t i = 0; i < ring_count_; ++i) {
     const Sample& s = ring_[(ring_start_ + i) % ring_.size()];
@@ -709,10 +730,12 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
             [](const Sample& a, const Sample& b) { return a.t_s < b.t_s; });
   const std::size_t total = ordered_.size();
   report.samples = static_cast<int>(total);
-  if (total < 100) return report;
+  if (report.samples < kMinFitSamples) return report;
   const auto split =
       static_cast<std::size_t>(static_cast<double>(total) * (1.0 - config_.holdout_share));
-  holdout_start_s_ = ordered_[split].t_s;
+  if (split >= total) return report;
+  holdout_begin_ = split;
+  holdout_end_ = total;
 
   // The trend alone: the variance the reflectors are to explain, in training and held out.
   ReflectorModel trend_only = prototype_;
@@ -872,12 +895,14 @@ ReflectorCompensator::ReflectorCompensator(const ReflectorModelConfig& config,
 }
 
 // A scheduled refit replaced by a check of the model in use on the samples since the last fit
-// or check (a held-out test of its own: none of them was fitted): the model kept when it
-// explains them as well as its fit's held-out samples, less the margin. Only after a fit on a
-// full window: the fits before it, on fewer samples, may not yet have found or validated every
-// reflector that more of the sky would show.
-// A refit that finds nothing new costs a search of the reflectors' positions (the matched
-// filter over the ±extent_m cube), a check one evaluation of the model per sample.
+// or check (a held-out test of its own: none of them was fitted; at least as many as a fit
+// needs): the model kept when it explains them as well as its fit's held-out samples, less the
+// margin, and at least `min_validation`. (A published model's coefficients were refitted on the
+// whole window, the held-out samples included, so that reference is an in-sample share: checks
+// fail sooner, not later.) Only after a fit on a full window: the fits before it, on fewer
+// samples, may not yet have found or validated every reflector that more of the sky would show.
+// A refit with fewer than max_reflectors searches the ±extent_m cube for one more (the matched
+// filter); a check evaluates the model once per sample.
 bool ReflectorCompensator::confirm(double t_s) {
   if (model_.empty() || confirmations_ >= config_.max_confirmations ||
       last_fit_s_ - start_s_ < config_.window_s || !std::isfinite(reference_explained_))
@@ -885,7 +910,10 @@ bool ReflectorCompensator::confirm(double t_s) {
   ReflectorFitReport report;
   report.t_s = t_s;
   report.validation_explained = fitter_.explained_after(model_, last_check_s_, &report.samples);
-  if (!(report.validation_explained >= reference_explained_ - config_.confirm_margin)) return false;
+  if (report.samples < kMinFitSamples ||
+      !(report.validation_explained >=
+        std::max(reference_explained_ - config_.confirm_margin, config_.min_validation)))
+    return false;
   report.confirmed = true;
   const auto& r = model_.reflectors();
   report.reflectors = static_cast<int>(r.size());
@@ -926,9 +954,8 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
     last_fit_s_ = last_check_s_ = t_s;
     // What the model in use explains of the fit's held-out samples, with its own trend: the
     // share the checks that may replace the next refits hold it to.
-    reference_explained_ =
-        model_.empty() ? std::numeric_limits<double>::quiet_NaN()
-                       : fitter_.explained_after(model_, fitter_.holdout_start_s(), nullptr);
+    reference_explained_ = model_.empty() ? std::numeric_limits<double>::quiet_NaN()
+                                          : fitter_.held_out_explained(model_);
     interval_s_ = std::min(2.0 * interval_s_, config_.refit_interval_s);
     while (next_fit_s_ <= t_s) next_fit_s_ += interval_s_;
   }

@@ -49,7 +49,7 @@ struct ReflectorModelConfig {
   // antenna, ±extent_m in steps, on at most discovery_samples of the window.
   double extent_m = 3.0;
   double grid_step_m = 0.15;
-  int discovery_samples = 1500;
+  int discovery_samples = 1000;
   // A reflector's position is refined (the simplex, each evaluation a least squares over the
   // training window) on at most this many of the window's samples, spread; the
   // coefficients are then fitted on all of them.
@@ -87,9 +87,9 @@ struct ReflectorModelConfig {
   double gate_floor_db = 0.3;
   int gate_min_samples = 10;
   // After a fit on a full window, a scheduled refit is replaced by a check of the model in use on
-  // the samples since the last fit or check: when it explains at least the share it explained
-  // of its fit's held-out samples less `confirm_margin`, it is kept as it is (confirmed), at
-  // most `max_confirmations` times in a row (0: every refit done).
+  // the samples since the last fit or check (at least 100): when it explains at least the share
+  // it explained of its fit's held-out samples less `confirm_margin`, and `min_validation`, it is
+  // kept as it is (confirmed), at most `max_confirmations` times in a row (0: every refit done).
   double confirm_margin = 0.05;
   int max_confirmations = 12;
 };
@@ -168,14 +168,12 @@ class ReflectorFitter {
            const std::array<double, 2>& ln_amplitude);
   // Fits the window; the model is set only when the gate passes.
   ReflectorFitReport fit(double t_s, ReflectorModel& model);
-  // The share of the de-trended C/N0 variance (the model's own trend) the model explains on
-  // the window's samples after t_s, 1 − Σ(y − trend − ln|1 + w|)² / Σ(y − trend)², and how
-  // many they are (NaN when their variance is zero).
+  // The share of the de-trended C/N0 variance (the model's own trend) the model explains,
+  // 1 − Σ(y − trend − ln|1 + w|)² / Σ(y − trend)² (NaN when Σ(y − trend)² is zero): on the
+  // kept samples after t_s, and how many they are; on the last fit's held-out samples (NaN
+  // when the last fit had none).
   double explained_after(const ReflectorModel& model, double t_s, int* samples) const;
-  // The last fit's first held-out sample's time.
-  double holdout_start_s() const { return holdout_start_s_; }
-  // The oldest sample's time in the window (the first sample's before it is full).
-  double oldest_s() const { return ring_count_ == 0 ? 0.0 : ring_[ring_start_].t_s; }
+  double held_out_explained(const ReflectorModel& model) const;
 
  private:
   struct Sample {
@@ -239,7 +237,8 @@ class ReflectorFitter {
   std::vector<double> held_rows_;
   std::vector<double> point_weight_;
   std::vector<std::size_t> refine_index_;  // the samples it uses
-  double holdout_start_s_ = 0.0;
+  // The last fit's held-out samples in ordered_ (empty: none).
+  std::size_t holdout_begin_ = 0, holdout_end_ = 0;
 };
 
 // A fading-memory (discounted least squares) α-β tracker of an angle: α = 1 − ζ², β = (1 − ζ)²,

@@ -69,7 +69,8 @@ nlohmann::ordered_json snr_summary(const SnrConfig& config, const RunStatistics&
   }
   if (config.method == SnrMethod::reflector_model) {
     // The reflector model's fits (each: when, its samples, the reflectors kept, the share of
-    // the de-trended C/N0 explained in training and held out, published or not) and, per PRN,
+    // the de-trended C/N0 explained in training and held out, published or not; or a check that
+    // kept the model, with its new samples and their share) and, per PRN,
     // the share of its used observations a published model covered and its gate abstained on.
     nlohmann::ordered_json m;
     m["method"] = "reflector_model";

@@ -361,7 +361,7 @@ std::vector<KeySpec> snr_keys() {
       key::number(q + "confirm_margin", "", r.confirm_margin, Bounds::closed(0.0, 1.0),
                   "after a fit on a full window, a refit is replaced by a check: the model in "
                   "use kept when it explains of the samples since the last fit or check at "
-                  "least its fit's held-out share less this"),
+                  "least its fit's held-out share less this, and `min_validation`"),
       key::integer(q + "max_confirmations", "", r.max_confirmations, Bounds::closed(0, 1000),
                    "checks in a row at most before a refit (0: every refit done)"),
       key::number(q + "extent_m", "m", r.extent_m, Bounds::closed(0.5, 20.0),

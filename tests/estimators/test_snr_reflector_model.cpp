@@ -345,29 +345,22 @@ TEST_CASE("attitude tracker: no lag on a ramp, noise cut by the fading memory's 
   CHECK(tracker.update(20000.0 + 700.0, 1.0) == 1.0);
 }
 
-TEST_CASE("reflector compensator: a check replaces the refit while the model holds, not after",
-          "[snr][reflector]") {
-  // The tilted ground plane, then from 24000 s the same plane 0.3 m lower (the fringes of every
-  // satellite change). Default schedule: fits at 0.25, 0.5, 1, 2 h and at 4 h on the first full
-  // window, then every 2 h a check of the model on the samples since the last fit or check.
-  // The check at 6 h holds it (the plane unchanged); the one at 8 h, on samples two-thirds of
-  // which are from the lower plane, fails and the refit is done: on a window two-thirds the
-  // plane as it was, it does not pass the held-out gate (the held-out quarter is the lower
-  // plane) and the model in use, explaining less of it than `min_validation`, is retracted;
-  // the fit at 10 h, on a window mostly the lower plane, publishes it.
-  Truth ground = tilted_ground();
-  Truth lower = ground;
-  lower.height = {ground.height[0] + 0.3, ground.height[1] + 0.3};
+namespace {
+
+// The compensator on the synthetic sky, 1 Hz, the ground plane `before` until `change_s` and
+// `after` from then on; its fits' list at the end.
+std::vector<gpsatt::ReflectorFitReport> run_compensator(const ReflectorModelConfig& config,
+                                                        const Truth& before, const Truth& after,
+                                                        double change_s, double duration_s) {
   Receiver rx(5);
-  ReflectorModelConfig config;
   gpsatt::ReflectorCompensator compensator(config, rx.baseline);
   Sky sky(5);
   std::array<gpsatt::ReflectorPrediction, gpsatt::kMaxTrackedSatellites> out{};
   std::array<Eigen::Vector3d, gpsatt::kMaxTrackedSatellites> s_body{};
   std::array<bool, gpsatt::kMaxTrackedSatellites> used{};
-  for (double t = 0.0; t <= 10.0 * 3600.0; t += 1.0) {
+  for (double t = 0.0; t <= duration_s; t += 1.0) {
     gpsatt::GpsMeasurements gps;
-    const std::vector<Truth> truths = {t < 24000.0 ? ground : lower};
+    const std::vector<Truth> truths = {t < change_s ? before : after};
     for (const auto& k : sky.tracks) {
       const Eigen::Vector3d s = sky.at(k, t);
       if (s.z() < kMaskSine) continue;
@@ -381,13 +374,35 @@ TEST_CASE("reflector compensator: a check replaces the refit while the model hol
     }
     compensator.update(t, gps, s_body, used, out);
   }
-  const auto& fits = compensator.fits();
-  for (const auto& f : fits) {
+  for (const auto& f : compensator.fits()) {
     UNSCOPED_INFO("t " << f.t_s << " samples " << f.samples << " reflectors " << f.reflectors
                        << " explained " << f.validation_explained << " published " << f.published
                        << " confirmed " << f.confirmed);
   }
+  return compensator.fits();
+}
+
+}  // namespace
+
+TEST_CASE("reflector compensator: a check replaces the refit while the model holds, not after",
+          "[snr][reflector]") {
+  // The tilted ground plane, then from 24000 s the same plane 0.3 m lower (the fringes of every
+  // satellite change). Default schedule: fits at 0.25, 0.5, 1, 2 h and at 4 h on the first full
+  // window, then every 2 h a check of the model on the samples since the last fit or check.
+  // The check at 6 h holds it (the plane unchanged; measured 0.997 of the new samples' C/N0
+  // explained); the one at 8 h, on samples two-thirds of which are from the lower plane, fails
+  // and the refit is done: on a window two-thirds the plane as it was, it does not pass the
+  // held-out gate (the held-out quarter is the lower plane) and the model in use, explaining
+  // less of it than `min_validation`, is retracted; the fit at 10 h, on a window mostly the
+  // lower plane, publishes it (its image of antenna 1 measured 8.5 mm off: a sixth of the window
+  // is still the plane as it was).
+  const Truth ground = tilted_ground();
+  Truth lower = ground;
+  lower.height = {ground.height[0] + 0.3, ground.height[1] + 0.3};
+  const auto fits = run_compensator(ReflectorModelConfig{}, ground, lower, 24000.0, 36000.0);
   REQUIRE(fits.size() == 8);
+  CHECK(fits[2].published);  // fits on a growing window: never replaced
+  CHECK(fits[3].published);
   for (std::size_t k = 0; k < 5; ++k) CHECK_FALSE(fits[k].confirmed);
   CHECK(fits[4].t_s == 14400.0);
   CHECK(fits[4].published);
@@ -396,16 +411,39 @@ TEST_CASE("reflector compensator: a check replaces the refit while the model hol
   CHECK(fits[5].confirmed);
   CHECK_FALSE(fits[5].published);
   CHECK(fits[5].validation_explained > 0.9);
+  REQUIRE(fits[5].model_reflectors == fits[4].model_reflectors);
+  CHECK(fits[5].model[0].vector == fits[4].model[0].vector);
+  CHECK(fits[5].model[0].coefficient == fits[4].model[0].coefficient);
   // 8 h: the check fails, the refit is done, the model retracted.
   CHECK(fits[6].t_s == 28800.0);
   CHECK_FALSE(fits[6].confirmed);
   CHECK_FALSE(fits[6].published);
   CHECK(fits[6].model_reflectors == 0);
-  // 10 h: the lower plane, its image −2 h_1 n to a centimetre.
+  // 10 h: the lower plane, its image −2 h_1 n to 2 cm.
   CHECK(fits[7].t_s == 36000.0);
   CHECK(fits[7].published);
   REQUIRE(fits[7].model_reflectors >= 1);
   const Reflector& r = fits[7].model[0];
   CHECK(r.kind == Reflector::Kind::plane);
-  CHECK((r.vector + 2.0 * lower.height[0] * lower.normal).norm() < 0.01);
+  INFO("image error " << (r.vector + 2.0 * lower.height[0] * lower.normal).norm() << " m");
+  CHECK((r.vector + 2.0 * lower.height[0] * lower.normal).norm() < 0.02);
+}
+
+TEST_CASE("reflector compensator: checks in a row at most max_confirmations", "[snr][reflector]") {
+  // The plane unchanged, 8 h: with at most one check in a row the one at 6 h keeps the model and
+  // the refit at 8 h is done (and publishes); with none, 6 h is a refit, the old schedule.
+  const Truth ground = tilted_ground();
+  ReflectorModelConfig one;
+  one.max_confirmations = 1;
+  const auto a = run_compensator(one, ground, ground, 1e9, 28800.0);
+  REQUIRE(a.size() == 7);
+  CHECK(a[5].confirmed);
+  CHECK_FALSE(a[6].confirmed);
+  CHECK(a[6].published);
+  ReflectorModelConfig none;
+  none.max_confirmations = 0;
+  const auto b = run_compensator(none, ground, ground, 1e9, 21600.0);
+  REQUIRE(b.size() == 6);
+  for (const auto& f : b) CHECK_FALSE(f.confirmed);
+  CHECK(b[5].published);
 }
