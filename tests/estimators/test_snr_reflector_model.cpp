@@ -70,8 +70,14 @@ struct Sky {
     std::mt19937 rng(seed);
     std::normal_distribution<double> n;
     for (int k = 0; k < 10; ++k) {
-      const Eigen::Vector3d a = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
-      Eigen::Vector3d p = Eigen::Vector3d(n(rng), n(rng), n(rng));
+      // The draws sequenced (a constructor's arguments are evaluated in an unspecified order:
+      // g++ and clang++ made different skies), z first, as g++ does.
+      const auto draw = [&]() {
+        const double z = n(rng), y = n(rng), x = n(rng);
+        return Eigen::Vector3d(x, y, z);
+      };
+      const Eigen::Vector3d a = draw().normalized();
+      Eigen::Vector3d p = draw();
       p = (p - p.dot(a) * a).normalized();
       tracks.push_back({p, a, k + 1});
     }
@@ -347,18 +353,22 @@ TEST_CASE("attitude tracker: no lag on a ramp, noise cut by the fading memory's 
 
 namespace {
 
-// The compensator on the synthetic sky, 1 Hz, the ground plane `before` until `change_s` and
-// `after` from then on; its fits' list at the end.
-std::vector<gpsatt::ReflectorFitReport> run_compensator(const ReflectorModelConfig& config,
+// The compensator on the synthetic sky, 0.5 Hz, the ground plane `before` until `change_s` and
+// `after` from then on; its fits' list at the end. The search and the simplex on fewer samples
+// than by default (400 and 600: the test is of the schedule, and its fits are the cost of a
+// sanitizer build).
+std::vector<gpsatt::ReflectorFitReport> run_compensator(ReflectorModelConfig config,
                                                         const Truth& before, const Truth& after,
                                                         double change_s, double duration_s) {
+  config.discovery_samples = 400;
+  config.refine_samples = 600;
   Receiver rx(5);
   gpsatt::ReflectorCompensator compensator(config, rx.baseline);
   Sky sky(5);
   std::array<gpsatt::ReflectorPrediction, gpsatt::kMaxTrackedSatellites> out{};
   std::array<Eigen::Vector3d, gpsatt::kMaxTrackedSatellites> s_body{};
   std::array<bool, gpsatt::kMaxTrackedSatellites> used{};
-  for (double t = 0.0; t <= duration_s; t += 1.0) {
+  for (double t = 0.0; t <= duration_s; t += 2.0) {
     gpsatt::GpsMeasurements gps;
     const std::vector<Truth> truths = {t < change_s ? before : after};
     for (const auto& k : sky.tracks) {
@@ -389,13 +399,13 @@ TEST_CASE("reflector compensator: a check replaces the refit while the model hol
   // The tilted ground plane, then from 24000 s the same plane 0.3 m lower (the fringes of every
   // satellite change). Default schedule: fits at 0.25, 0.5, 1, 2 h and at 4 h on the first full
   // window, then every 2 h a check of the model on the samples since the last fit or check.
-  // The check at 6 h holds it (the plane unchanged; measured 0.997 of the new samples' C/N0
+  // The check at 6 h holds it (the plane unchanged; measured 0.993 of the new samples' C/N0
   // explained); the one at 8 h, on samples two-thirds of which are from the lower plane, fails
   // and the refit is done: on a window two-thirds the plane as it was, it does not pass the
   // held-out gate (the held-out quarter is the lower plane) and the model in use, explaining
   // less of it than `min_validation`, is retracted; the fit at 10 h, on a window mostly the
-  // lower plane, publishes it (its image of antenna 1 measured 8.5 mm off: a sixth of the window
-  // is still the plane as it was).
+  // lower plane, publishes it (its image of antenna 1 measured 18 mm off, the old plane's 0.6 m:
+  // a sixth of the window is still the plane as it was, and the search has few samples).
   const Truth ground = tilted_ground();
   Truth lower = ground;
   lower.height = {ground.height[0] + 0.3, ground.height[1] + 0.3};
@@ -419,14 +429,14 @@ TEST_CASE("reflector compensator: a check replaces the refit while the model hol
   CHECK_FALSE(fits[6].confirmed);
   CHECK_FALSE(fits[6].published);
   CHECK(fits[6].model_reflectors == 0);
-  // 10 h: the lower plane, its image −2 h_1 n to 2 cm.
+  // 10 h: the lower plane, its image −2 h_1 n to 5 cm.
   CHECK(fits[7].t_s == 36000.0);
   CHECK(fits[7].published);
   REQUIRE(fits[7].model_reflectors >= 1);
   const Reflector& r = fits[7].model[0];
   CHECK(r.kind == Reflector::Kind::plane);
   INFO("image error " << (r.vector + 2.0 * lower.height[0] * lower.normal).norm() << " m");
-  CHECK((r.vector + 2.0 * lower.height[0] * lower.normal).norm() < 0.02);
+  CHECK((r.vector + 2.0 * lower.height[0] * lower.normal).norm() < 0.05);
 }
 
 TEST_CASE("reflector compensator: checks in a row at most max_confirmations", "[snr][reflector]") {
