@@ -903,6 +903,14 @@ ReflectorCompensator::ReflectorCompensator(const ReflectorModelConfig& config,
 // samples, may not yet have found or validated every reflector that more of the sky would show.
 // A refit with fewer than max_reflectors searches the ±extent_m cube for one more (the matched
 // filter); a check evaluates the model once per sample.
+// A fit's or check's report, with the model in use after it, into the list.
+void ReflectorCompensator::record(ReflectorFitReport report) {
+  const auto& r = model_.reflectors();
+  report.model_reflectors = static_cast<int>(std::min(r.size(), report.model.size()));
+  std::copy_n(r.begin(), report.model_reflectors, report.model.begin());
+  fits_.push_back(report);
+}
+
 bool ReflectorCompensator::confirm(double t_s) {
   if (model_.empty() || confirmations_ >= config_.max_confirmations ||
       last_fit_s_ - start_s_ < config_.window_s || !std::isfinite(reference_explained_))
@@ -915,11 +923,8 @@ bool ReflectorCompensator::confirm(double t_s) {
         std::max(reference_explained_ - config_.confirm_margin, config_.min_validation)))
     return false;
   report.confirmed = true;
-  const auto& r = model_.reflectors();
-  report.reflectors = static_cast<int>(r.size());
-  report.model_reflectors = static_cast<int>(std::min(r.size(), report.model.size()));
-  std::copy_n(r.begin(), report.model_reflectors, report.model.begin());
-  fits_.push_back(report);
+  report.reflectors = static_cast<int>(model_.reflectors().size());
+  record(report);
   ++confirmations_;
   last_check_s_ = t_s;
   return true;
@@ -936,26 +941,21 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
     next_fit_s_ = t_s + config_.first_fit_s;
     interval_s_ = 0.5 * config_.first_fit_s;
   }
-  if (t_s >= next_fit_s_ && confirm(t_s)) {
-    interval_s_ = std::min(2.0 * interval_s_, config_.refit_interval_s);
-    while (next_fit_s_ <= t_s) next_fit_s_ += interval_s_;
-  } else if (t_s >= next_fit_s_) {
+  if (t_s >= next_fit_s_ && !confirm(t_s)) {
     // On the samples before this epoch; its corrections are the first to use the result. The
     // satellites' gates carry on: the new model passed the held-out gate, and closing every
     // gate at each refit would stop the corrections for a time constant every two hours.
     // (A model that fits both antennas' C/N0 with the phase of the wrong sign would need its
     // mirror at both antennas at once, which a shared coefficient does not give.)
-    ReflectorFitReport report = fitter_.fit(t_s, model_);
-    const auto& r = model_.reflectors();
-    report.model_reflectors = static_cast<int>(std::min(r.size(), report.model.size()));
-    std::copy_n(r.begin(), report.model_reflectors, report.model.begin());
-    fits_.push_back(report);
+    record(fitter_.fit(t_s, model_));
     confirmations_ = 0;
     last_fit_s_ = last_check_s_ = t_s;
     // What the model in use explains of the fit's held-out samples, with its own trend: the
     // share the checks that may replace the next refits hold it to.
     reference_explained_ = model_.empty() ? std::numeric_limits<double>::quiet_NaN()
                                           : fitter_.held_out_explained(model_);
+  }
+  if (t_s >= next_fit_s_) {  // a fit or a check done
     interval_s_ = std::min(2.0 * interval_s_, config_.refit_interval_s);
     while (next_fit_s_ <= t_s) next_fit_s_ += interval_s_;
   }

@@ -294,6 +294,7 @@ class ReflectorCompensator {
     std::array<double, 2> raw{}, residual{}, predicted{};
   };
   bool confirm(double t_s);
+  void record(ReflectorFitReport report);
   ReflectorModelConfig config_;
   ReflectorModel model_;
   ReflectorFitter fitter_;

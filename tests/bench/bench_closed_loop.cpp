@@ -153,12 +153,6 @@ void BM_LutSoftwareEpoch(benchmark::State& state) {
   state.SetLabel(mode == 0 ? "no table" : mode == 1 ? "table, one pass" : "table, iterated");
 }
 
-// The receiver software without the SNR compensation (0), with it (automatic: differentiator,
-// regressions, region, one more LS solution) and the joint regression (1, the default) or the
-// per-satellite one (2), or with the reflector model (3, snr_leo.yaml's settings: its fits at
-// 900, 1800 and 3600 s inside the 6000 epochs, their cost spread over them), on 6000 recorded
-// epochs of the same chain, the software made anew (outside the timing) each time the records start
-// again.
 // The software's SNR settings by the benchmarks' argument: none (0), the regions with the joint
 // (1) or the per-satellite regression (2), the reflector model at snr_leo.yaml's settings (3).
 gpsatt::GpsAttitudeConfig snr_config(const gpsatt::GpsConfig& g, std::int64_t mode) {
@@ -175,6 +169,12 @@ gpsatt::GpsAttitudeConfig snr_config(const gpsatt::GpsConfig& g, std::int64_t mo
   return config;
 }
 
+// The receiver software without the SNR compensation (0), with it (automatic: differentiator,
+// regressions, region, one more LS solution) and the joint regression (1, the default) or the
+// per-satellite one (2), or with the reflector model (3, snr_leo.yaml's settings: its fits at
+// 900, 1800 and 3600 s inside the 6000 epochs, their cost spread over them), on 6000 recorded
+// epochs of the same chain, the software made anew (outside the timing) each time the records start
+// again.
 void BM_SnrSoftwareEpoch(benchmark::State& state) {
   const gpsatt::Scenario s = bench_gps_scenario();
   const gpsatt::GpsConfig& g = s.gps;

@@ -116,6 +116,27 @@ double truth_phase(const std::vector<Truth>& truths, const Receiver& rx, const E
   return std::arg((1.0 + w[0]) * std::conj(1.0 + w[1]));
 }
 
+// One epoch of the synthetic sky for the compensator: every satellite above the mask, its C/N0
+// from the truths `truths_of(prn)` gives, its direction (the body frame is the sky's), used.
+template <typename TruthsOf>
+void synthetic_epoch(const Sky& sky, Receiver& rx, double t, const TruthsOf& truths_of,
+                     gpsatt::GpsMeasurements& gps,
+                     std::array<Eigen::Vector3d, gpsatt::kMaxTrackedSatellites>& s_body,
+                     std::array<bool, gpsatt::kMaxTrackedSatellites>& used) {
+  gps = gpsatt::GpsMeasurements{};
+  for (const auto& k : sky.tracks) {
+    const Eigen::Vector3d s = sky.at(k, t);
+    if (s.z() < kMaskSine) continue;
+    const auto j = static_cast<std::size_t>(gps.count);
+    gps.observations[j].prn = k.prn;
+    gps.observations[j].pass = 1;
+    gps.observations[j].cn0_dbhz = rx.cn0_db(truths_of(k.prn), s);
+    s_body[j] = s;
+    used[j] = true;
+    ++gps.count;
+  }
+}
+
 struct Fitted {
   ReflectorModel model;
   gpsatt::ReflectorFitReport report;
@@ -264,21 +285,12 @@ TEST_CASE("reflector compensator: causal, corrects where the model holds, abstai
   std::array<bool, gpsatt::kMaxTrackedSatellites> used{};
   double before = 0.0, after = 0.0;
   int corrected_dark = 0, seen_dark = 0, corrections_before_first_fit = 0, n = 0;
+  gpsatt::GpsMeasurements gps;
+  const auto truths_of = [&](int prn) {
+    return prn == dark ? std::vector<Truth>{} : std::vector<Truth>{ground};
+  };
   for (double t = 0.0; t < 6.0 * 3600.0; t += 1.0) {
-    gpsatt::GpsMeasurements gps;
-    for (const auto& k : sky.tracks) {
-      const Eigen::Vector3d s = sky.at(k, t);
-      if (s.z() < kMaskSine) continue;
-      auto& o = gps.observations[static_cast<std::size_t>(gps.count)];
-      o.prn = k.prn;
-      o.pass = 1;
-      const std::vector<Truth> truths =
-          k.prn == dark ? std::vector<Truth>{} : std::vector<Truth>{ground};
-      o.cn0_dbhz = rx.cn0_db(truths, s);
-      s_body[static_cast<std::size_t>(gps.count)] = s;
-      used[static_cast<std::size_t>(gps.count)] = true;
-      ++gps.count;
-    }
+    synthetic_epoch(sky, rx, t, truths_of, gps, s_body, used);
     compensator.update(t, gps, s_body, used, out);
     for (int j = 0; j < gps.count; ++j) {
       const auto jj = static_cast<std::size_t>(j);
@@ -368,20 +380,11 @@ std::vector<gpsatt::ReflectorFitReport> run_compensator(ReflectorModelConfig con
   std::array<gpsatt::ReflectorPrediction, gpsatt::kMaxTrackedSatellites> out{};
   std::array<Eigen::Vector3d, gpsatt::kMaxTrackedSatellites> s_body{};
   std::array<bool, gpsatt::kMaxTrackedSatellites> used{};
+  gpsatt::GpsMeasurements gps;
   for (double t = 0.0; t <= duration_s; t += 2.0) {
-    gpsatt::GpsMeasurements gps;
     const std::vector<Truth> truths = {t < change_s ? before : after};
-    for (const auto& k : sky.tracks) {
-      const Eigen::Vector3d s = sky.at(k, t);
-      if (s.z() < kMaskSine) continue;
-      auto& o = gps.observations[static_cast<std::size_t>(gps.count)];
-      o.prn = k.prn;
-      o.pass = 1;
-      o.cn0_dbhz = rx.cn0_db(truths, s);
-      s_body[static_cast<std::size_t>(gps.count)] = s;
-      used[static_cast<std::size_t>(gps.count)] = true;
-      ++gps.count;
-    }
+    synthetic_epoch(
+        sky, rx, t, [&](int) { return truths; }, gps, s_body, used);
     compensator.update(t, gps, s_body, used, out);
   }
   for (const auto& f : compensator.fits()) {
