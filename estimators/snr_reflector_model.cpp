@@ -148,6 +148,19 @@ std::complex<double> ReflectorGeometry::basis(std::size_t a, const Eigen::Vector
   return phasor(std::exp(-2.0 * gamma * ns * q[a].z()), 2.0 * distance[a] * ns);
 }
 
+std::array<std::complex<double>, 2> ReflectorGeometry::bases(const Eigen::Vector3d& s, double gamma,
+                                                             double point_weight) const {
+  if (!valid) return {};
+  if (kind == Reflector::Kind::point) {
+    return {phasor(gain_factor[0] * point_weight, distance[0] - q[0].dot(s)),
+            phasor(gain_factor[1] * point_weight, distance[1] - q[1].dot(s))};
+  }
+  const double ns = q[0].dot(s);  // q[1] is the same normal
+  if (ns <= 0.0) return {};
+  const double gain = std::exp(-2.0 * gamma * ns * q[0].z());
+  return {phasor(gain, 2.0 * distance[0] * ns), phasor(gain, 2.0 * distance[1] * ns)};
+}
+
 ReflectorModel::ReflectorModel(const Eigen::Vector3d& baseline_body, double gain_roll_off_db)
     : antennas_{0.5 * baseline_body, -0.5 * baseline_body},
       gamma_(gain_roll_off_db * kLnAmplitudePerDb) {}
@@ -181,15 +194,20 @@ void ReflectorModel::set(const std::vector<Reflector>& reflectors,
                          const std::array<Eigen::Vector3d, 2>& trend) {
   reflectors_ = reflectors;
   geometry_.clear();
-  for (const Reflector& r : reflectors_) geometry_.push_back(geometry(r));
+  any_point_ = false;
+  for (const Reflector& r : reflectors_) {
+    geometry_.push_back(geometry(r));
+    any_point_ = any_point_ || r.kind == Reflector::Kind::point;
+  }
   trend_ = trend;
 }
 
 std::array<std::complex<double>, 2> ReflectorModel::reflections(const Eigen::Vector3d& s) const {
   std::array<std::complex<double>, 2> w{};
+  const double point_weight = any_point_ ? std::exp(-gamma_ * s.z()) : 0.0;
   for (std::size_t i = 0; i < reflectors_.size(); ++i) {
-    for (std::size_t a = 0; a < 2; ++a)
-      w[a] += reflectors_[i].coefficient * geometry_[i].basis(a, s, gamma_);
+    const auto b = geometry_[i].bases(s, gamma_, point_weight);
+    for (std::size_t a = 0; a < 2; ++a) w[a] += reflectors_[i].coefficient * b[a];
   }
   return w;
 }
@@ -678,9 +696,9 @@ void ReflectorFitter::refine(std::vector<Reflector>& reflectors, std::size_t ind
     double c00 = 0.0, c01 = 0.0, c11 = 0.0, r0 = 0.0, r1 = 0.0;
     for (std::size_t k = 0; k < used; ++k) {
       const Sample& s = ordered_[refine_index_[k]];
+      const auto bases = g.bases(s.s, gamma, point_weight_[k]);
       for (std::size_t a = 0; a < 2; ++a) {
-        const std::complex<double> b = g.basis(a, s.s, gamma, point_weight_[k]);
-        const double u0 = b.real(), u1 = -b.imag();
+        const double u0 = bases[a].real(), u1 = -bases[a].imag();
         if (u0 == 0.0 && u1 == 0.0) continue;  // a plane the satellite is behind
         const double* row = held_rows_.data() + (2 * k + a) * held;
         for (std::size_t c = 0; c < held; ++c) {
@@ -770,18 +788,30 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
     }
     reflectors = prefix;
   }
-  while (static_cast<int>(reflectors.size()) < config_.max_reflectors) {
+  // The search for more, unless the last one found nothing and the model explains as much now.
+  const bool search = !(config_.search_margin >= 0.0 && searched_none_ &&
+                        reflectors.size() == searched_reflectors_ &&
+                        1.0 - rss / rss_trend >= searched_share_ - config_.search_margin);
+  searched_none_ = searched_none_ && !search;
+  while (search && static_cast<int>(reflectors.size()) < config_.max_reflectors) {
+    report.searched = true;
     ReflectorModel current = prototype_;
     current.set(nested.empty() ? std::vector<Reflector>{} : nested.back(),
                 nested.empty() ? trend_only.trend() : nested_trend.back());
     Reflector candidate;
-    if (!discover(current, split, candidate)) break;
-    reflectors.push_back(candidate);
-    refine(reflectors, reflectors.size() - 1, split);
     double next_rss = 0.0;
-    if (!solve(reflectors, 0, split, &fitted_coefficients, &trend, &next_rss) ||
-        rss - next_rss < config_.min_gain * rss_trend) {
-      reflectors.pop_back();
+    bool kept = discover(current, split, candidate);
+    if (kept) {
+      reflectors.push_back(candidate);
+      refine(reflectors, reflectors.size() - 1, split);
+      kept = solve(reflectors, 0, split, &fitted_coefficients, &trend, &next_rss) &&
+             rss - next_rss >= config_.min_gain * rss_trend;
+      if (!kept) reflectors.pop_back();
+    }
+    if (!kept) {
+      searched_none_ = true;
+      searched_reflectors_ = reflectors.size();
+      searched_share_ = 1.0 - rss / rss_trend;
       break;
     }
     rss = next_rss;
@@ -978,21 +1008,26 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
       g.last_t_s = t_s;
     }
     const auto w = model_.reflections(s);
+    const std::array<double, 2> amplitude = {std::abs(1.0 + w[0]), std::abs(1.0 + w[1])};
     // Near a composite's null the model (and the receiver's tracking) is least to be trusted.
-    if (!(std::abs(1.0 + w[0]) > kNullAmplitude && std::abs(1.0 + w[1]) > kNullAmplitude)) {
+    if (!(amplitude[0] > kNullAmplitude && amplitude[1] > kNullAmplitude)) {
       p.modelled = true;
       continue;
     }
     // From zero: the share grows with the evidence, (1 − e^{−t/τ}) of the powers against the
     // constant floor, so a pass's gate opens once its C/N0 has borne the prediction out.
     const double dt = g.samples == 0 ? 1.0 : std::max(t_s - g.last_t_s, 0.0);
-    const double weight = -std::expm1(-dt / config_.gate_time_constant_s);
+    if (dt != weight_dt_) {  // the same interval for every satellite, most epochs
+      weight_dt_ = dt;
+      weight_ = -std::expm1(-dt / config_.gate_time_constant_s);
+    }
+    const double weight = weight_;
     // Both antennas' powers together: a model wrong at one antenna leaves its residual there.
     // (The smaller of the two antennas' shares closed the facility's gates on 11 % of the
     // observations, against 3 %, for 50 % of the multipath removed against 60 %; seed 1, 24 h.)
     for (std::size_t a = 0; a < 2; ++a) {
       const double deviation = y[a] - model_.trend(a, s.z());
-      const double reflected = log_amplitude(w[a]);
+      const double reflected = std::log(amplitude[a]);  // above kNullAmplitude
       p.deviation_db[a] = deviation / kLnAmplitudePerDb;
       p.model_db[a] = reflected / kLnAmplitudePerDb;
       g.raw[a] += weight * (deviation * deviation - g.raw[a]);

@@ -92,6 +92,11 @@ struct ReflectorModelConfig {
   // kept as it is (confirmed), at most `max_confirmations` times in a row (0: every refit done).
   double confirm_margin = 0.05;
   int max_confirmations = 12;
+  // A search for one more reflector that found none worth keeping is not repeated by the next
+  // fits while the model, refined on their window, explains its training samples at least as
+  // well as the model did at that search, less `search_margin` (negative: searched every fit).
+  // What the model lacks shows as variance it leaves; the search looks for nothing else.
+  double search_margin = 0.02;
 };
 
 struct Reflector {
@@ -117,6 +122,9 @@ struct ReflectorGeometry {
   // The same with a point's e^{−γ s_z} given (the same for every point and both antennas).
   std::complex<double> basis(std::size_t a, const Eigen::Vector3d& s, double gamma,
                              double point_weight) const;
+  // Both antennas' at once (a plane's n·s and gain shared: the same bits as basis()).
+  std::array<std::complex<double>, 2> bases(const Eigen::Vector3d& s, double gamma,
+                                            double point_weight) const;
 };
 
 class ReflectorModel {
@@ -140,6 +148,7 @@ class ReflectorModel {
   double gamma_ = 0.0;                         // the roll-off in ln amplitude per unit sin
   std::vector<Reflector> reflectors_;
   std::vector<ReflectorGeometry> geometry_;
+  bool any_point_ = false;  // a point among the reflectors (their e^{−γ s_z} needed)
   std::array<Eigen::Vector3d, 2> trend_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 };
 
@@ -154,6 +163,9 @@ struct ReflectorFitReport {
   // A check instead of a refit: `samples` the new samples, `validation_explained` the share of
   // their de-trended C/N0 the model in use explains; kept when `published` is false.
   bool confirmed = false;
+  // Whether the fit searched for one more reflector (not with max_reflectors, nor while the
+  // last search found none and the model explains as much as then: `search_margin`).
+  bool searched = false;
   // The model in use after it (the new one if published, else the one before).
   std::array<Reflector, 8> model{};
   int model_reflectors = 0;
@@ -239,6 +251,11 @@ class ReflectorFitter {
   std::vector<std::size_t> refine_index_;  // the samples it uses
   // The last fit's held-out samples in ordered_ (empty: none).
   std::size_t holdout_begin_ = 0, holdout_end_ = 0;
+  // The last search that found nothing: the reflectors the model had then and the share of the
+  // training samples' de-trended variance it explained (none: searched_none_ false).
+  bool searched_none_ = false;
+  std::size_t searched_reflectors_ = 0;
+  double searched_share_ = 0.0;
 };
 
 // A fading-memory (discounted least squares) α-β tracker of an angle: α = 1 − ζ², β = (1 − ζ)²,
@@ -298,8 +315,9 @@ class ReflectorCompensator {
   ReflectorModelConfig config_;
   ReflectorModel model_;
   ReflectorFitter fitter_;
-  std::vector<Gate> gates_;  // by PRN
-  double gate_floor_;        // the gate's floor, (gate_floor_db in ln amplitude)²
+  std::vector<Gate> gates_;                 // by PRN
+  double gate_floor_;                       // the gate's floor, (gate_floor_db in ln amplitude)²
+  double weight_dt_ = -1.0, weight_ = 0.0;  // the gates' last interval and its weight
   bool started_ = false;
   double start_s_ = 0.0;
   double next_fit_s_ = 0.0, interval_s_ = 0.0;

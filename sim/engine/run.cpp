@@ -69,8 +69,9 @@ nlohmann::ordered_json snr_summary(const SnrConfig& config, const RunStatistics&
   }
   if (config.method == SnrMethod::reflector_model) {
     // The reflector model's fits (each: when, its samples, the reflectors kept, the share of
-    // the de-trended C/N0 explained in training and held out, published or not; or a check that
-    // kept the model, with its new samples and their share) and, per PRN,
+    // the de-trended C/N0 explained in training and held out, published or not, searched for one
+    // more or not; or a check that kept the model, with its new samples and their share) and,
+    // per PRN,
     // the share of its used observations a published model covered and its gate abstained on.
     nlohmann::ordered_json m;
     m["method"] = "reflector_model";
@@ -82,7 +83,8 @@ nlohmann::ordered_json snr_summary(const SnrConfig& config, const RunStatistics&
                       {"training_explained", f.training_explained},
                       {"validation_explained", f.validation_explained},
                       {"published", f.published},
-                      {"confirmed", f.confirmed}});
+                      {"confirmed", f.confirmed},
+                      {"searched", f.searched}});
       nlohmann::ordered_json model = nlohmann::ordered_json::array();
       for (int i = 0; i < f.model_reflectors; ++i) {
         const Reflector& x = f.model[static_cast<std::size_t>(i)];

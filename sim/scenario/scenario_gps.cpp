@@ -369,6 +369,7 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
         f.refit_interval_s = rm.number("refit_interval_s");
         f.confirm_margin = rm.number("confirm_margin");
         f.max_confirmations = static_cast<int>(rm.integer("max_confirmations"));
+        f.search_margin = rm.number("search_margin");
         f.extent_m = rm.number("extent_m");
         f.grid_step_m = rm.number("grid_step_m");
         if (2.0 * f.extent_m / f.grid_step_m + 1.0 > 101.0)

@@ -154,17 +154,19 @@ void BM_LutSoftwareEpoch(benchmark::State& state) {
 }
 
 // The software's SNR settings by the benchmarks' argument: none (0), the regions with the joint
-// (1) or the per-satellite regression (2), the reflector model at snr_leo.yaml's settings (3).
+// (1) or the per-satellite regression (2), the reflector model at snr_leo.yaml's settings (3),
+// the same with a search for one more reflector at every fit (4: search_margin −1).
 gpsatt::GpsAttitudeConfig snr_config(const gpsatt::GpsConfig& g, std::int64_t mode) {
   gpsatt::GpsAttitudeConfig config = g.software;
   config.snr.enabled = mode >= 1;
   if (mode == 2) config.snr.regression = gpsatt::SnrRegression::per_satellite;
-  if (mode == 3) {
+  if (mode >= 3) {
     config.snr.method = gpsatt::SnrMethod::reflector_model;
     config.snr.reflector.decimation_s = 5.0;
     config.snr.reflector.window_s = 7200.0;
     config.snr.reflector.refit_interval_s = 3600.0;
     config.snr.reflector.gate_time_constant_s = 300.0;
+    if (mode == 4) config.snr.reflector.search_margin = -1.0;
   }
   return config;
 }
@@ -223,7 +225,9 @@ void BM_SnrSoftwareDay(benchmark::State& state) {
   // Seconds per epoch.
   state.counters["epoch"] =
       benchmark::Counter(epochs, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.SetLabel(state.range(0) == 0 ? "none" : "SNR compensation, reflector model");
+  state.SetLabel(state.range(0) == 0   ? "none"
+                 : state.range(0) == 3 ? "SNR compensation, reflector model"
+                                       : "reflector model, a search at every fit");
 }
 
 // The LEO closed loop for 24 h with everything on (no files): leo_closed_loop.yaml (two
@@ -349,7 +353,7 @@ BENCHMARK(BM_FilterEpoch)->DenseRange(0, 4)->Unit(benchmark::kNanosecond);
 BENCHMARK(BM_GpsChainEpoch)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 BENCHMARK(BM_LutSoftwareEpoch)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_SnrSoftwareEpoch)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
-BENCHMARK(BM_SnrSoftwareDay)->Arg(0)->Arg(3)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_SnrSoftwareDay)->Arg(0)->DenseRange(3, 4)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_LeoDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_LeoDay_CvodeAdams)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_LeoFiltersDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);

@@ -390,7 +390,7 @@ std::vector<gpsatt::ReflectorFitReport> run_compensator(ReflectorModelConfig con
   for (const auto& f : compensator.fits()) {
     UNSCOPED_INFO("t " << f.t_s << " samples " << f.samples << " reflectors " << f.reflectors
                        << " explained " << f.validation_explained << " published " << f.published
-                       << " confirmed " << f.confirmed);
+                       << " confirmed " << f.confirmed << " searched " << f.searched);
   }
   return compensator.fits();
 }
@@ -432,6 +432,11 @@ TEST_CASE("reflector compensator: a check replaces the refit while the model hol
   CHECK_FALSE(fits[6].confirmed);
   CHECK_FALSE(fits[6].published);
   CHECK(fits[6].model_reflectors == 0);
+  // The searches: at the first fit, then not while the plane holds (the one at 0.5 h found no
+  // second reflector), again at 8 h, where the model explains less of the window.
+  CHECK(fits[1].searched);
+  CHECK_FALSE(fits[4].searched);
+  CHECK(fits[6].searched);
   // 10 h: the lower plane, its image −2 h_1 n to 5 cm.
   CHECK(fits[7].t_s == 36000.0);
   CHECK(fits[7].published);
@@ -459,4 +464,36 @@ TEST_CASE("reflector compensator: checks in a row at most max_confirmations", "[
   REQUIRE(b.size() == 6);
   for (const auto& f : b) CHECK_FALSE(f.confirmed);
   CHECK(b[5].published);
+}
+
+TEST_CASE(
+    "reflector compensator: a search that found nothing is not repeated while the model holds",
+    "[snr][reflector]") {
+  // The plane unchanged, 4 h, every refit done: the fit at 0.5 h (the first with enough
+  // samples) finds it and searches once more in vain; the three fits after it refine the plane
+  // without a search (its share of the training C/N0 within search_margin of that fit's), and
+  // publish what they publish with every search done, to the bit (the searches they skip would
+  // find nothing either).
+  const Truth ground = tilted_ground();
+  ReflectorModelConfig config;
+  config.max_confirmations = 0;
+  const auto skipped = run_compensator(config, ground, ground, 1e9, 14400.0);
+  config.search_margin = -1.0;
+  const auto every = run_compensator(config, ground, ground, 1e9, 14400.0);
+  REQUIRE(skipped.size() == 5);
+  REQUIRE(every.size() == 5);
+  CHECK(skipped[1].searched);
+  for (std::size_t k = 1; k < 5; ++k) {
+    CHECK(every[k].searched);
+    if (k > 1) CHECK_FALSE(skipped[k].searched);
+    CHECK(skipped[k].published == every[k].published);
+    REQUIRE(skipped[k].model_reflectors == every[k].model_reflectors);
+    for (int i = 0; i < skipped[k].model_reflectors; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      CHECK(skipped[k].model[ii].vector == every[k].model[ii].vector);
+      CHECK(skipped[k].model[ii].coefficient == every[k].model[ii].coefficient);
+    }
+  }
+  CHECK(skipped[4].published);
+  CHECK(skipped[4].model_reflectors == 1);
 }
