@@ -230,6 +230,39 @@ void BM_SnrSoftwareDay(benchmark::State& state) {
                                        : "reflector model, a search at every fit");
 }
 
+// The same software between the reflector model's full fits: made and run over the first 4 h
+// outside the timing (its fits on a growing window at 900 … 7200 s, a check at 10800 s), then
+// timed over the next 10 h, which hold its checks (every hour, each the model against the
+// samples since the last) and no full fit: the epoch's own cost, the prediction and the gates.
+void BM_SnrSoftwareBetweenFits(benchmark::State& state) {
+  const gpsatt::Scenario s = bench_gps_scenario();
+  const gpsatt::GpsConfig& g = s.gps;
+  constexpr std::size_t warm = 14400, timed = 36000;
+  const std::vector<gpsatt::MeasurementRecord> records = bench_records(g, warm + timed);
+  const gpsatt::GpsAttitudeConfig config = snr_config(g, state.range(0));
+  double corrected = 0.0;
+  int fits = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    gpsatt::GpsAttitudeSolver software(config);
+    int before = 0;
+    for (std::size_t k = 0; k < warm; ++k) before = software.update(records[k]).snr_fits;
+    state.ResumeTiming();
+    for (std::size_t k = warm; k < records.size(); ++k) {
+      const auto& sol = software.update(records[k]);
+      benchmark::DoNotOptimize(sol.theta_rad);
+      corrected += sol.snr_corrected;
+      fits = sol.snr_fits - before;
+    }
+  }
+  const auto epochs = static_cast<double>(timed) * static_cast<double>(state.iterations());
+  state.counters["corrected"] = corrected / epochs;
+  state.counters["fits_and_checks"] = fits;
+  state.counters["epoch"] =
+      benchmark::Counter(epochs, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetLabel(state.range(0) == 0 ? "none" : "SNR compensation, reflector model");
+}
+
 // The LEO closed loop for 24 h with everything on (no files): leo_closed_loop.yaml (two
 // filters) and leo_filters.yaml (four).
 void run_leo_day(benchmark::State& state, const std::string& method,
@@ -354,6 +387,7 @@ BENCHMARK(BM_GpsChainEpoch)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 BENCHMARK(BM_LutSoftwareEpoch)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_SnrSoftwareEpoch)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_SnrSoftwareDay)->Arg(0)->DenseRange(3, 4)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_SnrSoftwareBetweenFits)->Arg(0)->Arg(3)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_LeoDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_LeoDay_CvodeAdams)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_LeoFiltersDay_ArkodeErk)->Unit(benchmark::kMillisecond)->MinTime(3.0);
