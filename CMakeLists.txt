@@ -49,6 +49,12 @@ add_library(gpsatt_record INTERFACE)
 target_include_directories(gpsatt_record INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(gpsatt_record INTERFACE Eigen3::Eigen)
 
+# gpsatt_numerics: functions of numbers alone (numerics/, header-only, no state and nothing of
+# the truth or the software), which both sides may use; it includes nothing of models/,
+# estimators/ or sim/.
+add_library(gpsatt_numerics INTERFACE)
+target_include_directories(gpsatt_numerics INTERFACE ${PROJECT_SOURCE_DIR})
+
 # --- Truth side ------------------------------------------------------------------------------
 add_library(gpsatt_models STATIC
   models/attitude_sensor.cpp
@@ -71,11 +77,12 @@ add_library(gpsatt_models STATIC
   models/rinex/rinex_nav.cpp
   models/rinex/rinex_obs.cpp
   models/rinex/rinex_text.cpp)
-target_link_libraries(gpsatt_models PUBLIC gpsatt_record Eigen3::Eigen PRIVATE gpsatt_warnings)
+target_link_libraries(gpsatt_models PUBLIC gpsatt_record gpsatt_numerics Eigen3::Eigen
+                      PRIVATE gpsatt_warnings)
 
 # --- Receiver and flight software under test ---------------------------------------------------
-# It links the record only, never gpsatt_models; the check below also fails the build if any
-# estimators/ source includes a models/ header other than the record.
+# It links the record (and the numerics) only, never gpsatt_models; the check below also fails
+# the build if any estimators/ source includes a models/ header other than the record.
 add_library(gpsatt_estimators STATIC
   estimators/ambiguity_resolver.cpp
   estimators/attitude_feedback.cpp
@@ -88,12 +95,12 @@ add_library(gpsatt_estimators STATIC
   estimators/snr_derivative.cpp
   estimators/snr_reflector_model.cpp
   estimators/snr_regression.cpp)
-target_link_libraries(gpsatt_estimators PUBLIC gpsatt_record Eigen3::Eigen
+target_link_libraries(gpsatt_estimators PUBLIC gpsatt_record gpsatt_numerics Eigen3::Eigen
                       PRIVATE gpsatt_warnings ${FFTW3_LIBRARY})
 target_include_directories(gpsatt_estimators PRIVATE ${FFTW3_INCLUDE_DIR})
 add_custom_target(gpsatt_check_layer_includes
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayerIncludes.cmake
-  COMMENT "Checking that no include crosses a layer (estimators/, models/, the record)")
+  COMMENT "Checking that no include crosses a layer (estimators/, models/, the record, numerics/)")
 add_dependencies(gpsatt_estimators gpsatt_check_layer_includes)
 add_dependencies(gpsatt_models gpsatt_check_layer_includes)
 

@@ -3,6 +3,8 @@
 #    models/measurement_record.hpp, as a real receiver sees only its record, and nothing of sim/;
 #  - models/ (the truth) includes nothing of estimators/ or sim/;
 #  - models/measurement_record.hpp, the boundary itself, includes nothing of the project's;
+#  - numerics/ (functions of numbers alone, which both sides may use) includes nothing of
+#    models/, estimators/ or sim/;
 #  - sim/ is layered, each folder on those below it alone: io (files, formats, statistics) <
 #    scenario (reading, validation, dispersion) < engine (the loop, integrators, recording) <
 #    campaign (Monte Carlo: definition, journal, executor, merge, sweep) < studies (identify,
@@ -26,6 +28,7 @@ function(check_folder folder forbidden allowed)
 endfunction()
 check_folder(estimators "models|sim" "[\"<]models/measurement_record\\.hpp[\">]")
 check_folder(models "estimators|sim" "")
+check_folder(numerics "models|estimators|sim" "")
 check_folder(sim/io "sim/(scenario|engine|campaign|studies)" "")
 check_folder(sim/scenario "sim/(engine|campaign|studies)" "")
 check_folder(sim/engine "sim/(campaign|studies)" "")
@@ -40,5 +43,7 @@ if(violations)
   message(FATAL_ERROR "an include crosses a layer (estimators/ may include only "
                       "models/measurement_record.hpp from the truth side and nothing of sim/; "
                       "models/ nothing of estimators/ or sim/; the record nothing of the "
-                      "project's; each folder of sim/ nothing of a folder above it):${violations}")
+                      "project's; numerics/ nothing of models/, estimators/ or sim/; each folder "
+                      "of sim/ nothing of a folder above it):"
+                      "${violations}")
 endif()

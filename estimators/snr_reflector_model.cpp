@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 
+#include "numerics/sincos_cycles.hpp"
+
 namespace gpsatt {
 namespace {
 
@@ -17,12 +19,17 @@ constexpr double kNullAmplitude = 0.2;
 // A fit needs at least so many samples in its window, a check as many since the last one.
 constexpr int kMinFitSamples = 100;
 
-// ln|1 + w|, floored: a model that puts a null on a sample must not make its residual infinite.
-double log_amplitude(std::complex<double> w) { return std::log(std::max(std::abs(1.0 + w), 1e-3)); }
+// ln|1 + w| = ½ ln|1 + w|² (hypot's care against overflow is not needed at these sizes),
+// floored at |1 + w| = 1e-3: a model that puts a null on a sample must not make its residual
+// infinite.
+double log_amplitude(std::complex<double> w) {
+  return 0.5 * std::log(std::max(std::norm(1.0 + w), 1e-6));
+}
 
+// m e^{−j2πδ/λ}, reduced in cycles (numerics/sincos_cycles.hpp).
 std::complex<double> phasor(double magnitude, double delta_m) {
-  const double x = kTwoPiOverLambda * delta_m;
-  return {magnitude * std::cos(x), -magnitude * std::sin(x)};
+  const SinCos e = sincos_cycles(delta_m / kL1WavelengthM);
+  return {magnitude * e.cos, -magnitude * e.sin};
 }
 
 // A bounded Nelder–Mead simplex in three dimensions. Written here rather than taken from a
@@ -788,10 +795,16 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
     }
     reflectors = prefix;
   }
-  // The search for more, unless the last one found nothing and the model explains as much now.
-  const bool search = !(config_.search_margin >= 0.0 && searched_none_ &&
-                        reflectors.size() == searched_reflectors_ &&
-                        1.0 - rss / rss_trend >= searched_share_ - config_.search_margin);
+  // The search for more, unless the last one found nothing with as many reflectors (at least
+  // one: with none, a model that explains nothing cannot show what it lacks), on samples still
+  // in the window (less than window_s ago), and the model explains as much now: a reflector
+  // that appeared since, explaining a share v of the de-trended variance, would lower the
+  // model's share S by S v, so it is searched for again when v > search_margin (min_gain, by
+  // default, the least a search keeps).
+  const bool search =
+      !(config_.search_margin >= 0.0 && searched_none_ && searched_reflectors_ > 0 &&
+        reflectors.size() == searched_reflectors_ && t_s - searched_t_s_ < config_.window_s &&
+        1.0 - rss / rss_trend >= searched_share_ * (1.0 - config_.search_margin));
   searched_none_ = searched_none_ && !search;
   while (search && static_cast<int>(reflectors.size()) < config_.max_reflectors) {
     report.searched = true;
@@ -810,6 +823,7 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
     }
     if (!kept) {
       searched_none_ = true;
+      searched_t_s_ = t_s;
       searched_reflectors_ = reflectors.size();
       searched_share_ = 1.0 - rss / rss_trend;
       break;
@@ -932,7 +946,8 @@ ReflectorCompensator::ReflectorCompensator(const ReflectorModelConfig& config,
 // fail sooner, not later.) Only after a fit on a full window: the fits before it, on fewer
 // samples, may not yet have found or validated every reflector that more of the sky would show.
 // A refit with fewer than max_reflectors searches the ±extent_m cube for one more (the matched
-// filter); a check evaluates the model once per sample.
+// filter; not while a search found none and the model explains as much: search_margin); a
+// check evaluates the model once per sample.
 // A fit's or check's report, with the model in use after it, into the list.
 void ReflectorCompensator::record(ReflectorFitReport report) {
   const auto& r = model_.reflectors();
@@ -1008,9 +1023,10 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
       g.last_t_s = t_s;
     }
     const auto w = model_.reflections(s);
-    const std::array<double, 2> amplitude = {std::abs(1.0 + w[0]), std::abs(1.0 + w[1])};
+    const std::array<double, 2> power = {std::norm(1.0 + w[0]), std::norm(1.0 + w[1])};
     // Near a composite's null the model (and the receiver's tracking) is least to be trusted.
-    if (!(amplitude[0] > kNullAmplitude && amplitude[1] > kNullAmplitude)) {
+    constexpr double null_power = kNullAmplitude * kNullAmplitude;
+    if (!(power[0] > null_power && power[1] > null_power)) {
       p.modelled = true;
       continue;
     }
@@ -1027,7 +1043,7 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
     // observations, against 3 %, for 50 % of the multipath removed against 60 %; seed 1, 24 h.)
     for (std::size_t a = 0; a < 2; ++a) {
       const double deviation = y[a] - model_.trend(a, s.z());
-      const double reflected = std::log(amplitude[a]);  // above kNullAmplitude
+      const double reflected = 0.5 * std::log(power[a]);  // ln|1 + w|, above the null
       p.deviation_db[a] = deviation / kLnAmplitudePerDb;
       p.model_db[a] = reflected / kLnAmplitudePerDb;
       g.raw[a] += weight * (deviation * deviation - g.raw[a]);

@@ -92,11 +92,13 @@ struct ReflectorModelConfig {
   // kept as it is (confirmed), at most `max_confirmations` times in a row (0: every refit done).
   double confirm_margin = 0.05;
   int max_confirmations = 12;
-  // A search for one more reflector that found none worth keeping is not repeated by the next
-  // fits while the model, refined on their window, explains its training samples at least as
-  // well as the model did at that search, less `search_margin` (negative: searched every fit).
-  // What the model lacks shows as variance it leaves; the search looks for nothing else.
-  double search_margin = 0.02;
+  // A search for one more reflector that found none worth keeping, with a model of at least one,
+  // is not repeated by the fits of the next window_s while they have as many reflectors and
+  // the model, refined on their window, explains at least (1 − search_margin) of the share of
+  // its training samples' de-trended C/N0 it explained then (negative: a search every fit).
+  // What the model lacks shows as variance it leaves: a reflector new since, explaining a share
+  // v of it, lowers the model's share by that share times v.
+  double search_margin = 0.01;
 };
 
 struct Reflector {
@@ -251,9 +253,10 @@ class ReflectorFitter {
   std::vector<std::size_t> refine_index_;  // the samples it uses
   // The last fit's held-out samples in ordered_ (empty: none).
   std::size_t holdout_begin_ = 0, holdout_end_ = 0;
-  // The last search that found nothing: the reflectors the model had then and the share of the
-  // training samples' de-trended variance it explained (none: searched_none_ false).
+  // The last search that found nothing: when, the reflectors the model had then and the share
+  // of the training samples' de-trended variance it explained (none: searched_none_ false).
   bool searched_none_ = false;
+  double searched_t_s_ = 0.0;
   std::size_t searched_reflectors_ = 0;
   double searched_share_ = 0.0;
 };

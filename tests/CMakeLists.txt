@@ -1,7 +1,8 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-# One test executable per source folder, mirroring sim/, models/, estimators/.
+# One test executable per source folder, mirroring sim/, models/, estimators/ (numerics/, a
+# header, in the models' one).
 add_library(gpsatt_test_main OBJECT test_main.cpp)
 target_link_libraries(gpsatt_test_main PUBLIC Catch2::Catch2)
 
@@ -13,7 +14,7 @@ add_executable(test_models
   models/test_random_streams.cpp
   models/test_reference_and_controller.cpp
   models/test_rinex.cpp
-  models/test_sincos_cycles.cpp)
+  numerics/test_sincos_cycles.cpp)
 target_link_libraries(test_models PRIVATE gpsatt_test_main gpsatt_models gpsatt_warnings)
 # Reference data shipped with the tests (tests/data/README.md says where it comes from).
 target_compile_definitions(test_models PRIVATE GPSATT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
@@ -132,7 +133,7 @@ add_test(NAME layers_include_nothing_across
                  -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayerIncludes.cmake)
 set_tests_properties(layers_include_nothing_across PROPERTIES TIMEOUT 60)
 foreach(broken estimators_into_sim models_into_estimators record_into_project
-               engine_into_studies)
+               engine_into_studies numerics_into_models)
   add_test(NAME layers_check_refuses_${broken}
            COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/tests/data/layers/${broken}
                    -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayerIncludes.cmake)
@@ -141,6 +142,8 @@ set_tests_properties(layers_check_refuses_estimators_into_sim PROPERTIES TIMEOUT
   PASS_REGULAR_EXPRESSION "estimators/bad.cpp: #include \"sim/engine/run.hpp\"")
 set_tests_properties(layers_check_refuses_models_into_estimators PROPERTIES TIMEOUT 60
   PASS_REGULAR_EXPRESSION "models/bad.cpp: #include \"estimators/gps_attitude.hpp\"")
+set_tests_properties(layers_check_refuses_numerics_into_models PROPERTIES TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "numerics/bad.hpp: #include \"models/frames.hpp\"")
 set_tests_properties(layers_check_refuses_record_into_project PROPERTIES TIMEOUT 60
   PASS_REGULAR_EXPRESSION "models/measurement_record.hpp: #include \"models/frames.hpp\"")
 # Both of its files are named: the check reports every violation.

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "models/gps/gps_constants.hpp"
-#include "models/sincos_cycles.hpp"
+#include "numerics/sincos_cycles.hpp"
 
 namespace gpsatt {
 namespace {

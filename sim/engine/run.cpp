@@ -71,8 +71,8 @@ nlohmann::ordered_json snr_summary(const SnrConfig& config, const RunStatistics&
     // The reflector model's fits (each: when, its samples, the reflectors kept, the share of
     // the de-trended C/N0 explained in training and held out, published or not, searched for one
     // more or not; or a check that kept the model, with its new samples and their share) and,
-    // per PRN,
-    // the share of its used observations a published model covered and its gate abstained on.
+    // per PRN, the share of its used observations a published model covered and its gate
+    // abstained on.
     nlohmann::ordered_json m;
     m["method"] = "reflector_model";
     nlohmann::ordered_json fits = nlohmann::ordered_json::array();

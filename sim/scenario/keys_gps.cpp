@@ -365,9 +365,11 @@ std::vector<KeySpec> snr_keys() {
       key::integer(q + "max_confirmations", "", r.max_confirmations, Bounds::closed(0, 1000),
                    "checks in a row at most before a refit (0: every refit done)"),
       key::number(q + "search_margin", "", r.search_margin, Bounds::closed(-1.0, 1.0),
-                  "after a search for one more reflector found none, the next fits search "
-                  "again only when the model explains of their training samples less than it "
-                  "did then by more than this (negative: a search at every fit)"),
+                  "after a search for one more reflector found none (with one or more), the "
+                  "fits of the next window_s with as many search again only when the model "
+                  "explains less than (1 − this) of its share of the training C/N0 then: a new "
+                  "reflector explaining more than this share of it (negative: a search at "
+                  "every fit)"),
       key::number(q + "extent_m", "m", r.extent_m, Bounds::closed(0.5, 20.0),
                   "the search grid for a new reflector: ± this about each antenna"),
       key::number(q + "grid_step_m", "m", r.grid_step_m, Bounds::closed(0.02, 1.0),

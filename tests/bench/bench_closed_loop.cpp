@@ -206,22 +206,38 @@ void BM_SnrSoftwareEpoch(benchmark::State& state) {
 // The same software over a whole day of recorded epochs (86,400 at 1 Hz, generated
 // beforehand), from its start each iteration: the mean epoch over 24 h, where the first 100 min
 // above hold the reflector model's first fits on a growing window and none of its checks.
+// The reflector model's reports as they come: full fits (not checks) and the fits that searched.
+struct FitCount {
+  int reports = 0, full = 0, searched = 0;
+  void see(const gpsatt::GpsAttitudeSolution& sol) {
+    if (sol.snr_fits == reports) return;
+    reports = sol.snr_fits;
+    full += sol.snr_fit.confirmed ? 0 : 1;
+    searched += sol.snr_fit.searched ? 1 : 0;
+  }
+};
+
 void BM_SnrSoftwareDay(benchmark::State& state) {
   const gpsatt::Scenario s = bench_gps_scenario();
   const gpsatt::GpsConfig& g = s.gps;
   const std::vector<gpsatt::MeasurementRecord> records = bench_records(g, 86400);
   const gpsatt::GpsAttitudeConfig config = snr_config(g, state.range(0));
   double corrected = 0.0;
+  FitCount count;
   for (auto _ : state) {
     gpsatt::GpsAttitudeSolver software(config);
+    count = FitCount{};
     for (const gpsatt::MeasurementRecord& r : records) {
       const auto& sol = software.update(r);
       benchmark::DoNotOptimize(sol.theta_rad);
       corrected += sol.snr_corrected;
+      count.see(sol);
     }
   }
   const auto epochs = static_cast<double>(records.size()) * static_cast<double>(state.iterations());
   state.counters["corrected"] = corrected / epochs;
+  state.counters["full_fits"] = count.full;
+  state.counters["searches"] = count.searched;
   // Seconds per epoch.
   state.counters["epoch"] =
       benchmark::Counter(epochs, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -241,23 +257,31 @@ void BM_SnrSoftwareBetweenFits(benchmark::State& state) {
   const std::vector<gpsatt::MeasurementRecord> records = bench_records(g, warm + timed);
   const gpsatt::GpsAttitudeConfig config = snr_config(g, state.range(0));
   double corrected = 0.0;
-  int fits = 0;
+  FitCount count;
   for (auto _ : state) {
     state.PauseTiming();
-    gpsatt::GpsAttitudeSolver software(config);
-    int before = 0;
-    for (std::size_t k = 0; k < warm; ++k) before = software.update(records[k]).snr_fits;
+    auto software = std::make_unique<gpsatt::GpsAttitudeSolver>(config);
+    count = FitCount{};
+    for (std::size_t k = 0; k < warm; ++k) count.see(software->update(records[k]));
+    count.full = count.searched = 0;
+    const int warm_reports = count.reports;
     state.ResumeTiming();
     for (std::size_t k = warm; k < records.size(); ++k) {
-      const auto& sol = software.update(records[k]);
+      const auto& sol = software->update(records[k]);
       benchmark::DoNotOptimize(sol.theta_rad);
       corrected += sol.snr_corrected;
-      fits = sol.snr_fits - before;
+      count.see(sol);
     }
+    state.PauseTiming();
+    count.reports -= warm_reports;
+    software.reset();
+    state.ResumeTiming();
   }
   const auto epochs = static_cast<double>(timed) * static_cast<double>(state.iterations());
   state.counters["corrected"] = corrected / epochs;
-  state.counters["fits_and_checks"] = fits;
+  // In the timed part: the reports (checks, and full fits: none expected).
+  state.counters["reports"] = count.reports;
+  state.counters["full_fits"] = count.full;
   state.counters["epoch"] =
       benchmark::Counter(epochs, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetLabel(state.range(0) == 0 ? "none" : "SNR compensation, reflector model");

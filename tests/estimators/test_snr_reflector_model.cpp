@@ -497,3 +497,23 @@ TEST_CASE(
   CHECK(skipped[4].published);
   CHECK(skipped[4].model_reflectors == 1);
 }
+
+TEST_CASE("reflector compensator: a search that found nothing on an empty model is repeated",
+          "[snr][reflector]") {
+  // No reflection for 4 h, then the plane: the searches on the C/N0 noise find nothing worth
+  // publishing (the one at 4 h not even a first reflector); with no reflector in the model its
+  // share of the C/N0 is 0 whatever appears, so every fit searches again and the first after
+  // the plane appears, on a window more than half of it without, publishes a model (the plane
+  // and two weak reflectors, measured).
+  Truth none = tilted_ground();
+  none.coefficient = 0.0;
+  ReflectorModelConfig config;
+  config.max_confirmations = 0;
+  const auto fits = run_compensator(config, none, tilted_ground(), 15000.0, 21600.0);
+  REQUIRE(fits.size() == 6);
+  for (std::size_t k = 1; k < 6; ++k) CHECK(fits[k].searched);
+  for (std::size_t k = 0; k < 5; ++k) CHECK(fits[k].model_reflectors == 0);
+  CHECK(fits[4].reflectors == 0);
+  CHECK(fits[5].published);
+  CHECK(fits[5].model_reflectors >= 1);
+}

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "models/sincos_cycles.hpp"
+#include "numerics/sincos_cycles.hpp"
 
 TEST_CASE("sincos_cycles agrees with std::sin and std::cos to a few ulp") {
   // 2π f is rounded before std::sin sees it: its error, up to ulp(2π f)/2 ≈ 2.2e-16 · |2π f|

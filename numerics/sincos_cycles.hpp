@@ -3,7 +3,8 @@
 // The carrier phase of a reflection is naturally a number of cycles. C23's sinpi/cospi would
 // serve, but glibc 2.36 (Debian 12) has neither, and std::sin/std::cos of 2π f cost about
 // 20 ns each, the largest part of the physical multipath model (a GPS epoch evaluates some 35
-// phasors). Reducing in cycles is exact (f minus an integer or a quarter is exact in binary),
+// phasors) and of the receiver software's reflector model (its prediction each epoch, its
+// fits' bases; glibc's sincos also saves and restores the rounding mode). Reducing in cycles is exact (f minus an integer or a quarter is exact in binary),
 // which leaves |x| ≤ π/4 for two short Taylor polynomials: the first omitted terms,
 // x¹⁷/17! and x¹⁸/18!, are below 5e-17, so the result is within a few ulp of the exact value
 // (the test checks 4e-16 against std::sin and std::cos).
