@@ -137,24 +137,6 @@ __attribute__((target_clones("avx2", "default"))) void add_to_cube(
 
 }  // namespace
 
-std::complex<double> ReflectorGeometry::basis(std::size_t a, const Eigen::Vector3d& s,
-                                              double gamma) const {
-  return basis(a, s, gamma, kind == Reflector::Kind::point ? std::exp(-gamma * s.z()) : 0.0);
-}
-
-std::complex<double> ReflectorGeometry::basis(std::size_t a, const Eigen::Vector3d& s, double gamma,
-                                              double point_weight) const {
-  if (!valid) return {0.0, 0.0};
-  if (kind == Reflector::Kind::point) {
-    const double delta = distance[a] - q[a].dot(s);
-    return phasor(gain_factor[a] * point_weight, delta);
-  }
-  const double ns = q[a].dot(s);
-  if (ns <= 0.0) return {0.0, 0.0};
-  // The ray arrives from s − 2 (n·s) n: its elevation's sine less the satellite's is −2 (n·s) n_z.
-  return phasor(std::exp(-2.0 * gamma * ns * q[a].z()), 2.0 * distance[a] * ns);
-}
-
 std::array<std::complex<double>, 2> ReflectorGeometry::bases(const Eigen::Vector3d& s, double gamma,
                                                              double point_weight) const {
   if (!valid) return {};
@@ -164,6 +146,8 @@ std::array<std::complex<double>, 2> ReflectorGeometry::bases(const Eigen::Vector
   }
   const double ns = q[0].dot(s);  // q[1] is the same normal
   if (ns <= 0.0) return {};
+  // The ray arrives from s − 2 (n·s) n: its elevation's sine less the satellite's is −2 (n·s) n_z,
+  // the same at both antennas.
   const double gain = std::exp(-2.0 * gamma * ns * q[0].z());
   return {phasor(gain, 2.0 * distance[0] * ns), phasor(gain, 2.0 * distance[1] * ns)};
 }
@@ -278,24 +262,34 @@ void ReflectorFitter::add(double t_s, int prn, std::uint32_t pass, const Eigen::
   ++a.count;
 }
 
-// One sample's regressor row for antenna a: per reflector (Re q, −Im q), q = b / z, then the
-// trend's 1, u, u² (u = 1 − s_z) in antenna a's columns; z = 1 + Σ c b at the coefficients
-// given (the Jacobian of ln|z| there), or 1 (the linear model ln|z| ≈ Re w). Returns z.
-std::complex<double> ReflectorFitter::regressors(const std::vector<ReflectorGeometry>& geometry,
+// One sample's bases, every reflector's at both antennas (a point's e^{−γ s_z} computed once).
+void ReflectorFitter::sample_bases(const std::vector<ReflectorGeometry>& geometry, const Sample& s,
+                                   Bases& b) const {
+  const double gamma = prototype_.gamma();
+  const bool any_point = std::any_of(geometry.begin(), geometry.end(), [](const auto& g) {
+    return g.kind == Reflector::Kind::point;
+  });
+  const double point_weight = any_point ? std::exp(-gamma * s.s.z()) : 0.0;
+  for (std::size_t i = 0; i < geometry.size(); ++i)
+    b[i] = geometry[i].bases(s.s, gamma, point_weight);
+}
+
+// One sample's regressor row for antenna a from its bases: per reflector (Re q, −Im q),
+// q = b / z, then the trend's 1, u, u² (u = 1 − s_z) in antenna a's columns; z = 1 + Σ c b at
+// the coefficients given (the Jacobian of ln|z| there), or 1 (the linear model ln|z| ≈ Re w).
+// Returns z.
+std::complex<double> ReflectorFitter::regressors(const Bases& b, std::size_t reflectors,
                                                  const std::vector<Reflector>* at, std::size_t a,
                                                  const Sample& s, Eigen::VectorXd& x) const {
-  const auto r = static_cast<Eigen::Index>(geometry.size());
-  std::array<std::complex<double>, 8> b{};
+  const auto r = static_cast<Eigen::Index>(reflectors);
   std::complex<double> w(0.0, 0.0);
-  for (Eigen::Index i = 0; i < r; ++i) {
-    const auto ii = static_cast<std::size_t>(i);
-    b[ii] = geometry[ii].basis(a, s.s, prototype_.gamma());
-    if (at != nullptr) w += (*at)[ii].coefficient * b[ii];
+  if (at != nullptr) {
+    for (std::size_t i = 0; i < reflectors; ++i) w += (*at)[i].coefficient * b[i][a];
   }
   const std::complex<double> z = 1.0 + w;
   x.setZero();
   for (Eigen::Index i = 0; i < r; ++i) {
-    const std::complex<double> q = b[static_cast<std::size_t>(i)] / z;
+    const std::complex<double> q = b[static_cast<std::size_t>(i)][a] / z;
     x(2 * i) = q.real();
     x(2 * i + 1) = -q.imag();
   }
@@ -319,10 +313,12 @@ bool ReflectorFitter::solve(const std::vector<Reflector>& reflectors, std::size_
   geometry.reserve(reflectors.size());
   for (const Reflector& f : reflectors) geometry.push_back(prototype_.geometry(f));
   Eigen::VectorXd x(m);
+  Bases b{};
   for (std::size_t k = begin; k < end; ++k) {
     const Sample& s = ordered_[k];
+    sample_bases(geometry, s, b);
     for (std::size_t a = 0; a < 2; ++a) {
-      regressors(geometry, nullptr, a, s, x);
+      regressors(b, geometry.size(), nullptr, a, s, x);
       normal.selfadjointView<Eigen::Lower>().rankUpdate(x);
       right += x * s.y[a];
       yy += s.y[a] * s.y[a];
@@ -362,14 +358,16 @@ bool ReflectorFitter::polish(std::vector<Reflector>& reflectors,
   for (const Reflector& f : reflectors) geometry.push_back(prototype_.geometry(f));
   Eigen::MatrixXd normal(m, m);
   Eigen::VectorXd right(m), x(m);
+  Bases b{};
   for (int iteration = 0; iteration < iterations; ++iteration) {
     normal.setZero();
     right.setZero();
     for (std::size_t k = 0; k < end; ++k) {
       const Sample& s = ordered_[k];
       const double u = 1.0 - s.s.z();
+      sample_bases(geometry, s, b);
       for (std::size_t a = 0; a < 2; ++a) {
-        const std::complex<double> z = regressors(geometry, &reflectors, a, s, x);
+        const std::complex<double> z = regressors(b, geometry.size(), &reflectors, a, s, x);
         if (!(std::norm(z) > 1e-6)) return false;
         const double e =
             s.y[a] - (trend[a](0) + u * (trend[a](1) + u * trend[a](2))) - std::log(std::abs(z));
@@ -391,39 +389,45 @@ bool ReflectorFitter::polish(std::vector<Reflector>& reflectors,
   return true;
 }
 
-double ReflectorFitter::sum_of_squares(const ReflectorModel& model, std::size_t begin,
-                                       std::size_t end) const {
-  double sum = 0.0;
-  for (std::size_t k = begin; k < end; ++k) {
-    const Sample& s = ordered_[k];
-    const auto w = model.reflections(s.s);
-    for (std::size_t a = 0; a < 2; ++a) {
-      const double e = s.y[a] - model.trend(a, s.s.z()) - log_amplitude(w[a]);
-      sum += e * e;
-    }
-  }
-  return sum;
-}
-
 namespace {
 
-// 1 − Σ(y − trend − ln|1 + w|)² / Σ(y − trend)² over the samples `each` visits.
-template <typename Visit>
-double explained_share(const ReflectorModel& model, Visit each) {
+// Over the samples `each` visits: Σ(y − trend − ln|1 + w|)², what the model leaves, and
+// Σ(y − trend)², the de-trended variance (the model's own trend).
+struct Residuals {
   double left = 0.0, variance = 0.0;
+};
+template <typename Visit>
+Residuals residuals(const ReflectorModel& model, Visit each) {
+  Residuals r;
   each([&](const Eigen::Vector3d& s, const std::array<double, 2>& y) {
     const auto w = model.reflections(s);
     for (std::size_t a = 0; a < 2; ++a) {
       const double d = y[a] - model.trend(a, s.z());
       const double e = d - log_amplitude(w[a]);
-      variance += d * d;
-      left += e * e;
+      r.variance += d * d;
+      r.left += e * e;
     }
   });
-  return variance > 0.0 ? 1.0 - left / variance : std::numeric_limits<double>::quiet_NaN();
+  return r;
+}
+
+// 1 − Σ(y − trend − ln|1 + w|)² / Σ(y − trend)² over the samples `each` visits.
+template <typename Visit>
+double explained_share(const ReflectorModel& model, Visit each) {
+  const Residuals r = residuals(model, each);
+  return r.variance > 0.0 ? 1.0 - r.left / r.variance : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace
+
+double ReflectorFitter::sum_of_squares(const ReflectorModel& model, std::size_t begin,
+                                       std::size_t end) const {
+  return residuals(model,
+                   [&](const auto& add) {
+                     for (std::size_t k = begin; k < end; ++k) add(ordered_[k].s, ordered_[k].y);
+                   })
+      .left;
+}
 
 double ReflectorFitter::explained_after(const ReflectorModel& model, double t_s,
                                         int* samples) const {
@@ -669,13 +673,16 @@ void ReflectorFitter::refine(std::vector<Reflector>& reflectors, std::size_t ind
     const Sample& s = ordered_[refine_index_[k]];
     point_weight_[k] = std::exp(-gamma * s.s.z());
     const double u = 1.0 - s.s.z();
+    for (std::size_t i = 0; i < others.size(); ++i) {
+      const auto b = others[i].bases(s.s, gamma, point_weight_[k]);
+      for (std::size_t a = 0; a < 2; ++a) {
+        double* row = held_rows_.data() + (2 * k + a) * held;
+        row[2 * i] = b[a].real();
+        row[2 * i + 1] = -b[a].imag();
+      }
+    }
     for (std::size_t a = 0; a < 2; ++a) {
       double* row = held_rows_.data() + (2 * k + a) * held;
-      for (std::size_t i = 0; i < others.size(); ++i) {
-        const std::complex<double> b = others[i].basis(a, s.s, gamma, point_weight_[k]);
-        row[2 * i] = b.real();
-        row[2 * i + 1] = -b.imag();
-      }
       const std::size_t t = 2 * (r - 1) + 3 * a;
       row[t] = 1.0;
       row[t + 1] = u;

@@ -119,12 +119,8 @@ struct ReflectorGeometry {
   std::array<double, 2> distance{};     // point: |p − r_a|; plane: h_a
   std::array<double, 2> gain_factor{};  // point: e^{γ u_za}
   bool valid = true;                    // plane: both heights > 0
-  // Its basis at one direction for antenna a (0: no ray): g e^{−j2πδ/λ}.
-  std::complex<double> basis(std::size_t a, const Eigen::Vector3d& s, double gamma) const;
-  // The same with a point's e^{−γ s_z} given (the same for every point and both antennas).
-  std::complex<double> basis(std::size_t a, const Eigen::Vector3d& s, double gamma,
-                             double point_weight) const;
-  // Both antennas' at once (a plane's n·s and gain shared: the same bits as basis()).
+  // Its basis at one direction for each antenna a (0: no ray): g e^{−j2πδ/λ}, with a point's
+  // e^{−γ s_z} given (the same for every point and both antennas).
   std::array<std::complex<double>, 2> bases(const Eigen::Vector3d& s, double gamma,
                                             double point_weight) const;
 };
@@ -207,7 +203,10 @@ class ReflectorFitter {
     int count = 0;
   };
   void flush(Accumulator& a);
-  std::complex<double> regressors(const std::vector<ReflectorGeometry>& geometry,
+  using Bases = std::array<std::array<std::complex<double>, 2>, 8>;  // by reflector, antenna
+  void sample_bases(const std::vector<ReflectorGeometry>& geometry, const Sample& s,
+                    Bases& b) const;
+  std::complex<double> regressors(const Bases& b, std::size_t reflectors,
                                   const std::vector<Reflector>* at, std::size_t a, const Sample& s,
                                   Eigen::VectorXd& x) const;
   // The least squares over the given samples for the reflectors' geometry: the coefficients

@@ -203,9 +203,6 @@ void BM_SnrSoftwareEpoch(benchmark::State& state) {
                                        : "SNR compensation, reflector model");
 }
 
-// The same software over a whole day of recorded epochs (86,400 at 1 Hz, generated
-// beforehand), from its start each iteration: the mean epoch over 24 h, where the first 100 min
-// above hold the reflector model's first fits on a growing window and none of its checks.
 // The reflector model's reports as they come: full fits (not checks) and the fits that searched.
 struct FitCount {
   int reports = 0, full = 0, searched = 0;
@@ -217,6 +214,9 @@ struct FitCount {
   }
 };
 
+// The same software over a whole day of recorded epochs (86,400 at 1 Hz, generated
+// beforehand), from its start each iteration: the mean epoch over 24 h, where the first 100 min
+// above hold the reflector model's first fits on a growing window and none of its checks.
 void BM_SnrSoftwareDay(benchmark::State& state) {
   const gpsatt::Scenario s = bench_gps_scenario();
   const gpsatt::GpsConfig& g = s.gps;
