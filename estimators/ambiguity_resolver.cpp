@@ -44,25 +44,25 @@ int AmbiguityResolver::load(const GpsMeasurements& gps, double bias, PerObservat
 
 bool AmbiguityResolver::forget_jumps(const GpsMeasurements& gps,
                                      const PerObservation<PhaseModel>& models,
-                                     double previous_theta, const PerObservation<bool>& fixed,
+                                     SinCos previous_attitude, const PerObservation<bool>& fixed,
                                      const PerObservation<double>& phase_cycles) {
-  return forget_beyond(gps, models, previous_theta, fixed, phase_cycles, true);
+  return forget_beyond(gps, models, previous_attitude, fixed, phase_cycles, true);
 }
 
 bool AmbiguityResolver::forget_slips(const GpsMeasurements& gps,
-                                     const PerObservation<PhaseModel>& models, double theta,
+                                     const PerObservation<PhaseModel>& models, SinCos attitude,
                                      const PerObservation<bool>& fixed,
                                      const PerObservation<double>& phase_cycles) {
-  return forget_beyond(gps, models, theta, fixed, phase_cycles, false);
+  return forget_beyond(gps, models, attitude, fixed, phase_cycles, false);
 }
 
 bool AmbiguityResolver::forget_beyond(const GpsMeasurements& gps,
-                                      const PerObservation<PhaseModel>& models, double theta,
+                                      const PerObservation<PhaseModel>& models, SinCos attitude,
                                       const PerObservation<bool>& fixed,
                                       const PerObservation<double>& phase_cycles,
                                       bool less_median) {
   const int n = gps.count;
-  const double c = std::cos(theta), s = std::sin(theta);
+  const double c = attitude.cos, s = attitude.sin;
   PerObservation<double> r{};
   PerObservation<double> sorted{};
   int m = 0;
@@ -213,9 +213,9 @@ bool AmbiguityResolver::cold_search(const GpsMeasurements& gps,
 }
 
 bool AmbiguityResolver::fix_new(const GpsMeasurements& gps,
-                                const PerObservation<PhaseModel>& models, double bias, double theta,
-                                const PerObservation<bool>& fixed) {
-  const double c = std::cos(theta), s = std::sin(theta);
+                                const PerObservation<PhaseModel>& models, double bias,
+                                SinCos attitude, const PerObservation<bool>& fixed) {
+  const double c = attitude.cos, s = attitude.sin;
   bool added = false;
   for (int j = 0; j < gps.count; ++j) {
     const auto jj = static_cast<std::size_t>(j);

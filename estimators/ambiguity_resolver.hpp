@@ -21,6 +21,7 @@
 #include <cstdint>
 
 #include "models/measurement_record.hpp"
+#include "numerics/sincos_cycles.hpp"  // SinCos
 
 namespace gpsatt {
 
@@ -70,12 +71,13 @@ class AmbiguityResolver {
   // part of a jump): each fixed residual against the previous epoch's attitude, less their
   // median (a common change, such as the bias), must stay within the threshold; the attitude
   // itself moves far less than a cycle in one epoch. Returns whether a fix was lost.
+  // (The attitudes are given by their cosine and sine, which the caller has at hand.)
   bool forget_jumps(const GpsMeasurements& gps, const PerObservation<PhaseModel>& models,
-                    double previous_theta, const PerObservation<bool>& fixed,
+                    SinCos previous_attitude, const PerObservation<bool>& fixed,
                     const PerObservation<double>& phase_cycles);
   // A slip after the solution: a fixed residual at θ beyond the threshold loses its fix.
   bool forget_slips(const GpsMeasurements& gps, const PerObservation<PhaseModel>& models,
-                    double theta, const PerObservation<bool>& fixed,
+                    SinCos attitude, const PerObservation<bool>& fixed,
                     const PerObservation<double>& phase_cycles);
   // The cold start: the full single-axis search, fixing every observation at the θ found
   // (false, and nothing fixed, when the search refuses).
@@ -83,7 +85,7 @@ class AmbiguityResolver {
                    double bias, double& theta);
   // Observations without a fix join at θ when they fit it well; returns whether any did.
   bool fix_new(const GpsMeasurements& gps, const PerObservation<PhaseModel>& models, double bias,
-               double theta, const PerObservation<bool>& fixed);
+               SinCos attitude, const PerObservation<bool>& fixed);
 
  private:
   struct Fix {
@@ -93,7 +95,7 @@ class AmbiguityResolver {
   };
   // Loses the fixes whose residual at θ, less their median where asked, exceeds the threshold.
   bool forget_beyond(const GpsMeasurements& gps, const PerObservation<PhaseModel>& models,
-                     double theta, const PerObservation<bool>& fixed,
+                     SinCos attitude, const PerObservation<bool>& fixed,
                      const PerObservation<double>& phase_cycles, bool less_median);
 
   AmbiguityConfig config_;

@@ -60,7 +60,8 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
   // negative enough to spoil the step; there it is left out (a Gauss–Newton step, see below).
   // The 2 × 2 system is solved in closed form.
   for (int iteration = 0; iteration < 10; ++iteration) {
-    const double c = std::cos(theta), s = std::sin(theta);
+    const SinCos at = trig_(theta);
+    const double c = at.cos, s = at.sin;
     double r0 = 0.0, r1 = 0.0, curvature = 0.0;
     n00 = n01 = 0.0;
     used = 0;
@@ -104,7 +105,8 @@ bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bia
   solution_.satellites_used = used;
   solution_.line_bias_cycles = bias + extra_bias;
   // Residuals with the final estimate.
-  const double c = std::cos(theta), s = std::sin(theta);
+  const SinCos at = trig_(theta);
+  const double c = at.cos, s = at.sin;
   double sum_sq = 0.0;
   for (int j = 0; j < gps.count; ++j) {
     if (!solution_.fixed[static_cast<std::size_t>(j)]) continue;
@@ -469,18 +471,18 @@ SolutionStatus GpsAttitudeSolver::resolve(const GpsMeasurements& gps, double bia
   const int needed = needed_satellites();
   int fixed = load_fixes(gps, bias);
   if (have_theta_ && fixed > 0 &&
-      resolver_.forget_jumps(gps, models_, last_theta_, solution_.fixed,
+      resolver_.forget_jumps(gps, models_, trig_(last_theta_), solution_.fixed,
                              solution_.corrected_phase_cycles)) {
     fixed = load_fixes(gps, bias);
   }
   bool solved = fixed >= needed && solve(gps, bias, theta);
-  if (solved && resolver_.forget_slips(gps, models_, theta, solution_.fixed,
+  if (solved && resolver_.forget_slips(gps, models_, trig_(theta), solution_.fixed,
                                        solution_.corrected_phase_cycles)) {
     fixed = load_fixes(gps, bias);
     solved = fixed >= std::max(needed, 2) && solve(gps, bias, theta);
   }
   if (!solved || fixed < std::max(needed, 2)) return cold_start(gps, bias, theta);
-  if (resolver_.fix_new(gps, models_, solution_.line_bias_cycles, theta, solution_.fixed)) {
+  if (resolver_.fix_new(gps, models_, solution_.line_bias_cycles, trig_(theta), solution_.fixed)) {
     load_fixes(gps, bias);
     solved = solve(gps, bias, theta);
   }

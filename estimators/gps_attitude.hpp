@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "estimators/ambiguity_resolver.hpp"
+#include "estimators/attitude_trig.hpp"
 #include "estimators/enum_names.hpp"
 #include "estimators/multipath_table.hpp"
 #include "estimators/snr_compensation.hpp"
@@ -188,6 +189,7 @@ class GpsAttitudeSolver {
   Eigen::Matrix3d tilt_;     // body_from_table
   std::array<PhaseModel, kMaxTrackedSatellites> models_{};  // this epoch's, index for index
   AmbiguityResolver resolver_;
+  AttitudeTrig trig_;  // cos θ, sin θ of the last attitude they were taken at
   GpsAttitudeSolution solution_;
   bool have_theta_ = false;
   double last_theta_ = 0.0;

@@ -12,25 +12,31 @@
 
 namespace gpsatt {
 
+PlaneAtAntennas plane_at_antennas(const PlaneReflector& plane, const Eigen::Vector3d& antenna_1,
+                                  const Eigen::Vector3d& antenna_2) {
+  PlaneAtAntennas at;
+  at.axis_v = plane.normal.cross(plane.axis_u);
+  for (std::size_t a = 0; a < 2; ++a) {
+    at.offset[a] = (a == 0 ? antenna_1 : antenna_2) - plane.center;
+    at.height[a] = at.offset[a].dot(plane.normal);
+  }
+  return at;
+}
+
 std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
-                                              const Eigen::Vector3d& antenna_1,
-                                              const Eigen::Vector3d& antenna_2,
-                                              const Eigen::Vector3d& s) {
+                                              const PlaneAtAntennas& at, const Eigen::Vector3d& s) {
   std::array<ReflectedRay, 2> rays{};
   const double ns = plane.normal.dot(s);
   if (ns <= 0.0) return rays;
-  // What does not depend on the antenna: the arrival direction and the plane's axes.
+  // What does not depend on the antenna: the arrival direction.
   const Eigen::Vector3d arrival = s - 2.0 * ns * plane.normal;
-  const Eigen::Vector3d axis_v = plane.normal.cross(plane.axis_u);
   const Eigen::Vector3d step = arrival / ns;
   for (std::size_t a = 0; a < 2; ++a) {
-    const Eigen::Vector3d& antenna = a == 0 ? antenna_1 : antenna_2;
-    const Eigen::Vector3d offset = antenna - plane.center;
-    const double height = offset.dot(plane.normal);
+    const double height = at.height[a];
     if (height <= 0.0) continue;
-    const Eigen::Vector3d specular = offset + height * step;
+    const Eigen::Vector3d specular = at.offset[a] + height * step;
     if (std::abs(specular.dot(plane.axis_u)) > plane.half_u_m ||
-        std::abs(specular.dot(axis_v)) > plane.half_v_m) {
+        std::abs(specular.dot(at.axis_v)) > plane.half_v_m) {
       continue;
     }
     rays[a].exists = true;
@@ -40,21 +46,38 @@ std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
   return rays;
 }
 
+std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
+                                              const Eigen::Vector3d& antenna_1,
+                                              const Eigen::Vector3d& antenna_2,
+                                              const Eigen::Vector3d& s) {
+  return plane_reflections(plane, plane_at_antennas(plane, antenna_1, antenna_2), s);
+}
+
 ReflectedRay plane_reflection(const PlaneReflector& plane, const Eigen::Vector3d& antenna,
                               const Eigen::Vector3d& s) {
   return plane_reflections(plane, antenna, antenna, s)[0];
 }
 
+PointAtAntenna point_at_antenna(const PointScatterer& point, const Eigen::Vector3d& antenna) {
+  PointAtAntenna at;
+  at.to_point = point.position - antenna;
+  at.distance = at.to_point.norm();
+  if (!(at.distance <= 0.0)) at.arrival = at.to_point / at.distance;
+  return at;
+}
+
+ReflectedRay point_scattering(const PointAtAntenna& at, const Eigen::Vector3d& s) {
+  ReflectedRay ray;
+  if (at.distance <= 0.0) return ray;
+  ray.exists = true;
+  ray.extra_path_m = at.distance - at.to_point.dot(s);
+  ray.arrival = at.arrival;
+  return ray;
+}
+
 ReflectedRay point_scattering(const PointScatterer& point, const Eigen::Vector3d& antenna,
                               const Eigen::Vector3d& s) {
-  ReflectedRay ray;
-  const Eigen::Vector3d to_point = point.position - antenna;
-  const double distance = to_point.norm();
-  if (distance <= 0.0) return ray;
-  ray.exists = true;
-  ray.extra_path_m = distance - to_point.dot(s);
-  ray.arrival = to_point / distance;
-  return ray;
+  return point_scattering(point_at_antenna(point, antenna), s);
 }
 
 double RecordedStream::at(double t) const {

@@ -66,6 +66,28 @@ std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
 ReflectedRay point_scattering(const PointScatterer& point, const Eigen::Vector3d& antenna,
                               const Eigen::Vector3d& line_of_sight);
 
+// What of a reflector's geometry does not depend on the line of sight, for antennas where they
+// are: computed once where the antennas do not move in the reflector's frame (a body-frame
+// reflector) and once an epoch otherwise, instead of for every satellite. The functions above
+// are these two steps; the values are the same to the bit.
+struct PlaneAtAntennas {
+  Eigen::Vector3d axis_v = Eigen::Vector3d::UnitY();  // n × u
+  std::array<Eigen::Vector3d, 2> offset{};            // antenna − centre
+  std::array<double, 2> height{};                     // offset · n
+};
+PlaneAtAntennas plane_at_antennas(const PlaneReflector& plane, const Eigen::Vector3d& antenna_1,
+                                  const Eigen::Vector3d& antenna_2);
+std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
+                                              const PlaneAtAntennas& at,
+                                              const Eigen::Vector3d& line_of_sight);
+struct PointAtAntenna {
+  Eigen::Vector3d to_point = Eigen::Vector3d::Zero();  // p − r
+  double distance = 0.0;                               // |p − r|; no ray where it is 0
+  Eigen::Vector3d arrival = Eigen::Vector3d::Zero();   // (p − r) / |p − r|
+};
+PointAtAntenna point_at_antenna(const PointScatterer& point, const Eigen::Vector3d& antenna);
+ReflectedRay point_scattering(const PointAtAntenna& at, const Eigen::Vector3d& line_of_sight);
+
 // The composite of the direct signal and the reflections at each antenna, z_a = 1 + Σ α e^{jβ}:
 // the differential phase error ψ1 − ψ2 = arg(z1 z̄2) (one arctangent in place of two; equal
 // to arg z1 − arg z2 while |ψ1 − ψ2| < π, which holds whenever the coefficients sum below 1)

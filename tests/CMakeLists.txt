@@ -22,6 +22,7 @@ target_compile_definitions(test_models PRIVATE GPSATT_TEST_DATA="${PROJECT_SOURC
 add_executable(test_estimators
   estimators/test_ambiguity_resolver.cpp
   estimators/test_attitude_feedback.cpp
+  estimators/test_attitude_trig.cpp
   estimators/test_attitude_filters.cpp
   estimators/test_riccati.cpp
   estimators/test_gps_attitude.cpp

@@ -74,6 +74,13 @@ GpsReceiverModel::GpsReceiverModel(const Almanac& almanac, int start_week, doubl
   } else {
     platform_rate_bound_ = 2.0 * gps_speed / std::max(gps_radius - kWgs84A - 1e5, 1e6);
   }
+  plane_geometry_.resize(multipath.planes.size());
+  point_geometry_.resize(multipath.points.size());
+  for (const PlaneReflector& p : multipath.planes)
+    site_reflectors_ |= p.frame == ReflectorFrame::site;
+  for (const PointScatterer& p : multipath.points)
+    site_reflectors_ |= p.frame == ReflectorFrame::site;
+  reflector_geometry(antennas.position_body, true);
   for (Channel& c : channels_) {
     c.phase_ar1 = std::vector<Ar1Process>(multipath.phase_ar1.begin(), multipath.phase_ar1.end());
   }
@@ -95,8 +102,21 @@ PlatformState GpsReceiverModel::platform_state(double t_s) const {
   return platform_.kind == PlatformParams::Kind::leo ? leo_orbit_.state(t_s) : ground_state_;
 }
 
+void GpsReceiverModel::reflector_geometry(const std::array<Eigen::Vector3d, 2>& antenna,
+                                          bool body_frame) {
+  const ReflectorFrame frame = body_frame ? ReflectorFrame::body : ReflectorFrame::site;
+  for (std::size_t i = 0; i < multipath_.planes.size(); ++i) {
+    const PlaneReflector& plane = multipath_.planes[i];
+    if (plane.frame == frame) plane_geometry_[i] = plane_at_antennas(plane, antenna[0], antenna[1]);
+  }
+  for (std::size_t i = 0; i < multipath_.points.size(); ++i) {
+    const PointScatterer& point = multipath_.points[i];
+    if (point.frame != frame) continue;
+    for (std::size_t a = 0; a < 2; ++a) point_geometry_[i][a] = point_at_antenna(point, antenna[a]);
+  }
+}
+
 void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_reference,
-                                          const std::array<Eigen::Vector3d, 2>& antenna_site,
                                           const Eigen::Vector3d& s_reference,
                                           const Eigen::Vector3d& s_body,
                                           double& differential_cycles, std::array<double, 2>& power,
@@ -130,12 +150,11 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
                 ray[0].exists && ray[1].exists ? 0.5 * (beta_cycles[0] + beta_cycles[1])
                                                : beta_cycles[ray[0].exists ? 0 : 1]};
   };
-  for (const PlaneReflector& plane : multipath_.planes) {
+  for (std::size_t i = 0; i < multipath_.planes.size(); ++i) {
+    const PlaneReflector& plane = multipath_.planes[i];
     const bool site = plane.frame == ReflectorFrame::site;
-    const Eigen::Vector3d& s = site ? s_reference : s_body;
     const std::array<ReflectedRay, 2> ray =
-        site ? plane_reflections(plane, antenna_site[0], antenna_site[1], s)
-             : plane_reflections(plane, antennas_.position_body[0], antennas_.position_body[1], s);
+        plane_reflections(plane, plane_geometry_[i], site ? s_reference : s_body);
     // Both antennas see the reflection arrive from the same direction s − 2(n·s)n, so with
     // the same gain; with the same height over the plane (a plane parallel to the baseline),
     // the same phasor.
@@ -162,14 +181,14 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
     consider(alpha, ray, beta);
     ++index;
   }
-  for (const PointScatterer& point : multipath_.points) {
+  for (std::size_t i = 0; i < multipath_.points.size(); ++i) {
+    const PointScatterer& point = multipath_.points[i];
     const bool site = point.frame == ReflectorFrame::site;
     std::array<ReflectedRay, 2> ray;
     std::array<double, 2> beta{};
     double alpha = 0.0;
     for (std::size_t a = 0; a < 2; ++a) {
-      ray[a] = point_scattering(point, site ? antenna_site[a] : antennas_.position_body[a],
-                                site ? s_reference : s_body);
+      ray[a] = point_scattering(point_geometry_[i][a], site ? s_reference : s_body);
       if (!ray[a].exists) continue;
       alpha = point.coefficient * relative_gain(ray[a], site);
       beta[a] = cycles(point.phase_rad, ray[a]);
@@ -214,6 +233,7 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
   const std::array<Eigen::Vector3d, 2> antenna_site = {
       Eigen::Vector3d(origin + c_br.transpose() * antennas_.position_body[0]),
       Eigen::Vector3d(origin + c_br.transpose() * antennas_.position_body[1])};
+  if (site_reflectors_) reflector_geometry(antenna_site, false);
   const double noise_cycles = receiver_.phase_noise_std_m / kL1WavelengthM;
   const double bias_cycles = antennas_.line_bias_m / kL1WavelengthM;
   const double sin_mask = sin_mask_;
@@ -329,7 +349,7 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     std::array<double, 2> power = {1.0, 1.0};  // the composite's power over the direct's
     Dominant dominant;
     if (!multipath_.planes.empty() || !multipath_.points.empty()) {
-      physical_multipath(c_br, antenna_site, s_ref, s_body, multipath_cycles, power, dominant);
+      physical_multipath(c_br, s_ref, s_body, multipath_cycles, power, dominant);
     }
     // The dominant reflection's fringe rate, from its phase one epoch earlier.
     double fringe_rate = std::numeric_limits<double>::quiet_NaN();

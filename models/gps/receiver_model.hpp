@@ -114,8 +114,8 @@ class GpsReceiverModel {
   };
 
   // Differential multipath phase (cycles) and power factors |1 + Σ|² at the two antennas.
+  // The reflectors' geometry at the antennas must be this epoch's (reflector_geometry()).
   void physical_multipath(const Eigen::Matrix3d& body_from_reference,
-                          const std::array<Eigen::Vector3d, 2>& antenna_site,
                           const Eigen::Vector3d& s_reference, const Eigen::Vector3d& s_body,
                           double& differential_cycles, std::array<double, 2>& power,
                           Dominant& dominant) const;
@@ -153,6 +153,13 @@ class GpsReceiverModel {
   double previous_t_s_ = 0.0;
   double previous_theta_rad_ = 0.0;
   std::vector<double> visible_again_at_travel_rad_;
+  // Each reflector's geometry at the antennas, what does not depend on the line of sight
+  // (multipath.hpp), index for index with multipath_'s planes and points: a body-frame
+  // reflector's from the start, a site-frame one's set each epoch (reflector_geometry()).
+  void reflector_geometry(const std::array<Eigen::Vector3d, 2>& antenna_site, bool body_frame);
+  std::vector<PlaneAtAntennas> plane_geometry_;
+  std::vector<std::array<PointAtAntenna, 2>> point_geometry_;
+  bool site_reflectors_ = false;
 };
 
 }  // namespace gpsatt

@@ -20,6 +20,9 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr int kSatellites = 7;
 constexpr double kTheta = 0.3;  // rad
 constexpr double kBias = 0.1;   // cycles
+
+// The attitude as the resolver's checks take it, by its cosine and sine.
+gpsatt::SinCos trig(double theta) { return {std::sin(theta), std::cos(theta)}; }
 // The integers the phases are built with, per observation.
 constexpr std::array<std::int64_t, kSatellites> kIntegers = {-2, 0, 3, 1, -1, 5, 2};
 
@@ -127,7 +130,7 @@ TEST_CASE("a slip beyond the threshold loses its fix, a residual within it keeps
   sky.gps.observations[4].differential_phase_cycles += 0.2;
   const Loaded before(resolver, sky.gps);
   REQUIRE(before.count == kSatellites);
-  CHECK(resolver.forget_slips(sky.gps, sky.models, kTheta, before.fixed, before.phase));
+  CHECK(resolver.forget_slips(sky.gps, sky.models, trig(kTheta), before.fixed, before.phase));
   const Loaded after(resolver, sky.gps);
   CHECK(after.count == kSatellites - 1);
   CHECK_FALSE(after.fixed[2]);
@@ -135,7 +138,7 @@ TEST_CASE("a slip beyond the threshold loses its fix, a residual within it keeps
   CHECK(after.fixed[4]);
   CHECK(after.integer[4] == kIntegers[4]);
   // Nothing left beyond the threshold: nothing lost.
-  CHECK_FALSE(resolver.forget_slips(sky.gps, sky.models, kTheta, after.fixed, after.phase));
+  CHECK_FALSE(resolver.forget_slips(sky.gps, sky.models, trig(kTheta), after.fixed, after.phase));
 }
 
 TEST_CASE("against the previous attitude, a change common to all is no slip, a lone jump is") {
@@ -147,12 +150,12 @@ TEST_CASE("against the previous attitude, a change common to all is no slip, a l
   for (int j = 0; j < kSatellites; ++j)
     sky.gps.observations[static_cast<std::size_t>(j)].differential_phase_cycles += 0.4;
   const Loaded before(resolver, sky.gps);
-  CHECK(resolver.forget_jumps(sky.gps, sky.models, kTheta, before.fixed, before.phase));
+  CHECK(resolver.forget_jumps(sky.gps, sky.models, trig(kTheta), before.fixed, before.phase));
   const Loaded after(resolver, sky.gps);
   CHECK(after.count == kSatellites - 1);
   CHECK_FALSE(after.fixed[5]);
   AmbiguityResolver plain = fixed_resolver();
-  CHECK(plain.forget_slips(sky.gps, sky.models, kTheta, before.fixed, before.phase));
+  CHECK(plain.forget_slips(sky.gps, sky.models, trig(kTheta), before.fixed, before.phase));
   CHECK(Loaded(plain, sky.gps).count == 0);
 }
 
@@ -163,7 +166,7 @@ TEST_CASE("a new satellite is fixed to the nearest integer only when it fits the
   Sky sky(kTheta, 1, 0.1);
   sky.gps.observations[3].differential_phase_cycles += 0.3;
   const PerObservation<bool> none{};
-  CHECK(resolver.fix_new(sky.gps, sky.models, kBias, kTheta, none));
+  CHECK(resolver.fix_new(sky.gps, sky.models, kBias, trig(kTheta), none));
   const Loaded loaded(resolver, sky.gps);
   CHECK(loaded.count == kSatellites - 1);
   CHECK(loaded.fixed[1]);
@@ -171,7 +174,7 @@ TEST_CASE("a new satellite is fixed to the nearest integer only when it fits the
   CHECK_FALSE(loaded.fixed[3]);
   CHECK(loaded.integer[6] == kIntegers[6]);
   // Fixed observations are left as they are: nothing new to add.
-  CHECK_FALSE(resolver.fix_new(sky.gps, sky.models, kBias, kTheta, loaded.fixed));
+  CHECK_FALSE(resolver.fix_new(sky.gps, sky.models, kBias, trig(kTheta), loaded.fixed));
 }
 
 TEST_CASE("a fix lasts its pass: a new pass or a satellite lost has none") {
