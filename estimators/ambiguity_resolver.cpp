@@ -63,8 +63,10 @@ bool AmbiguityResolver::forget_beyond(const GpsMeasurements& gps,
                                       bool less_median) {
   const int n = gps.count;
   const double c = attitude.cos, s = attitude.sin;
-  PerObservation<double> r{};
-  PerObservation<double> sorted{};
+  // Uninitialised on purpose (zeroing them was a tenth of the check's time): r is read only
+  // where fixed, where it is written first, and sorted only in [0, m).
+  PerObservation<double> r;
+  PerObservation<double> sorted;
   int m = 0;
   for (int j = 0; j < n; ++j) {
     const auto jj = static_cast<std::size_t>(j);

@@ -17,8 +17,10 @@ PlaneAtAntennas plane_at_antennas(const PlaneReflector& plane, const Eigen::Vect
   PlaneAtAntennas at;
   at.axis_v = plane.normal.cross(plane.axis_u);
   for (std::size_t a = 0; a < 2; ++a) {
-    at.offset[a] = (a == 0 ? antenna_1 : antenna_2) - plane.center;
-    at.height[a] = at.offset[a].dot(plane.normal);
+    const Eigen::Vector3d offset = (a == 0 ? antenna_1 : antenna_2) - plane.center;
+    at.height[a] = offset.dot(plane.normal);
+    at.along_u[a] = offset.dot(plane.axis_u);
+    at.along_v[a] = offset.dot(at.axis_v);
   }
   return at;
 }
@@ -28,15 +30,16 @@ std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
   std::array<ReflectedRay, 2> rays{};
   const double ns = plane.normal.dot(s);
   if (ns <= 0.0) return rays;
-  // What does not depend on the antenna: the arrival direction.
+  // What does not depend on the antenna: the arrival direction and its parts along the axes.
   const Eigen::Vector3d arrival = s - 2.0 * ns * plane.normal;
-  const Eigen::Vector3d step = arrival / ns;
+  const double arrival_u = arrival.dot(plane.axis_u), arrival_v = arrival.dot(at.axis_v);
   for (std::size_t a = 0; a < 2; ++a) {
     const double height = at.height[a];
     if (height <= 0.0) continue;
-    const Eigen::Vector3d specular = at.offset[a] + height * step;
-    if (std::abs(specular.dot(plane.axis_u)) > plane.half_u_m ||
-        std::abs(specular.dot(at.axis_v)) > plane.half_v_m) {
+    // The specular point, offset + (h / n·s) s_r from the centre, within the rectangle: its
+    // coordinates along u and v times n·s (> 0), so without a division.
+    if (std::abs(at.along_u[a] * ns + height * arrival_u) > plane.half_u_m * ns ||
+        std::abs(at.along_v[a] * ns + height * arrival_v) > plane.half_v_m * ns) {
       continue;
     }
     rays[a].exists = true;

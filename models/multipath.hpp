@@ -69,11 +69,11 @@ ReflectedRay point_scattering(const PointScatterer& point, const Eigen::Vector3d
 // What of a reflector's geometry does not depend on the line of sight, for antennas where they
 // are: computed once where the antennas do not move in the reflector's frame (a body-frame
 // reflector) and once an epoch otherwise, instead of for every satellite. The functions above
-// are these two steps; the values are the same to the bit.
+// are these two steps.
 struct PlaneAtAntennas {
   Eigen::Vector3d axis_v = Eigen::Vector3d::UnitY();  // n × u
-  std::array<Eigen::Vector3d, 2> offset{};            // antenna − centre
-  std::array<double, 2> height{};                     // offset · n
+  std::array<double, 2> height{};                     // (antenna − centre) · n
+  std::array<double, 2> along_u{}, along_v{};         // (antenna − centre) · u, · v
 };
 PlaneAtAntennas plane_at_antennas(const PlaneReflector& plane, const Eigen::Vector3d& antenna_1,
                                   const Eigen::Vector3d& antenna_2);

@@ -143,9 +143,10 @@ void GpsReceiverModel::physical_multipath(const Eigen::Matrix3d& body_from_refer
   dominant = Dominant{};
   int index = 0;
   // The strongest reflection so far, with its phase averaged over the antennas that see it.
+  const bool track = receiver_.dominant_reflection;
   const auto consider = [&](double alpha, const std::array<ReflectedRay, 2>& ray,
                             const std::array<double, 2>& beta_cycles) {
-    if (alpha <= dominant.coefficient || !(ray[0].exists || ray[1].exists)) return;
+    if (!track || alpha <= dominant.coefficient || !(ray[0].exists || ray[1].exists)) return;
     dominant = {index, alpha,
                 ray[0].exists && ray[1].exists ? 0.5 * (beta_cycles[0] + beta_cycles[1])
                                                : beta_cycles[ray[0].exists ? 0 : 1]};
@@ -285,8 +286,7 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
   }
 
   int count = 0;
-  int used_channels = 0;
-  for (const Channel& c : channels_) used_channels += c.tracked ? 1 : 0;
+  int used_channels = tracked_channels_;
   for (std::size_t i = 0; i < orbits_.size(); ++i) {
     GpsSatelliteOrbit& orbit = orbits_[i];
     Channel& channel = channels_[static_cast<std::size_t>(orbit.prn())];
@@ -414,6 +414,7 @@ void GpsReceiverModel::measure(double t_s, double theta_rad, GpsMeasurements& ou
     }
     ++count;
   }
+  tracked_channels_ = used_channels;
   out.count = count;
   truth.count = count;
 }

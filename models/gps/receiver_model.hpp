@@ -46,6 +46,10 @@ struct ReceiverModelParams {
   // Shared: one receiver clock (it cancels in the differential phase); separate: two, and the
   // differential phase carries their difference.
   ReceiverClockParams clock;
+  // The truth's dominant reflection of each satellite (its coefficient and fringe rate, what
+  // the SNR technique's fitted k is checked against): computed only when asked (a run sets it
+  // when the SNR compensation is on); else the truth holds a coefficient 0 and a NaN rate.
+  bool dominant_reflection = false;
   // Skip satellites that cannot yet be visible (a speed-up that changes no output; tests
   // compare both ways).
   bool schedule_visibility = true;
@@ -132,6 +136,7 @@ class GpsReceiverModel {
   ReceiverModelParams receiver_;
   Eigen::Vector3d baseline_body_;
   std::array<Channel, 33> channels_;  // by PRN
+  int tracked_channels_ = 0;          // of them tracked
   std::vector<Ar1Process> attitude_ar1_;
   RandomStream noise_stream_;
   std::array<RandomStream, 2> cn0_streams_;

@@ -59,6 +59,8 @@ LoopResult run_closed_loop(const Scenario& scenario, std::uint64_t run_index,
     // The undifferenced observables only when a run writes them (their cost, their streams).
     ReceiverModelParams receiver = g.receiver;
     receiver.undifferenced = scenario.output.rinex;
+    // The truth's dominant reflections only for the SNR compensation's check of k.
+    receiver.dominant_reflection = g.software.snr.enabled;
     gps_receiver.emplace(g.almanac, g.start_week, g.start_tow_s, g.platform, g.antennas, g.mount,
                          g.multipath, receiver, streams);
   }
