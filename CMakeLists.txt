@@ -26,6 +26,23 @@ if(GPSATT_SANITIZE)
   endif()
 endif()
 
+# SSE4.1 where the machine that builds has it (x86-64 since 2008-2011): std::nearbyint, floor,
+# ceil and trunc become one instruction (roundsd) instead of a call into libm, of which the GPS
+# epoch makes some forty (the phasors' reduction in cycles, the C/N0 resolution, the fringe
+# turns), and a call makes the compiler spill registers around it. IEEE rounding either way:
+# the outputs are the same bits (compared file for file). -DGPSATT_SSE41=OFF for a binary meant
+# for older machines.
+include(CheckCXXSourceRuns)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"sse4.1\") ? 0 : 1; }"
+                        GPSATT_BUILD_MACHINE_HAS_SSE41)
+endif()
+option(GPSATT_SSE41 "Compile for SSE4.1 (on by default where the build machine has it)"
+       ${GPSATT_BUILD_MACHINE_HAS_SSE41})
+if(GPSATT_SSE41)
+  add_compile_options(-msse4.1)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunnonlinsolfixedpoint
              sunlinsoldense sunmatrixdense)
