@@ -141,6 +141,7 @@ add_library(gpsatt_sim STATIC
   sim/engine/closed_loop.cpp
   sim/engine/filter_scores.cpp
   sim/engine/integrators.cpp
+  sim/engine/serial_vector_ops.cpp
   sim/engine/run.cpp
   sim/engine/run_csv.cpp
   sim/engine/run_rinex.cpp

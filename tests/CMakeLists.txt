@@ -49,6 +49,7 @@ add_executable(test_sim
   sim/test_scenario_aliases.cpp
   sim/test_scenario_loader.cpp
   sim/test_scenarios.cpp
+  sim/test_serial_vector_ops.cpp
   sim/test_snr_loop.cpp
   sim/test_snr_reflector_loop.cpp
   sim/test_statistics.cpp)

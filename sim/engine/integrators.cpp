@@ -14,6 +14,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include "sim/engine/serial_vector_ops.hpp"
 #include "sim/engine/sundials_handles.hpp"
 
 namespace gpsatt {
@@ -144,6 +145,7 @@ class CvodePropagator final : public SundialsPropagator {
         sample_time_s_(to_seconds(sample_time_ns)) {
     const bool adams = config.method == IntegratorConfig::Method::adams;
     y_.reset(N_VNew_Serial(2, context_));
+    if (y_) use_project_serial_ops(y_.get());  // before the integrator clones it
     memory_.reset(CVodeCreate(adams ? CV_ADAMS : CV_BDF, context_));
     if (!y_ || !memory_) throw std::runtime_error("CVODE: out of memory");
     N_VConst(0.0, y_.get());
@@ -333,6 +335,7 @@ class ErkPropagator final : public SundialsPropagator {
   ErkPropagator(const IntegratorConfig& config, const SingleAxisPlant& plant)
       : SundialsPropagator(plant), steps_per_sample_(config.erk_steps_per_sample) {
     y_.reset(N_VNew_Serial(2, context_));
+    if (y_) use_project_serial_ops(y_.get());  // before the integrator clones it
     N_VConst(0.0, y_.get());
     memory_.reset(ERKStepCreate(rhs, 0.0, y_.get(), context_));
     if (!y_ || !memory_) throw std::runtime_error("ARKODE: out of memory");
