@@ -31,9 +31,11 @@ endif()
 # epoch makes some forty (the phasors' reduction in cycles, the C/N0 resolution, the fringe
 # turns), and a call makes the compiler spill registers around it. IEEE rounding either way:
 # the outputs are the same bits (compared file for file). -DGPSATT_SSE41=OFF for a binary meant
-# for older machines.
+# for other machines (a package, a container image), and for cross builds it is off unless
+# asked for.
 include(CheckCXXSourceRuns)
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+if(NOT DEFINED GPSATT_SSE41 AND NOT CMAKE_CROSSCOMPILING
+   AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"sse4.1\") ? 0 : 1; }"
                         GPSATT_BUILD_MACHINE_HAS_SSE41)
 endif()

@@ -37,7 +37,9 @@ std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
     const double height = at.height[a];
     if (height <= 0.0) continue;
     // The specular point, offset + (h / n·s) s_r from the centre, within the rectangle: its
-    // coordinates along u and v times n·s (> 0), so without a division.
+    // coordinates along u and v times n·s (> 0), so without a division. (Rounded otherwise than
+    // the division, the decision can differ within a few ulp of an edge; the runs compared
+    // file for file gave the same bytes.)
     if (std::abs(at.along_u[a] * ns + height * arrival_u) > plane.half_u_m * ns ||
         std::abs(at.along_v[a] * ns + height * arrival_v) > plane.half_v_m * ns) {
       continue;

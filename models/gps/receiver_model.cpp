@@ -102,17 +102,19 @@ PlatformState GpsReceiverModel::platform_state(double t_s) const {
   return platform_.kind == PlatformParams::Kind::leo ? leo_orbit_.state(t_s) : ground_state_;
 }
 
-void GpsReceiverModel::reflector_geometry(const std::array<Eigen::Vector3d, 2>& antenna,
+void GpsReceiverModel::reflector_geometry(const std::array<Eigen::Vector3d, 2>& antennas,
                                           bool body_frame) {
   const ReflectorFrame frame = body_frame ? ReflectorFrame::body : ReflectorFrame::site;
   for (std::size_t i = 0; i < multipath_.planes.size(); ++i) {
     const PlaneReflector& plane = multipath_.planes[i];
-    if (plane.frame == frame) plane_geometry_[i] = plane_at_antennas(plane, antenna[0], antenna[1]);
+    if (plane.frame == frame)
+      plane_geometry_[i] = plane_at_antennas(plane, antennas[0], antennas[1]);
   }
   for (std::size_t i = 0; i < multipath_.points.size(); ++i) {
     const PointScatterer& point = multipath_.points[i];
     if (point.frame != frame) continue;
-    for (std::size_t a = 0; a < 2; ++a) point_geometry_[i][a] = point_at_antenna(point, antenna[a]);
+    for (std::size_t a = 0; a < 2; ++a)
+      point_geometry_[i][a] = point_at_antenna(point, antennas[a]);
   }
 }
 

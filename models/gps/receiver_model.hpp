@@ -161,7 +161,8 @@ class GpsReceiverModel {
   // Each reflector's geometry at the antennas, what does not depend on the line of sight
   // (multipath.hpp), index for index with multipath_'s planes and points: a body-frame
   // reflector's from the start, a site-frame one's set each epoch (reflector_geometry()).
-  void reflector_geometry(const std::array<Eigen::Vector3d, 2>& antenna_site, bool body_frame);
+  // antennas: in the body frame for the body-frame reflectors, in the site frame for the others.
+  void reflector_geometry(const std::array<Eigen::Vector3d, 2>& antennas, bool body_frame);
   std::vector<PlaneAtAntennas> plane_geometry_;
   std::vector<std::array<PointAtAntenna, 2>> point_geometry_;
   bool site_reflectors_ = false;
