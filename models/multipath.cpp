@@ -51,16 +51,9 @@ std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
   return rays;
 }
 
-std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
-                                              const Eigen::Vector3d& antenna_1,
-                                              const Eigen::Vector3d& antenna_2,
-                                              const Eigen::Vector3d& s) {
-  return plane_reflections(plane, plane_at_antennas(plane, antenna_1, antenna_2), s);
-}
-
 ReflectedRay plane_reflection(const PlaneReflector& plane, const Eigen::Vector3d& antenna,
                               const Eigen::Vector3d& s) {
-  return plane_reflections(plane, antenna, antenna, s)[0];
+  return plane_reflections(plane, plane_at_antennas(plane, antenna, antenna), s)[0];
 }
 
 PointAtAntenna point_at_antenna(const PointScatterer& point, const Eigen::Vector3d& antenna) {

@@ -57,19 +57,14 @@ struct ReflectedRay {
 // rectangle; s_r = s − 2 (s·n) n.
 ReflectedRay plane_reflection(const PlaneReflector& plane, const Eigen::Vector3d& antenna,
                               const Eigen::Vector3d& line_of_sight);
-// The same at two antennas at once (what does not depend on the antenna computed once).
-std::array<ReflectedRay, 2> plane_reflections(const PlaneReflector& plane,
-                                              const Eigen::Vector3d& antenna_1,
-                                              const Eigen::Vector3d& antenna_2,
-                                              const Eigen::Vector3d& line_of_sight);
 // δ = |p − r| − (r − p)·s, arriving from r.
 ReflectedRay point_scattering(const PointScatterer& point, const Eigen::Vector3d& antenna,
                               const Eigen::Vector3d& line_of_sight);
 
 // What of a reflector's geometry does not depend on the line of sight, for antennas where they
 // are: computed once where the antennas do not move in the reflector's frame (a body-frame
-// reflector) and once an epoch otherwise, instead of for every satellite. The functions above
-// are these two steps.
+// reflector) and once an epoch otherwise, instead of for every satellite; both antennas' rays
+// from a plane share its arrival direction. The functions above are these two steps.
 struct PlaneAtAntennas {
   Eigen::Vector3d axis_v = Eigen::Vector3d::UnitY();  // n × u
   std::array<double, 2> height{};                     // (antenna − centre) · n
