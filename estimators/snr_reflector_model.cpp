@@ -114,11 +114,12 @@ void spread(std::size_t end, int most, std::vector<std::size_t>& out) {
 }
 
 // One sample's separable phasors, times its residual, added to the first `slabs` x-slabs of an
-// n³ cube. The loop over z is the vectorised one; it is cloned for AVX2 where the processor has
-// it. Each lane does the same operations as the scalar code and nothing is contracted into FMA
-// (AVX2 does not bring FMA, and the build compiles with -ffp-contract=off), so both clones give
-// the same bits.
-__attribute__((target_clones("avx2", "default"))) void add_to_cube(
+// n³ cube. The loop over z is the vectorised one; it is cloned for AVX-512 and AVX2 where the
+// processor has them (AVX-512 0.97 times the AVX2 clone's time on the day's benchmark, a Zen 4
+// running 512-bit operations in two halves). Each lane does the same operations as the scalar
+// code and nothing is contracted into FMA (neither clone brings FMA, and the build compiles with
+// -ffp-contract=off), so every clone gives the same bits.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void add_to_cube(
     const float* __restrict xr, const float* __restrict xi, const float* __restrict yr,
     const float* __restrict yi, const float* __restrict zr, const float* __restrict zi, float scale,
     std::size_t slabs, std::size_t n, float* __restrict grid_re, float* __restrict grid_im) {
@@ -138,19 +139,64 @@ __attribute__((target_clones("avx2", "default"))) void add_to_cube(
 
 }  // namespace
 
-std::array<std::complex<double>, 2> ReflectorGeometry::bases(const Eigen::Vector3d& s, double gamma,
-                                                             double point_weight) const {
-  if (!valid) return {};
+bool ReflectorGeometry::arguments(const Eigen::Vector3d& s, double gamma, double point_weight,
+                                  std::array<double, 2>& magnitude,
+                                  std::array<double, 2>& delta) const {
+  if (!valid) return false;
   if (kind == Reflector::Kind::point) {
-    return {phasor(gain_factor[0] * point_weight, distance[0] - q[0].dot(s)),
-            phasor(gain_factor[1] * point_weight, distance[1] - q[1].dot(s))};
+    for (std::size_t a = 0; a < 2; ++a) {
+      magnitude[a] = gain_factor[a] * point_weight;
+      delta[a] = distance[a] - q[a].dot(s);
+    }
+    return true;
   }
   const double ns = q[0].dot(s);  // q[1] is the same normal
-  if (ns <= 0.0) return {};
+  if (ns <= 0.0) return false;
   // The ray arrives from s − 2 (n·s) n: its elevation's sine less the satellite's is −2 (n·s) n_z,
   // the same at both antennas.
   const double gain = std::exp(-2.0 * gamma * ns * q[0].z());
-  return {phasor(gain, 2.0 * distance[0] * ns), phasor(gain, 2.0 * distance[1] * ns)};
+  for (std::size_t a = 0; a < 2; ++a) {
+    magnitude[a] = gain;
+    delta[a] = 2.0 * distance[a] * ns;
+  }
+  return true;
+}
+
+std::array<std::complex<double>, 2> ReflectorGeometry::bases(const Eigen::Vector3d& s, double gamma,
+                                                             double point_weight) const {
+  std::array<double, 2> magnitude{}, delta{};
+  if (!arguments(s, gamma, point_weight, magnitude, delta)) return {};
+  return {phasor(magnitude[0], delta[0]), phasor(magnitude[1], delta[1])};
+}
+
+namespace {
+// phasor() over arrays, cloned for the wider vectors where the processor has them (the same
+// operations in every lane: the same bits as one at a time).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void phasors(
+    const double* __restrict magnitude, const double* __restrict delta_m, double* __restrict cycles,
+    double* __restrict re, double* __restrict im, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) cycles[i] = delta_m[i] / kL1WavelengthM;
+  sincos_cycles(cycles, im, re, n);  // sin into im, cos into re
+  for (std::size_t i = 0; i < n; ++i) {
+    const double sin = im[i];
+    re[i] = magnitude[i] * re[i];
+    im[i] = -magnitude[i] * sin;
+  }
+}
+}  // namespace
+
+void BasisBatch::finish(std::size_t count, std::size_t reflectors) {
+  const std::size_t n = 2 * count * reflectors;
+  phasors(magnitude_.data(), delta_.data(), cycles_.data(), re_.data(), im_.data(), n);
+  for (std::size_t k = 0; k < count; ++k) {
+    for (std::size_t i = 0; i < reflectors; ++i) {
+      const std::size_t slot = k * reflectors + i;
+      bases_[k][i] =
+          ray_[slot] ? std::array<std::complex<double>, 2>{{{re_[2 * slot], im_[2 * slot]},
+                                                            {re_[2 * slot + 1], im_[2 * slot + 1]}}}
+                     : std::array<std::complex<double>, 2>{};
+    }
+  }
 }
 
 ReflectorModel::ReflectorModel(const Eigen::Vector3d& baseline_body, double gain_roll_off_db)
@@ -263,16 +309,12 @@ void ReflectorFitter::add(double t_s, int prn, std::uint32_t pass, const Eigen::
   ++a.count;
 }
 
-// One sample's bases, every reflector's at both antennas (a point's e^{−γ s_z} computed once).
-void ReflectorFitter::sample_bases(const std::vector<ReflectorGeometry>& geometry, const Sample& s,
-                                   Bases& b) const {
-  const double gamma = prototype_.gamma();
-  const bool any_point = std::any_of(geometry.begin(), geometry.end(), [](const auto& g) {
-    return g.kind == Reflector::Kind::point;
-  });
-  const double point_weight = any_point ? std::exp(-gamma * s.s.z()) : 0.0;
-  for (std::size_t i = 0; i < geometry.size(); ++i)
-    b[i] = geometry[i].bases(s.s, gamma, point_weight);
+// A chunk of samples' bases, every reflector's at both antennas (a point's e^{−γ s_z} computed
+// once a sample).
+void ReflectorFitter::sample_bases(const std::vector<ReflectorGeometry>& geometry,
+                                   std::size_t first, std::size_t count) const {
+  batch_.compute(geometry.data(), geometry.size(), prototype_.gamma(), count,
+                 [&](std::size_t k) -> const Eigen::Vector3d& { return ordered_[first + k].s; });
 }
 
 // One sample's regressor row for antenna a from its bases: per reflector (Re q, −Im q),
@@ -314,15 +356,17 @@ bool ReflectorFitter::solve(const std::vector<Reflector>& reflectors, std::size_
   geometry.reserve(reflectors.size());
   for (const Reflector& f : reflectors) geometry.push_back(prototype_.geometry(f));
   Eigen::VectorXd x(m);
-  Bases b{};
-  for (std::size_t k = begin; k < end; ++k) {
-    const Sample& s = ordered_[k];
-    sample_bases(geometry, s, b);
-    for (std::size_t a = 0; a < 2; ++a) {
-      regressors(b, geometry.size(), nullptr, a, s, x);
-      normal.selfadjointView<Eigen::Lower>().rankUpdate(x);
-      right += x * s.y[a];
-      yy += s.y[a] * s.y[a];
+  for (std::size_t first = begin; first < end; first += BasisBatch::kDirections) {
+    const std::size_t count = std::min(BasisBatch::kDirections, end - first);
+    sample_bases(geometry, first, count);
+    for (std::size_t k = 0; k < count; ++k) {
+      const Sample& s = ordered_[first + k];
+      for (std::size_t a = 0; a < 2; ++a) {
+        regressors(batch_[k], geometry.size(), nullptr, a, s, x);
+        normal.selfadjointView<Eigen::Lower>().rankUpdate(x);
+        right += x * s.y[a];
+        yy += s.y[a] * s.y[a];
+      }
     }
   }
   normal.triangularView<Eigen::Upper>() = normal.transpose();
@@ -359,21 +403,24 @@ bool ReflectorFitter::polish(std::vector<Reflector>& reflectors,
   for (const Reflector& f : reflectors) geometry.push_back(prototype_.geometry(f));
   Eigen::MatrixXd normal(m, m);
   Eigen::VectorXd right(m), x(m);
-  Bases b{};
   for (int iteration = 0; iteration < iterations; ++iteration) {
     normal.setZero();
     right.setZero();
-    for (std::size_t k = 0; k < end; ++k) {
-      const Sample& s = ordered_[k];
-      const double u = 1.0 - s.s.z();
-      sample_bases(geometry, s, b);
-      for (std::size_t a = 0; a < 2; ++a) {
-        const std::complex<double> z = regressors(b, geometry.size(), &reflectors, a, s, x);
-        if (!(std::norm(z) > 1e-6)) return false;
-        const double e =
-            s.y[a] - (trend[a](0) + u * (trend[a](1) + u * trend[a](2))) - std::log(std::abs(z));
-        normal.selfadjointView<Eigen::Lower>().rankUpdate(x);
-        right += x * e;
+    for (std::size_t first = 0; first < end; first += BasisBatch::kDirections) {
+      const std::size_t count = std::min(BasisBatch::kDirections, end - first);
+      sample_bases(geometry, first, count);
+      for (std::size_t k = 0; k < count; ++k) {
+        const Sample& s = ordered_[first + k];
+        const double u = 1.0 - s.s.z();
+        for (std::size_t a = 0; a < 2; ++a) {
+          const std::complex<double> z =
+              regressors(batch_[k], geometry.size(), &reflectors, a, s, x);
+          if (!(std::norm(z) > 1e-6)) return false;
+          const double e =
+              s.y[a] - (trend[a](0) + u * (trend[a](1) + u * trend[a](2))) - std::log(std::abs(z));
+          normal.selfadjointView<Eigen::Lower>().rankUpdate(x);
+          right += x * e;
+        }
       }
     }
     normal.triangularView<Eigen::Upper>() = normal.transpose();
@@ -397,25 +444,42 @@ namespace {
 struct Residuals {
   double left = 0.0, variance = 0.0;
 };
+// The samples are taken in chunks, each chunk's bases computed in one batch; the sums in the
+// samples' order.
 template <typename Visit>
-Residuals residuals(const ReflectorModel& model, Visit each) {
+Residuals residuals(const ReflectorModel& model, BasisBatch& batch, Visit each) {
   Residuals r;
-  each([&](const Eigen::Vector3d& s, const std::array<double, 2>& y) {
-    const auto w = model.reflections(s);
-    for (std::size_t a = 0; a < 2; ++a) {
-      const double d = y[a] - model.trend(a, s.z());
-      const double e = d - log_amplitude(w[a]);
-      r.variance += d * d;
-      r.left += e * e;
+  constexpr std::size_t chunk = BasisBatch::kDirections;
+  std::array<const Eigen::Vector3d*, chunk> s{};
+  std::array<const std::array<double, 2>*, chunk> y{};
+  std::array<std::array<std::complex<double>, 2>, chunk> w{};
+  std::size_t count = 0;
+  const auto flush = [&]() {
+    model.reflections(
+        count, [&](std::size_t k) -> const Eigen::Vector3d& { return *s[k]; }, batch, w.data());
+    for (std::size_t k = 0; k < count; ++k) {
+      for (std::size_t a = 0; a < 2; ++a) {
+        const double d = (*y[k])[a] - model.trend(a, s[k]->z());
+        const double e = d - log_amplitude(w[k][a]);
+        r.variance += d * d;
+        r.left += e * e;
+      }
     }
+    count = 0;
+  };
+  each([&](const Eigen::Vector3d& direction, const std::array<double, 2>& value) {
+    s[count] = &direction;
+    y[count] = &value;
+    if (++count == chunk) flush();
   });
+  flush();
   return r;
 }
 
 // 1 − Σ(y − trend − ln|1 + w|)² / Σ(y − trend)² over the samples `each` visits.
 template <typename Visit>
-double explained_share(const ReflectorModel& model, Visit each) {
-  const Residuals r = residuals(model, each);
+double explained_share(const ReflectorModel& model, BasisBatch& batch, Visit each) {
+  const Residuals r = residuals(model, batch, each);
   return r.variance > 0.0 ? 1.0 - r.left / r.variance : std::numeric_limits<double>::quiet_NaN();
 }
 
@@ -423,7 +487,7 @@ double explained_share(const ReflectorModel& model, Visit each) {
 
 double ReflectorFitter::sum_of_squares(const ReflectorModel& model, std::size_t begin,
                                        std::size_t end) const {
-  return residuals(model,
+  return residuals(model, batch_,
                    [&](const auto& add) {
                      for (std::size_t k = begin; k < end; ++k) add(ordered_[k].s, ordered_[k].y);
                    })
@@ -433,7 +497,7 @@ double ReflectorFitter::sum_of_squares(const ReflectorModel& model, std::size_t 
 double ReflectorFitter::explained_after(const ReflectorModel& model, double t_s,
                                         int* samples) const {
   int count = 0;
-  const double share = explained_share(model, [&](const auto& add) {
+  const double share = explained_share(model, batch_, [&](const auto& add) {
     for (std::size_t i = 0; i < ring_count_; ++i) {
       const Sample& s = ring_[(ring_start_ + i) % ring_.size()];
       if (!(s.t_s > t_s)) continue;
@@ -446,7 +510,7 @@ double ReflectorFitter::explained_after(const ReflectorModel& model, double t_s,
 }
 
 double ReflectorFitter::held_out_explained(const ReflectorModel& model) const {
-  return explained_share(model, [&](const auto& add) {
+  return explained_share(model, batch_, [&](const auto& add) {
     for (std::size_t k = holdout_begin_; k < holdout_end_; ++k) add(ordered_[k].s, ordered_[k].y);
   });
 }
@@ -670,12 +734,23 @@ void ReflectorFitter::refine(std::vector<Reflector>& reflectors, std::size_t ind
   Eigen::MatrixXd held_normal = Eigen::MatrixXd::Zero(h, h);
   Eigen::VectorXd held_right = Eigen::VectorXd::Zero(h);
   double yy = 0.0;
+  for (std::size_t k = 0; k < used; ++k)
+    point_weight_[k] = std::exp(-gamma * ordered_[refine_index_[k]].s.z());
+  const auto direction = [&](std::size_t k) -> const Eigen::Vector3d& {
+    return ordered_[refine_index_[k]].s;
+  };
   for (std::size_t k = 0; k < used; ++k) {
     const Sample& s = ordered_[refine_index_[k]];
-    point_weight_[k] = std::exp(-gamma * s.s.z());
     const double u = 1.0 - s.s.z();
+    const std::size_t chunk = k % BasisBatch::kDirections;
+    if (chunk == 0) {
+      batch_.compute(
+          others.data(), others.size(), gamma, std::min(BasisBatch::kDirections, used - k),
+          [&](std::size_t j) -> const Eigen::Vector3d& { return direction(k + j); },
+          [&](std::size_t j) { return point_weight_[k + j]; });
+    }
     for (std::size_t i = 0; i < others.size(); ++i) {
-      const auto b = others[i].bases(s.s, gamma, point_weight_[k]);
+      const auto& b = batch_[chunk][i];
       for (std::size_t a = 0; a < 2; ++a) {
         double* row = held_rows_.data() + (2 * k + a) * held;
         row[2 * i] = b[a].real();
@@ -711,7 +786,14 @@ void ReflectorFitter::refine(std::vector<Reflector>& reflectors, std::size_t ind
     double c00 = 0.0, c01 = 0.0, c11 = 0.0, r0 = 0.0, r1 = 0.0;
     for (std::size_t k = 0; k < used; ++k) {
       const Sample& s = ordered_[refine_index_[k]];
-      const auto bases = g.bases(s.s, gamma, point_weight_[k]);
+      const std::size_t chunk = k % BasisBatch::kDirections;
+      if (chunk == 0) {
+        batch_.compute(
+            &g, 1, gamma, std::min(BasisBatch::kDirections, used - k),
+            [&](std::size_t j) -> const Eigen::Vector3d& { return direction(k + j); },
+            [&](std::size_t j) { return point_weight_[k + j]; });
+      }
+      const auto& bases = batch_[chunk][0];
       for (std::size_t a = 0; a < 2; ++a) {
         const double u0 = bases[a].real(), u1 = -bases[a].imag();
         if (u0 == 0.0 && u1 == 0.0) continue;  // a plane the satellite is behind
@@ -1012,6 +1094,12 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
     interval_s_ = std::min(2.0 * interval_s_, config_.refit_interval_s);
     while (next_fit_s_ <= t_s) next_fit_s_ += interval_s_;
   }
+  // Every satellite's reflections at once (the bases in one batch).
+  if (!model_.empty()) {
+    model_.reflections(
+        static_cast<std::size_t>(gps.count),
+        [&](std::size_t k) -> const Eigen::Vector3d& { return s_body[k]; }, batch_, w_.data());
+  }
   int corrected = 0;
   for (int j = 0; j < gps.count; ++j) {
     const auto jj = static_cast<std::size_t>(j);
@@ -1030,7 +1118,7 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
       g.pass = o.pass;
       g.last_t_s = t_s;
     }
-    const auto w = model_.reflections(s);
+    const auto& w = w_[jj];
     const std::array<double, 2> power = {std::norm(1.0 + w[0]), std::norm(1.0 + w[1])};
     // Near a composite's null the model (and the receiver's tracking) is least to be trusted.
     constexpr double null_power = kNullAmplitude * kNullAmplitude;

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <complex>
 #include <cstdint>
 #include <vector>
@@ -123,7 +124,64 @@ struct ReflectorGeometry {
   // e^{−γ s_z} given (the same for every point and both antennas).
   std::array<std::complex<double>, 2> bases(const Eigen::Vector3d& s, double gamma,
                                             double point_weight) const;
+  // The same basis's magnitudes g and extra paths δ (m) at each antenna; false: no ray (the
+  // basis is zero).
+  bool arguments(const Eigen::Vector3d& s, double gamma, double point_weight,
+                 std::array<double, 2>& magnitude, std::array<double, 2>& delta) const;
 };
+
+// Every basis of a few reflectors at many directions at once: their magnitudes and extra paths
+// gathered, the phasors g e^{−j2πδ/λ} computed in one vectorised pass (the same operations in
+// each lane as one at a time, numerics/sincos_cycles.hpp: the same bits as bases()), read back
+// by direction. No allocation: the caller keeps one and fills it again.
+class BasisBatch {
+ public:
+  static constexpr std::size_t kDirections = 32;
+  static constexpr std::size_t kReflectors = 8;
+  using Bases = std::array<std::array<std::complex<double>, 2>, kReflectors>;  // reflector, antenna
+  // The bases of geometry[0 … reflectors − 1] at the directions direction(k), k < count ≤
+  // kDirections; a point's e^{−γ s_z} from point_weight(k), asked only when there is a point.
+  template <class Direction, class PointWeight>
+  void compute(const ReflectorGeometry* geometry, std::size_t reflectors, double gamma,
+               std::size_t count, const Direction& direction, const PointWeight& point_weight);
+  template <class Direction>
+  void compute(const ReflectorGeometry* geometry, std::size_t reflectors, double gamma,
+               std::size_t count, const Direction& direction) {
+    compute(geometry, reflectors, gamma, count, direction,
+            [&](std::size_t k) { return std::exp(-gamma * direction(k).z()); });
+  }
+  const Bases& operator[](std::size_t k) const { return bases_[k]; }
+
+ private:
+  void finish(std::size_t count, std::size_t reflectors);
+  static constexpr std::size_t kSlots = 2 * kDirections * kReflectors;
+  std::array<double, kSlots> magnitude_{}, delta_{}, cycles_{}, re_{}, im_{};
+  std::array<bool, kDirections * kReflectors> ray_{};
+  std::array<Bases, kDirections> bases_{};
+};
+
+template <class Direction, class PointWeight>
+void BasisBatch::compute(const ReflectorGeometry* geometry, std::size_t reflectors, double gamma,
+                         std::size_t count, const Direction& direction,
+                         const PointWeight& point_weight) {
+  bool any_point = false;
+  for (std::size_t i = 0; i < reflectors; ++i)
+    any_point = any_point || geometry[i].kind == Reflector::Kind::point;
+  for (std::size_t k = 0; k < count; ++k) {
+    const Eigen::Vector3d& s = direction(k);
+    const double weight = any_point ? point_weight(k) : 0.0;
+    for (std::size_t i = 0; i < reflectors; ++i) {
+      const std::size_t slot = k * reflectors + i;  // packed: the pass covers only these
+      std::array<double, 2> magnitude{}, delta{};
+      ray_[slot] = geometry[i].arguments(s, gamma, weight, magnitude, delta);
+      magnitude_[2 * slot] = magnitude[0];
+      magnitude_[2 * slot + 1] = magnitude[1];
+      delta_[2 * slot] = delta[0];
+      delta_[2 * slot + 1] = delta[1];
+    }
+  }
+  finish(count, reflectors);
+}
 
 class ReflectorModel {
  public:
@@ -136,6 +194,18 @@ class ReflectorModel {
   ReflectorGeometry geometry(const Reflector& r) const;
   // w_a at a direction s (body frame, unit).
   std::array<std::complex<double>, 2> reflections(const Eigen::Vector3d& s) const;
+  // The same at the directions direction(k), k < count ≤ BasisBatch::kDirections, into w[k],
+  // the bases computed in one batch (the same bits).
+  template <class Direction>
+  void reflections(std::size_t count, const Direction& direction, BasisBatch& batch,
+                   std::array<std::complex<double>, 2>* w) const {
+    batch.compute(geometry_.data(), geometry_.size(), gamma_, count, direction);
+    for (std::size_t k = 0; k < count; ++k) {
+      w[k] = {};
+      for (std::size_t i = 0; i < reflectors_.size(); ++i)
+        for (std::size_t a = 0; a < 2; ++a) w[k][a] += reflectors_[i].coefficient * batch[k][i][a];
+    }
+  }
   // The direct signal's ln amplitude trend at antenna a (the trend's quadratic in 1 − s_z).
   double trend(std::size_t a, double s_z) const;
   double gamma() const { return gamma_; }
@@ -203,9 +273,11 @@ class ReflectorFitter {
     int count = 0;
   };
   void flush(Accumulator& a);
-  using Bases = std::array<std::array<std::complex<double>, 2>, 8>;  // by reflector, antenna
-  void sample_bases(const std::vector<ReflectorGeometry>& geometry, const Sample& s,
-                    Bases& b) const;
+  using Bases = BasisBatch::Bases;
+  // The bases of the samples ordered_[first … first + count − 1] (count ≤
+  // BasisBatch::kDirections) into batch_.
+  void sample_bases(const std::vector<ReflectorGeometry>& geometry, std::size_t first,
+                    std::size_t count) const;
   std::complex<double> regressors(const Bases& b, std::size_t reflectors,
                                   const std::vector<Reflector>* at, std::size_t a, const Sample& s,
                                   Eigen::VectorXd& x) const;
@@ -250,6 +322,8 @@ class ReflectorFitter {
   std::vector<double> held_rows_;
   std::vector<double> point_weight_;
   std::vector<std::size_t> refine_index_;  // the samples it uses
+  // The bases of a chunk of samples (scratch: const members fill it too).
+  mutable BasisBatch batch_;
   // The last fit's held-out samples in ordered_ (empty: none).
   std::size_t holdout_begin_ = 0, holdout_end_ = 0;
   // The last search that found nothing: when, the reflectors the model had then and the share
@@ -329,6 +403,9 @@ class ReflectorCompensator {
   double reference_explained_ = 0.0;
   double last_fit_s_ = 0.0, last_check_s_ = 0.0;
   std::vector<ReflectorFitReport> fits_;
+  // The epoch's reflections, the bases computed in one batch.
+  BasisBatch batch_;
+  std::array<std::array<std::complex<double>, 2>, kMaxTrackedSatellites> w_{};
 };
 
 }  // namespace gpsatt
