@@ -886,15 +886,17 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
     reflectors = prefix;
   }
   // The search for more, unless the last one found nothing with as many reflectors (at least
-  // one: with none, a model that explains nothing cannot show what it lacks), on samples still
-  // in the window (less than window_s ago), and the model explains as much now: a reflector
-  // that appeared since, explaining a share v of the de-trended variance, would lower the
-  // model's share S by S v, so it is searched for again when v > search_margin (min_gain, by
-  // default, the least a search keeps).
-  const bool search =
-      !(config_.search_margin >= 0.0 && searched_none_ && searched_reflectors_ > 0 &&
-        reflectors.size() == searched_reflectors_ && t_s - searched_t_s_ < config_.window_s &&
-        1.0 - rss / rss_trend >= searched_share_ * (1.0 - config_.search_margin));
+  // one: with none, a model that explains nothing cannot show what it lacks) and the model
+  // explains as much now: a reflector that appeared since, or that only the sky of this window
+  // shows, explaining a share v of the de-trended variance, would lower the model's share S by
+  // S v, so it is searched for again when v > search_margin (min_gain, by default, the least a
+  // search keeps). However long ago the last search was: a search again once the window has
+  // renewed (at LEO the full fit after the checks in a row, every 13 h) finds nothing in any of
+  // 20 seeds × 24 h of the three SNR scenarios, and every run's metrics are the same bits
+  // without it.
+  const bool search = !(config_.search_margin >= 0.0 && searched_none_ &&
+                        searched_reflectors_ > 0 && reflectors.size() == searched_reflectors_ &&
+                        1.0 - rss / rss_trend >= searched_share_ * (1.0 - config_.search_margin));
   searched_none_ = searched_none_ && !search;
   while (search && static_cast<int>(reflectors.size()) < config_.max_reflectors) {
     report.searched = true;

@@ -94,11 +94,11 @@ struct ReflectorModelConfig {
   double confirm_margin = 0.05;
   int max_confirmations = 12;
   // A search for one more reflector that found none worth keeping, with a model of at least one,
-  // is not repeated by the fits of the next window_s while they have as many reflectors and
-  // the model, refined on their window, explains at least (1 − search_margin) of the share of
-  // its training samples' de-trended C/N0 it explained then (negative: a search every fit).
-  // What the model lacks shows as variance it leaves: a reflector new since, explaining a share
-  // v of it, lowers the model's share by that share times v.
+  // is not repeated by the fits after it while they have as many reflectors and the model,
+  // refined on their window, explains at least (1 − search_margin) of the share of its training
+  // samples' de-trended C/N0 it explained then (negative: a search every fit). What the model
+  // lacks shows as variance it leaves: a reflector new since, or seen only from the sky of the
+  // new window, explaining a share v of it, lowers the model's share by that share times v.
   double search_margin = 0.01;
 };
 

@@ -366,7 +366,7 @@ std::vector<KeySpec> snr_keys() {
                    "checks in a row at most before a refit (0: every refit done)"),
       key::number(q + "search_margin", "", r.search_margin, Bounds::closed(-1.0, 1.0),
                   "after a search for one more reflector found none (with one or more), the "
-                  "fits of the next window_s with as many search again only when the model "
+                  "later fits with as many search again only when the model "
                   "explains less than (1 − this) of its share of the training C/N0 then: a new "
                   "reflector explaining more than this share of it (negative: a search at "
                   "every fit)"),

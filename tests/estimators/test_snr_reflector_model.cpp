@@ -469,21 +469,23 @@ TEST_CASE("reflector compensator: checks in a row at most max_confirmations", "[
 TEST_CASE(
     "reflector compensator: a search that found nothing is not repeated while the model holds",
     "[snr][reflector]") {
-  // The plane unchanged, 4 h, every refit done: the fit at 0.5 h (the first with enough
-  // samples) finds it and searches once more in vain; the three fits after it refine the plane
-  // without a search (its share of the training C/N0 within search_margin of that fit's), and
+  // The plane unchanged, 8 h, every refit done: the fit at 0.5 h (the first with enough
+  // samples) finds it and searches once more in vain; the five fits after it refine the plane
+  // without a search (its share of the training C/N0 within search_margin of that fit's), also
+  // those at 6 and 8 h, whose window (4 h) no longer holds the samples of that search, and
   // publish what they publish with every search done, to the bit (the searches they skip would
   // find nothing either).
   const Truth ground = tilted_ground();
   ReflectorModelConfig config;
   config.max_confirmations = 0;
-  const auto skipped = run_compensator(config, ground, ground, 1e9, 14400.0);
+  const auto skipped = run_compensator(config, ground, ground, 1e9, 28800.0);
   config.search_margin = -1.0;
-  const auto every = run_compensator(config, ground, ground, 1e9, 14400.0);
-  REQUIRE(skipped.size() == 5);
-  REQUIRE(every.size() == 5);
+  const auto every = run_compensator(config, ground, ground, 1e9, 28800.0);
+  REQUIRE(skipped.size() == 7);
+  REQUIRE(every.size() == 7);
   CHECK(skipped[1].searched);
-  for (std::size_t k = 1; k < 5; ++k) {
+  CHECK(skipped[6].t_s == 28800.0);
+  for (std::size_t k = 1; k < 7; ++k) {
     CHECK(every[k].searched);
     if (k > 1) CHECK_FALSE(skipped[k].searched);
     CHECK(skipped[k].published == every[k].published);
@@ -494,8 +496,8 @@ TEST_CASE(
       CHECK(skipped[k].model[ii].coefficient == every[k].model[ii].coefficient);
     }
   }
-  CHECK(skipped[4].published);
-  CHECK(skipped[4].model_reflectors == 1);
+  CHECK(skipped[6].published);
+  CHECK(skipped[6].model_reflectors == 1);
 }
 
 TEST_CASE("reflector compensator: a search that found nothing on an empty model is repeated",
