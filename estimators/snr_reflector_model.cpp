@@ -11,7 +11,6 @@
 namespace gpsatt {
 namespace {
 
-constexpr double kLnAmplitudePerDb = 0.11512925464970229;  // ln 10 / 20
 constexpr double kTwoPiOverLambda = 2.0 * std::numbers::pi / kL1WavelengthM;
 constexpr std::size_t kPrnSlots = 64;
 // |1 + w| below which a satellite is not corrected (a composite within 14 dB of a null).
@@ -138,29 +137,6 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void add_to_cube(
 }
 
 }  // namespace
-
-bool ReflectorGeometry::arguments(const Eigen::Vector3d& s, double gamma, double point_weight,
-                                  std::array<double, 2>& magnitude,
-                                  std::array<double, 2>& delta) const {
-  if (!valid) return false;
-  if (kind == Reflector::Kind::point) {
-    for (std::size_t a = 0; a < 2; ++a) {
-      magnitude[a] = gain_factor[a] * point_weight;
-      delta[a] = distance[a] - q[a].dot(s);
-    }
-    return true;
-  }
-  const double ns = q[0].dot(s);  // q[1] is the same normal
-  if (ns <= 0.0) return false;
-  // The ray arrives from s − 2 (n·s) n: its elevation's sine less the satellite's is −2 (n·s) n_z,
-  // the same at both antennas.
-  const double gain = std::exp(-2.0 * gamma * ns * q[0].z());
-  for (std::size_t a = 0; a < 2; ++a) {
-    magnitude[a] = gain;
-    delta[a] = 2.0 * distance[a] * ns;
-  }
-  return true;
-}
 
 std::array<std::complex<double>, 2> ReflectorGeometry::bases(const Eigen::Vector3d& s, double gamma,
                                                              double point_weight) const {
@@ -1142,8 +1118,8 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
     for (std::size_t a = 0; a < 2; ++a) {
       const double deviation = y[a] - model_.trend(a, s.z());
       const double reflected = 0.5 * std::log(power[a]);  // ln|1 + w|, above the null
-      p.deviation_db[a] = deviation / kLnAmplitudePerDb;
-      p.model_db[a] = reflected / kLnAmplitudePerDb;
+      p.deviation[a] = deviation;
+      p.model[a] = reflected;
       g.raw[a] += weight * (deviation * deviation - g.raw[a]);
       g.residual[a] += weight * ((deviation - reflected) * (deviation - reflected) - g.residual[a]);
       g.predicted[a] += weight * (reflected * reflected - g.predicted[a]);

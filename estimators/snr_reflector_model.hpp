@@ -29,6 +29,9 @@
 
 namespace gpsatt {
 
+// C/N0 in dB to ln amplitude: ln 10 / 20.
+inline constexpr double kLnAmplitudePerDb = 0.11512925464970229;
+
 enum class SnrMethod { regions, reflector_model };
 inline constexpr std::array<EnumName<SnrMethod>, 2> kSnrMethodNames = {
     {{SnrMethod::regions, "regions"}, {SnrMethod::reflector_model, "reflector_model"}}};
@@ -129,6 +132,30 @@ struct ReflectorGeometry {
   bool arguments(const Eigen::Vector3d& s, double gamma, double point_weight,
                  std::array<double, 2>& magnitude, std::array<double, 2>& delta) const;
 };
+
+// Inline: the batch gathers it for every direction and reflector.
+inline bool ReflectorGeometry::arguments(const Eigen::Vector3d& s, double gamma,
+                                         double point_weight, std::array<double, 2>& magnitude,
+                                         std::array<double, 2>& delta) const {
+  if (!valid) return false;
+  if (kind == Reflector::Kind::point) {
+    for (std::size_t a = 0; a < 2; ++a) {
+      magnitude[a] = gain_factor[a] * point_weight;
+      delta[a] = distance[a] - q[a].dot(s);
+    }
+    return true;
+  }
+  const double ns = q[0].dot(s);  // q[1] is the same normal
+  if (ns <= 0.0) return false;
+  // The ray arrives from s − 2 (n·s) n: its elevation's sine less the satellite's is −2 (n·s) n_z,
+  // the same at both antennas.
+  const double gain = std::exp(-2.0 * gamma * ns * q[0].z());
+  for (std::size_t a = 0; a < 2; ++a) {
+    magnitude[a] = gain;
+    delta[a] = 2.0 * distance[a] * ns;
+  }
+  return true;
+}
 
 // Every basis of a few reflectors at many directions at once: their magnitudes and extra paths
 // gathered, the phasors g e^{−j2πδ/λ} computed in one vectorised pass (the same operations in
@@ -352,9 +379,13 @@ class AngleTracker {
 // What the compensator made of one observation this epoch.
 struct ReflectorPrediction {
   bool modelled = false;  // a model is published
-  // C/N0 less the model's direct-signal trend, and the model's reflections there, dB.
-  std::array<double, 2> deviation_db{};
-  std::array<double, 2> model_db{};
+  // C/N0 less the model's direct-signal trend, and the model's reflections there, in ln
+  // amplitude (what the compensator computes with), and in dB for the outputs (divided when
+  // asked: not on every epoch's path).
+  std::array<double, 2> deviation{};
+  std::array<double, 2> model{};
+  double deviation_db(std::size_t a) const { return deviation[a] / kLnAmplitudePerDb; }
+  double model_db(std::size_t a) const { return model[a] / kLnAmplitudePerDb; }
   // The per-satellite gate: the share of its predicted C/N0 power the prediction accounts
   // for, and whether it abstained (no correction).
   double gate_explained = 0.0;

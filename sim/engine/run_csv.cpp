@@ -343,10 +343,10 @@ void RunCsvWriter::write_observations(const EpochRecord& e) {
         // model is published), the satellite's gate and whether it abstained.
         const ReflectorPrediction& p = r.reflector;
         if (p.modelled) {
-          add(p.deviation_db[0]);
-          add(p.deviation_db[1]);
-          add(p.model_db[0]);
-          add(p.model_db[1]);
+          add(p.deviation_db(0));
+          add(p.deviation_db(1));
+          add(p.model_db(0));
+          add(p.model_db(1));
           add(p.gate_explained);
         } else {
           add_text(",,,,");
