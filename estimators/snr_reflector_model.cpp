@@ -659,8 +659,8 @@ bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
   // The fine stage: ±1.6 coarse steps at a fifth of one, coherent over the window; antenna 2's
   // cube centred where the candidate puts it: a point's d_2 is d_1 + b, antenna 1's cube
   // shifted, a plane's is not d_1 shifted, so its cube is a little larger.
-  // A fifth of the coarse step (3 cm) is a sixth of the wavelength: the candidate is within
-  // half of it of the peak, well inside the simplex's first step (λ/4) that refines it.
+  // A fifth of the coarse step (5 cm) is about a quarter of the wavelength: the candidate is
+  // within half of it of the peak, inside the simplex's first step (λ/4) that refines it.
   const std::vector<std::size_t> whole{0, selected_.size()};
   const double step = 0.2 * config_.grid_step_m;
   const int fine = 17;

@@ -50,9 +50,13 @@ struct ReflectorModelConfig {
   double first_fit_s = 900.0;
   double refit_interval_s = 7200.0;
   // The search for a new reflector: a grid of its position (or image) relative to each
-  // antenna, ±extent_m in steps, on at most discovery_samples of the window.
+  // antenna, ±extent_m in steps, on at most discovery_samples of the window. A segment's power
+  // (below) has lobes about λ over its line of sight's turn wide, half a metre for 0.35 rad:
+  // steps of 0.15, 0.2, 0.25 and 0.3 m remove 88.9, 89.6, 89.2, 89.8 % of the multipath with
+  // one reflector, 60.2, 60.6, 61.2, 59.7 % at the facility and 78.9 % at LEO (20 seeds × 24 h
+  // each), the fine stage resolving the peak; 0.25 has 4.4 times fewer cells than 0.15.
   double extent_m = 3.0;
-  double grid_step_m = 0.15;
+  double grid_step_m = 0.25;
   int discovery_samples = 1000;
   // A reflector's position is refined (the simplex, each evaluation a least squares over the
   // training window) on at most this many of the window's samples, spread; the

@@ -33,12 +33,12 @@ TEST_CASE("reflector model, reduced: one reflector, the facility, LEO") {
   // it is) and no compensation. The 20 seeds of each (`gpsatt run scenarios/<s>.yaml --seed N
   // --set duration_s=D --set receiver.software.snr.method=reflector_model`, N = 1 … 20) give
   // the bands, their smallest and largest reduction widened by 3 points (a distribution, not a
-  // normal one: one reflector is 84 % on the 14 seeds whose first fit publishes at 15 min and
-  // 76 % on the 6 whose second does):
-  //   one reflector, 6 h: 81.5 % mean, sd 3.6, 76.1 … 84.0 (seed 1: 83.9; regions 67.2);
-  //   facility, 6 h: 49.5 %, sd 1.4, 46.9 … 52.1 (seed 1: 49.8; regions 7.1 over 8 h);
-  //   LEO, 3 h: 68.4 %, sd 0.06, 68.33 … 68.56 (seed 1: 68.37; regions 24.5).
-  // The 24 h figures over 20 seeds (scripts/figures): 88.9, 60.2, 78.9 % against the targets
+  // normal one: one reflector is 83–84 % on the 17 seeds whose first fit publishes at 15 min and
+  // 76 % on the 3 whose second does):
+  //   one reflector, 6 h: 82.6 % mean, sd 2.8, 76.0 … 84.0 (seed 1: 83.8; regions 67.2);
+  //   facility, 6 h: 52.2 %, sd 0.25, 51.6 … 52.8 (seed 1: 52.3; regions 7.1 over 8 h);
+  //   LEO, 3 h: 68.4 %, sd 0.06, 68.33 … 68.56 (seed 1: 68.34; regions 24.5).
+  // The 24 h figures over 20 seeds (scripts/figures): 89.2, 61.2, 79.0 % against the targets
   // 80, 50, 50.
   struct Expected {
     const char* scenario;
@@ -47,8 +47,8 @@ TEST_CASE("reflector model, reduced: one reflector, the facility, LEO") {
     double first_publish_s;
   };
   for (const Expected& x :
-       {Expected{"snr_single_reflector.yaml", "duration_s=21600", 73.1, 87.0, 900.0},
-        Expected{"snr_facility.yaml", "duration_s=21600", 43.9, 55.1, 1800.0},
+       {Expected{"snr_single_reflector.yaml", "duration_s=21600", 73.0, 87.0, 900.0},
+        Expected{"snr_facility.yaml", "duration_s=21600", 48.6, 55.8, 1800.0},
         Expected{"snr_leo.yaml", "duration_s=10800", 65.3, 71.6, 900.0}}) {
     const std::vector<std::string> base = {x.duration, "output.timeseries=false",
                                            "output.observations=false"};
@@ -74,7 +74,7 @@ TEST_CASE("reflector model, reduced: one reflector, the facility, LEO") {
     CHECK(raw(on) < raw(regions));
     CHECK(raw(on) < 0.9 * raw(off));
     // The first published fit (measured: at the first or second scheduled fit on seed 1), and
-    // few abstentions where the model holds (measured 1.7, 2.3, 1.1 %).
+    // few abstentions where the model holds (measured 1.7, 2.7, 1.1 %).
     double first = -1.0;
     for (const auto& f : m["fits"]) {
       if (f["published"].get<bool>()) {
@@ -86,7 +86,7 @@ TEST_CASE("reflector model, reduced: one reflector, the facility, LEO") {
     CHECK(m["abstained_share"].get<double>() < 0.05);
     CHECK(m["modelled_share"].get<double>() > 0.9);
     // The short pass: each pass's first 10 min, after the first published fit (measured on seed
-    // 1: 86, 39, 72 %), at least 30 % removed.
+    // 1: 86, 38, 72 %), at least 30 % removed.
     CHECK(m["first_10_min_after_rise"]["observations"].get<double>() > 1000);
     CHECK(m["first_10_min_after_rise"]["reduction_percent"].get<double>() > 30.0);
   }
@@ -121,8 +121,8 @@ TEST_CASE("reflector model: where the C/N0 shows no reflector it can model, it c
 }
 
 TEST_CASE("reflector model: C/N0 in 1 dB steps, a gain pattern 1 dB off") {
-  // The facility, 8 h, seed 1: nominal 51.7 % removed; measured 51.8 % with C/N0 in 1 dB steps
-  // (the receiver's, against 0.25), 50.4 / 52.3 % with the software's roll-off at 9 / 11 dB
+  // The facility, 8 h, seed 1: nominal 53.8 % removed; measured 54.0 % with C/N0 in 1 dB steps
+  // (the receiver's, against 0.25), 53.6 / 53.7 % with the software's roll-off at 9 / 11 dB
   // (the truth's 10). Each within 6 points of the nominal, none worse than uncompensated.
   const std::vector<std::string> base = {"duration_s=28800", "output.timeseries=false",
                                          "output.observations=false", kMethod};
@@ -144,11 +144,11 @@ TEST_CASE("reflector model: C/N0 jumps (the receiver's estimator) never make the
   // The facility, 8 h, seed 1, the reported C/N0 stepping (receiver.cn0_jump_probability, a
   // normal step of cn0_jump_std_db kept for the pass, each antenna on its own; no truth of it
   // reaches the software). Measured: with a 2 dB step every 6 h of a satellite's track at
-  // each antenna 40.1 % of the multipath removed (51.7 % without steps), 12.4 % of the
-  // observations abstained; every 2 h no model passes the held-out gate: nothing corrected,
-  // the LS attitude that without compensation; 1 dB every 2 h: one model published and then
-  // retracted, −0.02 % (the LS attitude 0.1738 against 0.1744 deg). The margin: 1 point, and
-  // the LS attitude at most 1 % worse.
+  // each antenna 50.9 % of the multipath removed (53.8 % without steps), 10.5 % of the
+  // observations abstained; every 2 h the model published at 30 min is retracted at 1 h and
+  // none passes the held-out gate after it: 0.1 % removed, the LS attitude 0.1748 against
+  // 0.1744 deg without compensation; 1 dB every 2 h: retracted at 2 h, 5.8 % (0.1742 deg).
+  // The margin: 1 point, and the LS attitude at most 1 % worse.
   const std::vector<std::string> base = {"duration_s=28800", "output.timeseries=false",
                                          "output.observations=false"};
   auto off_set = base;
