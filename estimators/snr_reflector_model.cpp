@@ -116,8 +116,8 @@ void spread(std::size_t end, int most, std::vector<std::size_t>& out) {
 // n³ cube. The loop over z is the vectorised one; it is cloned for AVX-512 and AVX2 where the
 // processor has them (AVX-512 0.97 times the AVX2 clone's time on the day's benchmark, a Zen 4
 // running 512-bit operations in two halves). Each lane does the same operations as the scalar
-// code and nothing is contracted into FMA (neither clone brings FMA, and the build compiles with
-// -ffp-contract=off), so every clone gives the same bits.
+// code and nothing is contracted into FMA (the AVX-512 clone has FMA, but the build compiles
+// with -ffp-contract=off), so every clone gives the same bits.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void add_to_cube(
     const float* __restrict xr, const float* __restrict xi, const float* __restrict yr,
     const float* __restrict yi, const float* __restrict zr, const float* __restrict zi, float scale,
@@ -147,7 +147,7 @@ std::array<std::complex<double>, 2> ReflectorGeometry::bases(const Eigen::Vector
 
 namespace {
 // phasor() over arrays, cloned for the wider vectors where the processor has them (the same
-// operations in every lane: the same bits as one at a time).
+// operations in every lane, none fused: -ffp-contract=off; the same bits as one at a time).
 __attribute__((target_clones("avx512f", "avx2", "default"))) void phasors(
     const double* __restrict magnitude, const double* __restrict delta_m, double* __restrict cycles,
     double* __restrict re, double* __restrict im, std::size_t n) {
@@ -236,6 +236,9 @@ double ReflectorModel::trend(std::size_t a, double s_z) const {
 ReflectorFitter::ReflectorFitter(const ReflectorModelConfig& config,
                                  const ReflectorModel& prototype)
     : config_(config), prototype_(prototype), accumulators_(kPrnSlots) {
+  if (config.max_reflectors < 1 ||
+      config.max_reflectors > static_cast<int>(BasisBatch::kReflectors))
+    throw std::invalid_argument("reflector model: max_reflectors outside 1 … 8");
   const auto capacity = static_cast<std::size_t>(
       std::ceil(config.window_s / config.decimation_s) * kMaxTrackedSatellites + 16);
   ring_.resize(capacity);
@@ -869,7 +872,7 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
   // search keeps). However long ago the last search was: a search again once the window has
   // renewed (at LEO the full fit after the checks in a row, every 13 h) finds nothing in any of
   // 20 seeds × 24 h of the three SNR scenarios, and every run's metrics are the same bits
-  // without it.
+  // without it (measured with the coarse grid at 0.15 m).
   const bool search = !(config_.search_margin >= 0.0 && searched_none_ &&
                         searched_reflectors_ > 0 && reflectors.size() == searched_reflectors_ &&
                         1.0 - rss / rss_trend >= searched_share_ * (1.0 - config_.search_margin));
@@ -891,7 +894,6 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
     }
     if (!kept) {
       searched_none_ = true;
-      searched_t_s_ = t_s;
       searched_reflectors_ = reflectors.size();
       searched_share_ = 1.0 - rss / rss_trend;
       break;

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "estimators/enum_names.hpp"
@@ -53,7 +54,7 @@ struct ReflectorModelConfig {
   // antenna, ±extent_m in steps, on at most discovery_samples of the window. A segment's power
   // (below) has lobes about λ over its line of sight's turn wide, half a metre for 0.35 rad:
   // steps of 0.15, 0.2, 0.25 and 0.3 m remove 88.9, 89.6, 89.2, 89.8 % of the multipath with
-  // one reflector, 60.2, 60.6, 61.2, 59.7 % at the facility and 78.9 % at LEO (20 seeds × 24 h
+  // one reflector, 60.2, 60.6, 61.2, 59.7 % at the facility and 78.9–79.0 % at LEO (20 seeds × 24 h
   // each), the fine stage resolving the peak; 0.25 has 4.4 times fewer cells than 0.15.
   double extent_m = 3.0;
   double grid_step_m = 0.25;
@@ -68,7 +69,7 @@ struct ReflectorModelConfig {
   // The coarse stage's best peaks of each kind (points, planes) that the fine stage searches
   // around; the fine stage's best is the candidate.
   int candidates = 3;
-  int max_reflectors = 4;
+  int max_reflectors = 4;  // 1 … 8 (BasisBatch::kReflectors)
   // A new reflector is kept when it explains this share of the de-trended C/N0 variance.
   double min_gain = 0.01;
   // The publish gate: the last share of the window is held out, and the model published only
@@ -195,6 +196,8 @@ template <class Direction, class PointWeight>
 void BasisBatch::compute(const ReflectorGeometry* geometry, std::size_t reflectors, double gamma,
                          std::size_t count, const Direction& direction,
                          const PointWeight& point_weight) {
+  if (reflectors > kReflectors || count > kDirections)
+    throw std::length_error("BasisBatch: more reflectors or directions than it holds");
   bool any_point = false;
   for (std::size_t i = 0; i < reflectors; ++i)
     any_point = any_point || geometry[i].kind == Reflector::Kind::point;
@@ -357,10 +360,9 @@ class ReflectorFitter {
   mutable BasisBatch batch_;
   // The last fit's held-out samples in ordered_ (empty: none).
   std::size_t holdout_begin_ = 0, holdout_end_ = 0;
-  // The last search that found nothing: when, the reflectors the model had then and the share
-  // of the training samples' de-trended variance it explained (none: searched_none_ false).
+  // The last search that found nothing: the reflectors the model had then and the share of the
+  // training samples' de-trended variance it explained (none: searched_none_ false).
   bool searched_none_ = false;
-  double searched_t_s_ = 0.0;
   std::size_t searched_reflectors_ = 0;
   double searched_share_ = 0.0;
 };
@@ -438,7 +440,8 @@ class ReflectorCompensator {
   double reference_explained_ = 0.0;
   double last_fit_s_ = 0.0, last_check_s_ = 0.0;
   std::vector<ReflectorFitReport> fits_;
-  // The epoch's reflections, the bases computed in one batch.
+  // The epoch's reflections, the bases computed in one batch (every tracked satellite in one).
+  static_assert(kMaxTrackedSatellites <= BasisBatch::kDirections);
   BasisBatch batch_;
   std::array<std::array<std::complex<double>, 2>, kMaxTrackedSatellites> w_{};
 };
