@@ -9,6 +9,7 @@
 #include <complex>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "estimators/snr_reflector_model.hpp"
@@ -324,6 +325,20 @@ TEST_CASE("reflector compensator: causal, corrects where the model holds, abstai
   // for every epoch judged).
   REQUIRE(seen_dark > 0);
   CHECK(corrected_dark < seen_dark / 20);
+}
+
+TEST_CASE("reflector compensator: max_reflectors outside what its batches hold is refused",
+          "[snr][reflector]") {
+  // The scenario keys bound it to 1 … 8 (BasisBatch::kReflectors); the class refuses it too.
+  const Eigen::Vector3d baseline(1.0, 0.0, 0.0);
+  for (const int bad : {0, 9}) {
+    ReflectorModelConfig config;
+    config.max_reflectors = bad;
+    CHECK_THROWS_AS(gpsatt::ReflectorCompensator(config, baseline), std::invalid_argument);
+  }
+  ReflectorModelConfig eight;
+  eight.max_reflectors = 8;
+  CHECK_NOTHROW(gpsatt::ReflectorCompensator(eight, baseline));
 }
 
 TEST_CASE("attitude tracker: no lag on a ramp, noise cut by the fading memory's ratio",
