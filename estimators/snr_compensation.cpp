@@ -22,8 +22,6 @@ std::array<double, JointRegression::kMaxTerms> SnrCompensator::terms(
 
 void SnrCompensator::observe(double t_s, const GpsMeasurements& gps,
                              std::array<SnrObservation, kMaxTrackedSatellites>& out) {
-  // ln 10 / 20: the relative amplitude change per dB.
-  constexpr double kPerDb = 0.11512925464970229;
   const double sigma_db2 = config_.cn0_noise_db * config_.cn0_noise_db +
                            config_.cn0_resolution_db * config_.cn0_resolution_db / 12.0;
   for (int j = 0; j < gps.count; ++j) {
@@ -55,7 +53,7 @@ void SnrCompensator::observe(double t_s, const GpsMeasurements& gps,
     r = SnrObservation{};
     r.differential_amplitude = da;
     r.elevation_rising = sat.rising;
-    const double variance = (a1 * a1 + a2 * a2) * kPerDb * kPerDb * sigma_db2;
+    const double variance = (a1 * a1 + a2 * a2) * kLnAmplitudePerDb * kLnAmplitudePerDb * sigma_db2;
     if (learns()) {  // k's own differentiator, for the regression only
       sat.kalman_k.update(t_s, da, variance);
       r.k_rate = sat.kalman_k.rate();

@@ -715,21 +715,25 @@ void ReflectorFitter::refine(std::vector<Reflector>& reflectors, std::size_t ind
   double yy = 0.0;
   for (std::size_t k = 0; k < used; ++k)
     point_weight_[k] = std::exp(-gamma * ordered_[refine_index_[k]].s.z());
-  const auto direction = [&](std::size_t k) -> const Eigen::Vector3d& {
-    return ordered_[refine_index_[k]].s;
+  // The bases of geometry[0 … n − 1] at the used samples, a batch at a time, in order: sample
+  // k's are computed with the batch k starts.
+  const auto bases_at = [&](const ReflectorGeometry* geometry, std::size_t n,
+                            std::size_t k) -> const BasisBatch::Bases& {
+    const std::size_t chunk = k % BasisBatch::kDirections;
+    if (chunk == 0) {
+      batch_.compute(
+          geometry, n, gamma, std::min(BasisBatch::kDirections, used - k),
+          [&](std::size_t j) -> const Eigen::Vector3d& { return ordered_[refine_index_[k + j]].s; },
+          [&](std::size_t j) { return point_weight_[k + j]; });
+    }
+    return batch_[chunk];
   };
   for (std::size_t k = 0; k < used; ++k) {
     const Sample& s = ordered_[refine_index_[k]];
     const double u = 1.0 - s.s.z();
-    const std::size_t chunk = k % BasisBatch::kDirections;
-    if (chunk == 0) {
-      batch_.compute(
-          others.data(), others.size(), gamma, std::min(BasisBatch::kDirections, used - k),
-          [&](std::size_t j) -> const Eigen::Vector3d& { return direction(k + j); },
-          [&](std::size_t j) { return point_weight_[k + j]; });
-    }
+    const BasisBatch::Bases& bases = bases_at(others.data(), others.size(), k);
     for (std::size_t i = 0; i < others.size(); ++i) {
-      const auto& b = batch_[chunk][i];
+      const auto& b = bases[i];
       for (std::size_t a = 0; a < 2; ++a) {
         double* row = held_rows_.data() + (2 * k + a) * held;
         row[2 * i] = b[a].real();
@@ -765,14 +769,7 @@ void ReflectorFitter::refine(std::vector<Reflector>& reflectors, std::size_t ind
     double c00 = 0.0, c01 = 0.0, c11 = 0.0, r0 = 0.0, r1 = 0.0;
     for (std::size_t k = 0; k < used; ++k) {
       const Sample& s = ordered_[refine_index_[k]];
-      const std::size_t chunk = k % BasisBatch::kDirections;
-      if (chunk == 0) {
-        batch_.compute(
-            &g, 1, gamma, std::min(BasisBatch::kDirections, used - k),
-            [&](std::size_t j) -> const Eigen::Vector3d& { return direction(k + j); },
-            [&](std::size_t j) { return point_weight_[k + j]; });
-      }
-      const auto& bases = batch_[chunk][0];
+      const auto& bases = bases_at(&g, 1, k)[0];
       for (std::size_t a = 0; a < 2; ++a) {
         const double u0 = bases[a].real(), u1 = -bases[a].imag();
         if (u0 == 0.0 && u1 == 0.0) continue;  // a plane the satellite is behind

@@ -30,9 +30,6 @@
 
 namespace gpsatt {
 
-// C/N0 in dB to ln amplitude: ln 10 / 20.
-inline constexpr double kLnAmplitudePerDb = 0.11512925464970229;
-
 enum class SnrMethod { regions, reflector_model };
 inline constexpr std::array<EnumName<SnrMethod>, 2> kSnrMethodNames = {
     {{SnrMethod::regions, "regions"}, {SnrMethod::reflector_model, "reflector_model"}}};

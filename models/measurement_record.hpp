@@ -29,6 +29,9 @@ inline constexpr double kSpeedOfLightMps = 299792458.0;
 inline constexpr double kL1FrequencyHz = 1575.42e6;
 inline constexpr double kL1WavelengthM = kSpeedOfLightMps / kL1FrequencyHz;
 
+// The record's C/N0 is in dB-Hz; an amplitude's relative change per dB is ln 10 / 20.
+inline constexpr double kLnAmplitudePerDb = 0.11512925464970229;
+
 // What the attitude sensor reports: the single-axis angle and, for sensors that have one
 // (a rate gyro), the rate. The angle is the paper's "attitude + white noise" feedback.
 struct AttitudeSensorSample {
