@@ -112,25 +112,31 @@ void spread(std::size_t end, int most, std::vector<std::size_t>& out) {
   }
 }
 
-// One sample's separable phasors, times its residual, added to the first `slabs` x-slabs of an
-// n³ cube. The loop over z is the vectorised one; it is cloned for AVX-512 and AVX2 where the
-// processor has them (AVX-512 0.97 times the AVX2 clone's time on the day's benchmark, a Zen 4
-// running 512-bit operations in two halves). Each lane does the same operations as the scalar
-// code and nothing is contracted into FMA (the AVX-512 clone has FMA, but the build compiles
-// with -ffp-contract=off), so every clone gives the same bits.
+// A block of samples' separable phasors added to the first `slabs` x-slabs of an n³ cube, each
+// sample as its x phasors times its residual, a_x (n values, `ax_*`), and the products of its y
+// and z phasors, p_yz (n² values in the cube's (y, z) order, `yz_*`):
+// cube(x, y, z) += a_x(x) p_yz(y, z), the samples in order. Each x-slab's n² cells are one
+// contiguous loop, vectorised whole (rows of n = 17 along z alone left most of each vector's
+// lanes to a scalar tail), and stay in the L1 cache while the block's samples are added. Cloned
+// for AVX-512 and AVX2 where the processor has them; each lane does the same operations as the
+// scalar code and nothing is contracted into FMA (the build compiles with -ffp-contract=off), so
+// every clone gives the same bits.
 __attribute__((target_clones("avx512f", "avx2", "default"))) void add_to_cube(
-    const float* __restrict xr, const float* __restrict xi, const float* __restrict yr,
-    const float* __restrict yi, const float* __restrict zr, const float* __restrict zi, float scale,
-    std::size_t slabs, std::size_t n, float* __restrict grid_re, float* __restrict grid_im) {
+    const float* __restrict ax_re, const float* __restrict ax_im, const float* __restrict yz_re,
+    const float* __restrict yz_im, std::size_t samples, std::size_t slabs, std::size_t n,
+    float* __restrict grid_re, float* __restrict grid_im) {
+  const std::size_t row = n * n;
   for (std::size_t ix = 0; ix < slabs; ++ix) {
-    for (std::size_t iy = 0; iy < n; ++iy) {
-      const float ar = scale * (xr[ix] * yr[iy] - xi[ix] * yi[iy]);
-      const float ai = scale * (xr[ix] * yi[iy] + xi[ix] * yr[iy]);
-      float* gr = grid_re + (ix * n + iy) * n;
-      float* gi = grid_im + (ix * n + iy) * n;
-      for (std::size_t iz = 0; iz < n; ++iz) {
-        gr[iz] += ar * zr[iz] - ai * zi[iz];
-        gi[iz] += ar * zi[iz] + ai * zr[iz];
+    float* gr = grid_re + ix * row;
+    float* gi = grid_im + ix * row;
+    for (std::size_t b = 0; b < samples; ++b) {
+      const float ar = ax_re[b * n + ix];
+      const float ai = ax_im[b * n + ix];
+      const float* pr = yz_re + b * row;
+      const float* pi = yz_im + b * row;
+      for (std::size_t f = 0; f < row; ++f) {
+        gr[f] += ar * pr[f] - ai * pi[f];
+        gi[f] += ar * pi[f] + ai * pr[f];
       }
     }
   }
@@ -516,9 +522,14 @@ void ReflectorFitter::matched_filter(std::size_t a, const Eigen::Vector3d& cente
     axis_re_[i].resize(n);
     axis_im_[i].resize(n);
   }
+  block_ax_re_.resize(kCubeBlock * n);
+  block_ax_im_.resize(kCubeBlock * n);
+  block_yz_re_.resize(kCubeBlock * n * n);
+  block_yz_im_.resize(kCubeBlock * n * n);
   for (std::size_t g = 0; g + 1 < segment_starts.size(); ++g) {
     std::fill(grid_re_.begin(), grid_re_.end(), 0.0F);
     std::fill(grid_im_.begin(), grid_im_.end(), 0.0F);
+    std::size_t held = 0;  // samples in the block
     for (std::size_t q = segment_starts[g]; q < segment_starts[g + 1]; ++q) {
       const Sample& s = ordered_[selected_[q]];
       for (std::size_t i = 0; i < 3; ++i) {
@@ -535,9 +546,27 @@ void ReflectorFitter::matched_filter(std::size_t a, const Eigen::Vector3d& cente
         }
       }
       const auto scale = static_cast<float>(residual_[a][q]);
-      add_to_cube(axis_re_[0].data(), axis_im_[0].data(), axis_re_[1].data(), axis_im_[1].data(),
-                  axis_re_[2].data(), axis_im_[2].data(), scale, slabs, n, grid_re_.data(),
-                  grid_im_.data());
+      float* ax_re = block_ax_re_.data() + held * n;
+      float* ax_im = block_ax_im_.data() + held * n;
+      for (std::size_t m = 0; m < n; ++m) {
+        ax_re[m] = scale * axis_re_[0][m];
+        ax_im[m] = scale * axis_im_[0][m];
+      }
+      float* yz_re = block_yz_re_.data() + held * n * n;
+      float* yz_im = block_yz_im_.data() + held * n * n;
+      for (std::size_t iy = 0; iy < n; ++iy) {
+        for (std::size_t iz = 0; iz < n; ++iz) {
+          yz_re[iy * n + iz] =
+              axis_re_[1][iy] * axis_re_[2][iz] - axis_im_[1][iy] * axis_im_[2][iz];
+          yz_im[iy * n + iz] =
+              axis_re_[1][iy] * axis_im_[2][iz] + axis_im_[1][iy] * axis_re_[2][iz];
+        }
+      }
+      if (++held == kCubeBlock || q + 1 == segment_starts[g + 1]) {
+        add_to_cube(block_ax_re_.data(), block_ax_im_.data(), block_yz_re_.data(),
+                    block_yz_im_.data(), held, slabs, n, grid_re_.data(), grid_im_.data());
+        held = 0;
+      }
     }
     for (std::size_t c = 0; c < slabs * n * n; ++c)
       power[c] += grid_re_[c] * grid_re_[c] + grid_im_[c] * grid_im_[c];

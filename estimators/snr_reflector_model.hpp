@@ -348,6 +348,9 @@ class ReflectorFitter {
   std::vector<float> grid_re_, grid_im_;
   std::array<std::vector<float>, 2> power_;
   std::array<std::vector<float>, 3> axis_re_, axis_im_;
+  // The matched filter's samples added to the cube a block at a time (add_to_cube()).
+  static constexpr std::size_t kCubeBlock = 8;
+  std::vector<float> block_ax_re_, block_ax_im_, block_yz_re_, block_yz_im_;
   std::vector<Candidate> scored_;
   // The refinement's held regressor rows (each sample and antenna), e^{−γ s_z} per sample.
   std::vector<double> held_rows_;
