@@ -167,7 +167,9 @@ class GpsAttitudeSolver {
   int load_fixes(const GpsMeasurements& gps, double bias);
   SolutionStatus cold_start(const GpsMeasurements& gps, double bias, double& theta);
   bool solve(const GpsMeasurements& gps, double bias, double& theta);
-  bool solve_single_axis(const GpsMeasurements& gps, double bias, double& theta);
+  // Newton iterations from theta, at most max_iterations (see the .cpp).
+  bool solve_single_axis(const GpsMeasurements& gps, double bias, double& theta,
+                         int max_iterations = 10);
   bool solve_three_dimensional(const GpsMeasurements& gps, double bias, double& theta);
   void survey(const MeasurementRecord& record);
   void compensate_lut(const GpsMeasurements& gps, double bias, double& theta);
