@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "numerics/arctangent.hpp"
 #include "numerics/sincos_cycles.hpp"
 
 namespace gpsatt {
@@ -164,6 +165,14 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void phasors(
     re[i] = magnitude[i] * re[i];
     im[i] = -magnitude[i] * sin;
   }
+}
+}  // namespace
+
+namespace {
+// atan2 over arrays (numerics/arctangent.hpp), cloned like phasors().
+__attribute__((target_clones("avx512f", "avx2", "default"))) void arguments(
+    const double* __restrict y, const double* __restrict x, double* __restrict out, std::size_t n) {
+  arctangent2(y, x, out, n);
 }
 }  // namespace
 
@@ -1106,7 +1115,11 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
         static_cast<std::size_t>(gps.count),
         [&](std::size_t k) -> const Eigen::Vector3d& { return s_body[k]; }, batch_, w_.data());
   }
-  int corrected = 0;
+  // Three passes over the satellites, so that the logarithms and the gates' divisions of
+  // different satellites are not one chain: each satellite's sample, gate interval, powers and
+  // C/N0 deviation; the logarithms; the gates, and the products whose arguments are the
+  // corrections.
+  std::size_t gated = 0;
   for (int j = 0; j < gps.count; ++j) {
     const auto jj = static_cast<std::size_t>(j);
     const GpsObservation& o = gps.observations[jj];
@@ -1128,10 +1141,8 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
     const std::array<double, 2> power = {std::norm(1.0 + w[0]), std::norm(1.0 + w[1])};
     // Near a composite's null the model (and the receiver's tracking) is least to be trusted.
     constexpr double null_power = kNullAmplitude * kNullAmplitude;
-    if (!(power[0] > null_power && power[1] > null_power)) {
-      p.modelled = true;
-      continue;
-    }
+    p.modelled = true;
+    if (!(power[0] > null_power && power[1] > null_power)) continue;
     // From zero: the share grows with the evidence, (1 − e^{−t/τ}) of the powers against the
     // constant floor, so a pass's gate opens once its C/N0 has borne the prediction out.
     const double dt = g.samples == 0 ? 1.0 : std::max(t_s - g.last_t_s, 0.0);
@@ -1139,15 +1150,31 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
       weight_dt_ = dt;
       weight_ = -std::expm1(-dt / config_.gate_time_constant_s);
     }
-    const double weight = weight_;
+    Gated& e = gated_[gated++];
+    e.index = jj;
+    e.weight = weight_;
+    for (std::size_t a = 0; a < 2; ++a) {
+      p.deviation[a] = y[a] - model_.trend(a, s.z());
+      e.power[a] = power[a];
+    }
+  }
+  for (std::size_t m = 0; m < gated; ++m) {
+    ReflectorPrediction& p = out[gated_[m].index];
+    for (std::size_t a = 0; a < 2; ++a) p.model[a] = 0.5 * std::log(gated_[m].power[a]);
+  }
+  int corrected = 0;
+  for (std::size_t m = 0; m < gated; ++m) {
+    const std::size_t jj = gated_[m].index;
+    const GpsObservation& o = gps.observations[jj];
+    ReflectorPrediction& p = out[jj];
+    Gate& g = gates_[static_cast<std::size_t>(o.prn)];
+    const double weight = gated_[m].weight;
     // Both antennas' powers together: a model wrong at one antenna leaves its residual there.
     // (The smaller of the two antennas' shares closed the facility's gates on 11 % of the
     // observations, against 3 %, for 50 % of the multipath removed against 60 %; seed 1, 24 h.)
     for (std::size_t a = 0; a < 2; ++a) {
-      const double deviation = y[a] - model_.trend(a, s.z());
-      const double reflected = 0.5 * std::log(power[a]);  // ln|1 + w|, above the null
-      p.deviation[a] = deviation;
-      p.model[a] = reflected;
+      const double deviation = p.deviation[a];
+      const double reflected = p.model[a];  // ln|1 + w|, above the null
       g.raw[a] += weight * (deviation * deviation - g.raw[a]);
       g.residual[a] += weight * ((deviation - reflected) * (deviation - reflected) - g.residual[a]);
       g.predicted[a] += weight * (reflected * reflected - g.predicted[a]);
@@ -1156,16 +1183,22 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
                          (g.predicted[0] + g.predicted[1] + 2.0 * gate_floor_);
     g.last_t_s = t_s;
     ++g.samples;
-    p.modelled = true;
     p.gate_explained = share;
     p.abstained =
         g.samples < config_.gate_min_samples || !(p.gate_explained >= config_.gate_min_explained);
     if (p.abstained || !used[jj]) continue;
-    // The differential phase error of z_a = 1 + w_a: arg(z_1 z̄_2), cycles.
-    const std::complex<double> product = (1.0 + w[0]) * std::conj(1.0 + w[1]);
-    p.correction_cycles = std::arg(product) / (2.0 * std::numbers::pi);
+    // The differential phase error of z_a = 1 + w_a: arg(z_1 z̄_2), below for all at once.
+    const std::complex<double> z1 = 1.0 + w_[jj][0], z2 = 1.0 + w_[jj][1];
+    const auto c = static_cast<std::size_t>(corrected);
+    product_re_[c] = z1.real() * z2.real() + z1.imag() * z2.imag();
+    product_im_[c] = z1.imag() * z2.real() - z1.real() * z2.imag();
+    corrected_index_[c] = jj;
     ++corrected;
   }
+  const auto count = static_cast<std::size_t>(corrected);
+  arguments(product_im_.data(), product_re_.data(), argument_.data(), count);
+  for (std::size_t c = 0; c < count; ++c)
+    out[corrected_index_[c]].correction_cycles = argument_[c] / (2.0 * std::numbers::pi);
   return corrected;
 }
 

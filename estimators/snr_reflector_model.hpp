@@ -444,6 +444,16 @@ class ReflectorCompensator {
   static_assert(kMaxTrackedSatellites <= BasisBatch::kDirections);
   BasisBatch batch_;
   std::array<std::array<std::complex<double>, 2>, kMaxTrackedSatellites> w_{};
+  // The epoch's satellites past the null check: index, gate weight, |1 + w_a|².
+  struct Gated {
+    std::size_t index = 0;
+    double weight = 0.0;
+    std::array<double, 2> power{};
+  };
+  std::array<Gated, kMaxTrackedSatellites> gated_{};
+  // The epoch's corrected satellites: z_1 z̄_2 (real, imaginary parts), its argument, the index.
+  std::array<double, kMaxTrackedSatellites> product_re_{}, product_im_{}, argument_{};
+  std::array<std::size_t, kMaxTrackedSatellites> corrected_index_{};
 };
 
 }  // namespace gpsatt

@@ -14,6 +14,7 @@ add_executable(test_models
   models/test_random_streams.cpp
   models/test_reference_and_controller.cpp
   models/test_rinex.cpp
+  numerics/test_arctangent.cpp
   numerics/test_constant_divisor.cpp
   numerics/test_sincos_cycles.cpp)
 target_link_libraries(test_models PRIVATE gpsatt_test_main gpsatt_models gpsatt_warnings)
