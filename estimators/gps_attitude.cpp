@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 namespace gpsatt {
 namespace {
@@ -47,6 +48,7 @@ void GpsAttitudeSolver::survey(const MeasurementRecord& record) {
 
 bool GpsAttitudeSolver::solve_single_axis(const GpsMeasurements& gps, double bias, double& theta,
                                           int max_iterations) {
+  if (max_iterations < 1) throw std::invalid_argument("solve_single_axis: max_iterations < 1");
   const bool with_bias = config_.estimate_line_bias;
   double extra_bias = 0.0;
   // HᵀH for h = (∂pred/∂θ, 1): [n00 n01; n01 used] (the bias column only with the bias).

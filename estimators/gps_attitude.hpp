@@ -167,7 +167,7 @@ class GpsAttitudeSolver {
   int load_fixes(const GpsMeasurements& gps, double bias);
   SolutionStatus cold_start(const GpsMeasurements& gps, double bias, double& theta);
   bool solve(const GpsMeasurements& gps, double bias, double& theta);
-  // Newton iterations from theta, at most max_iterations (see the .cpp).
+  // Newton iterations from theta, at most max_iterations (≥ 1; see the .cpp).
   bool solve_single_axis(const GpsMeasurements& gps, double bias, double& theta,
                          int max_iterations = 10);
   bool solve_three_dimensional(const GpsMeasurements& gps, double bias, double& theta);
@@ -195,8 +195,10 @@ class GpsAttitudeSolver {
   GpsAttitudeSolution solution_;
   bool have_theta_ = false;
   double last_theta_ = 0.0;
-  double normal_00_ = 0.0, normal_01_ = 0.0, normal_11_ = 1.0;  // HᵀWH of the last solution
-  std::array<double, kMaxTrackedSatellites> weights_{};         // W, this epoch's, index for index
+  // HᵀWH of the last solution's last iteration (after the SNR correction's single Newton step,
+  // at the attitude before it).
+  double normal_00_ = 0.0, normal_01_ = 0.0, normal_11_ = 1.0;
+  std::array<double, kMaxTrackedSatellites> weights_{};  // W, this epoch's, index for index
   double newton_00_ = 0.0;  // its θθ entry with the residuals' curvature
   // The reference block's attitude and direction rates, reused by the compensation.
   double reference_theta_ = 0.0;

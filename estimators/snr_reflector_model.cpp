@@ -117,8 +117,9 @@ void spread(std::size_t end, int most, std::vector<std::size_t>& out) {
 // sample as its x phasors times its residual, a_x (n values, `ax_*`), and the products of its y
 // and z phasors, p_yz (n² values in the cube's (y, z) order, `yz_*`):
 // cube(x, y, z) += a_x(x) p_yz(y, z), the samples in order. Each x-slab's n² cells are one
-// contiguous loop, vectorised whole (rows of n = 17 along z alone left most of each vector's
-// lanes to a scalar tail), and stay in the L1 cache while the block's samples are added. Cloned
+// contiguous loop, vectorised whole (rows of n = 17 along z alone made a 16-lane vector, a
+// scalar remainder and the loop's overhead of every row), and stay in the L1 cache while the
+// block's samples are added (the block's own products, 8 n² pairs, come from L2 at n = 25). Cloned
 // for AVX-512 and AVX2 where the processor has them; each lane does the same operations as the
 // scalar code and nothing is contracted into FMA (the build compiles with -ffp-contract=off), so
 // every clone gives the same bits.
@@ -1118,7 +1119,9 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
   // Three passes over the satellites, so that the logarithms and the gates' divisions of
   // different satellites are not one chain: each satellite's sample, gate interval, powers and
   // C/N0 deviation; the logarithms; the gates, and the products whose arguments are the
-  // corrections.
+  // corrections. A gate is read in the first pass and written in the third: one observation a
+  // PRN an epoch, as the receiver model (a channel a PRN) and the RINEX reader (which refuses a
+  // satellite twice in an epoch) give.
   std::size_t gated = 0;
   for (int j = 0; j < gps.count; ++j) {
     const auto jj = static_cast<std::size_t>(j);
