@@ -167,9 +167,7 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void phasors(
     im[i] = -magnitude[i] * sin;
   }
 }
-}  // namespace
 
-namespace {
 // atan2 over arrays (numerics/arctangent.hpp), cloned like phasors().
 __attribute__((target_clones("avx512f", "avx2", "default"))) void arguments(
     const double* __restrict y, const double* __restrict x, double* __restrict out, std::size_t n) {
@@ -1191,10 +1189,10 @@ int ReflectorCompensator::update(double t_s, const GpsMeasurements& gps,
         g.samples < config_.gate_min_samples || !(p.gate_explained >= config_.gate_min_explained);
     if (p.abstained || !used[jj]) continue;
     // The differential phase error of z_a = 1 + w_a: arg(z_1 z̄_2), below for all at once.
-    const std::complex<double> z1 = 1.0 + w_[jj][0], z2 = 1.0 + w_[jj][1];
+    const std::complex<double> product = (1.0 + w_[jj][0]) * std::conj(1.0 + w_[jj][1]);
     const auto c = static_cast<std::size_t>(corrected);
-    product_re_[c] = z1.real() * z2.real() + z1.imag() * z2.imag();
-    product_im_[c] = z1.imag() * z2.real() - z1.real() * z2.imag();
+    product_re_[c] = product.real();
+    product_im_[c] = product.imag();
     corrected_index_[c] = jj;
     ++corrected;
   }
