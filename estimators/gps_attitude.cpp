@@ -431,7 +431,13 @@ void GpsAttitudeSolver::begin_epoch(const GpsMeasurements& gps, double t_s) {
   solution_.lut_iterated = false;
   solution_.snr_corrected = 0;
   if (snr_) snr_->observe(t_s, gps, solution_.snr);
-  if (reflector_) solution_.snr.fill(SnrObservation{});  // filled by compensate_snr()
+  if (reflector_) {
+    // Filled by compensate_snr(), for the epoch's observations only: the entries that the
+    // epochs before may have filled are reset, not all of them (each is 200 bytes).
+    const auto count = static_cast<std::size_t>(std::clamp(gps.count, 0, kMaxTrackedSatellites));
+    std::fill_n(solution_.snr.begin(), std::max(count, snr_filled_), SnrObservation{});
+    snr_filled_ = count;
+  }
   for (int j = 0; j < gps.count; ++j) {
     const GpsObservation& o = gps.observations[static_cast<std::size_t>(j)];
     models_[static_cast<std::size_t>(j)] = phase_model(o.line_of_sight, w_, heading_);

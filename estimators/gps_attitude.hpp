@@ -184,7 +184,8 @@ class GpsAttitudeSolver {
   std::optional<ReflectorCompensator> reflector_;  // method: reflector_model
   AngleTracker reflector_attitude_{0.0};           // its attitude
   std::array<ReflectorPrediction, kMaxTrackedSatellites> reflector_out_{};
-  double t_s_ = 0.0;  // this epoch's
+  std::size_t snr_filled_ = 0;  // solution_.snr's entries the last epoch may have filled
+  double t_s_ = 0.0;            // this epoch's
   double baseline_length_;
   Eigen::Matrix3d heading_;  // R_z(heading) · A (table_from_reference)
   Eigen::Vector3d w_;        // body_from_tableᵀ b_body

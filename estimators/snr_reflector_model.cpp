@@ -607,35 +607,40 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
   scored_.clear();
   const auto n = static_cast<std::size_t>(n_side[0]);
   const double half = 0.5 * static_cast<double>(n_side[0] - 1);
-  for (std::size_t ix = 0; ix < n; ++ix) {
-    for (std::size_t iy = 0; iy < n; ++iy) {
-      for (std::size_t iz = 0; iz < n; ++iz) {
-        const Eigen::Vector3d v1 =
-            center[0] + step * Eigen::Vector3d(static_cast<double>(ix) - half,
-                                               static_cast<double>(iy) - half,
-                                               static_cast<double>(iz) - half);
-        const double length = v1.norm();
-        // Nearer than a quarter metre the fringe is as slow as the trend.
-        if (length < 0.25) continue;
-        const double p1 = power_[0][(ix * n + iy) * n + iz];
-        double p2 = 0.0;
-        if (!std::isfinite(p1)) continue;
-        if ((kinds & 1) != 0 && lookup(1, v1 + b, p2) && std::isfinite(p2)) {
-          scored_.push_back(
-              {true, p1 + p2, {Reflector::Kind::point, v1 + fitted.antennas()[0], {0.0, 0.0}}});
-        }
-        if ((kinds & 2) == 0) continue;
-        const Eigen::Vector3d normal = -v1 / length;
-        const double bn = b.dot(normal);
-        if (0.5 * length - bn <= 0.0) continue;  // antenna 2 behind the plane
-        if (lookup(1, v1 + 2.0 * bn * normal, p2) && std::isfinite(p2))
-          scored_.push_back({true, p1 + p2, {Reflector::Kind::plane, v1, {0.0, 0.0}}});
-      }
-    }
+  // Antenna 1's cube cell → v_1.
+  const auto at = [&](std::size_t cell) {
+    const std::size_t ix = cell / (n * n), iy = cell / n % n, iz = cell % n;
+    return Eigen::Vector3d(center[0] + step * Eigen::Vector3d(static_cast<double>(ix) - half,
+                                                              static_cast<double>(iy) - half,
+                                                              static_cast<double>(iz) - half));
+  };
+  const auto reflector = [&](const Scored& c) {
+    const Eigen::Vector3d v1 = at(c.cell);
+    return c.kind == Reflector::Kind::point
+               ? Reflector{Reflector::Kind::point, v1 + fitted.antennas()[0], {0.0, 0.0}}
+               : Reflector{Reflector::Kind::plane, v1, {0.0, 0.0}};
+  };
+  for (std::size_t cell = 0; cell < n * n * n; ++cell) {
+    const Eigen::Vector3d v1 = at(cell);
+    const double length = v1.norm();
+    // Nearer than a quarter metre the fringe is as slow as the trend.
+    if (length < 0.25) continue;
+    const double p1 = power_[0][cell];
+    double p2 = 0.0;
+    if (!std::isfinite(p1)) continue;
+    const auto index = static_cast<std::uint32_t>(cell);
+    if ((kinds & 1) != 0 && lookup(1, v1 + b, p2) && std::isfinite(p2))
+      scored_.push_back({p1 + p2, index, Reflector::Kind::point});
+    if ((kinds & 2) == 0) continue;
+    const Eigen::Vector3d normal = -v1 / length;
+    const double bn = b.dot(normal);
+    if (0.5 * length - bn <= 0.0) continue;  // antenna 2 behind the plane
+    if (lookup(1, v1 + 2.0 * bn * normal, p2) && std::isfinite(p2))
+      scored_.push_back({p1 + p2, index, Reflector::Kind::plane});
   }
   // The best in order of score: the first few hundred sorted (a peak's neighbours come first),
   // more only if those hold too few separate peaks.
-  const auto higher = [](const Candidate& x, const Candidate& y) { return x.score > y.score; };
+  const auto higher = [](const Scored& x, const Scored& y) { return x.score > y.score; };
   std::vector<Candidate> best;
   std::size_t sorted = 0;
   for (std::size_t k = 0; k < scored_.size() && best.size() < count; ++k) {
@@ -645,7 +650,7 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
                         scored_.begin() + static_cast<std::ptrdiff_t>(sorted), scored_.end(),
                         higher);
     }
-    const Candidate& c = scored_[k];
+    const Candidate c{true, scored_[k].score, reflector(scored_[k])};
     bool separate = true;
     for (const Candidate& kept : best)
       separate = separate && (kept.reflector.kind != c.reflector.kind ||
@@ -1015,9 +1020,19 @@ double AngleTracker::update(double t_s, double angle_rad) {
     rate_ = 0.0;
     return angle_;
   }
-  const double zeta = std::exp(-dt / memory_s_);
+  if (dt != zeta_dt_) {  // the same interval every epoch, mostly
+    zeta_dt_ = dt;
+    zeta_ = std::exp(-dt / memory_s_);
+  }
+  const double zeta = zeta_;
   const double predicted = angle_ + rate_ * dt;
-  const double residual = std::remainder(angle_rad - predicted, 2.0 * std::numbers::pi);
+  // Within ±π, std::remainder returns its argument (exactly: the nearest multiple of 2π is 0,
+  // a tie at π going to the even one, 0); glibc's sets and restores the floating-point
+  // environment on every call.
+  const double change = angle_rad - predicted;
+  const double residual = std::abs(change) <= std::numbers::pi
+                              ? change
+                              : std::remainder(change, 2.0 * std::numbers::pi);
   angle_ = predicted + (1.0 - zeta * zeta) * residual;
   rate_ += (1.0 - zeta) * (1.0 - zeta) * residual / dt;
   t_s_ = t_s;
