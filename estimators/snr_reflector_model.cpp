@@ -107,7 +107,9 @@ void spread(std::size_t end, int most, std::vector<std::size_t>& out) {
   const auto m = static_cast<std::size_t>(std::max(1, most));
   const std::size_t stride = std::max<std::size_t>(1, (end + m - 1) / m);
   for (std::size_t k = 0; k * stride < end; ++k) {
-    const double turn = std::fmod(0.6180339887498949 * static_cast<double>(k), 1.0);
+    // Its fractional part (exact, as std::fmod's, for a non-negative x; std::fmod takes 30 ns).
+    const double x = 0.6180339887498949 * static_cast<double>(k);
+    const double turn = x - std::floor(x);
     const std::size_t i = k * stride + static_cast<std::size_t>(turn * static_cast<double>(stride));
     out.push_back(std::min(i, end - 1));
   }
@@ -489,16 +491,19 @@ double ReflectorFitter::sum_of_squares(const ReflectorModel& model, std::size_t 
 
 double ReflectorFitter::explained_after(const ReflectorModel& model, double t_s,
                                         int* samples) const {
-  int count = 0;
+  std::size_t count = 0;
+  each_sample([&](const Sample& s) { count += s.t_s > t_s ? 1 : 0; });
+  // At most fit_samples of them, spread.
+  spread(count, config_.fit_samples, thinned_);
   const double share = explained_share(model, batch_, [&](const auto& add) {
-    for (std::size_t i = 0; i < ring_count_; ++i) {
-      const Sample& s = ring_[(ring_start_ + i) % ring_.size()];
-      if (!(s.t_s > t_s)) continue;
+    std::size_t seen = 0, next = 0;
+    each_sample([&](const Sample& s) {
+      if (!(s.t_s > t_s) || next == thinned_.size() || seen++ != thinned_[next]) return;
       add(s.s, s.y);
-      ++count;
-    }
+      ++next;
+    });
   });
-  if (samples != nullptr) *samples = count;
+  if (samples != nullptr) *samples = static_cast<int>(count);
   return share;
 }
 
@@ -855,14 +860,20 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
   report.t_s = t_s;
   holdout_begin_ = holdout_end_ = 0;
   ordered_.clear();
-  for (std::size_t i = 0; i < ring_count_; ++i) {
-    const Sample& s = ring_[(ring_start_ + i) % ring_.size()];
+  each_sample([&](const Sample& s) {
     if (s.t_s >= t_s - config_.window_s) ordered_.push_back(s);
-  }
+  });
   std::sort(ordered_.begin(), ordered_.end(),
             [](const Sample& a, const Sample& b) { return a.t_s < b.t_s; });
+  report.samples = static_cast<int>(ordered_.size());
+  // At most fit_samples of the window, spread, in time order (the indices increase: kept in
+  // place).
+  if (ordered_.size() > static_cast<std::size_t>(config_.fit_samples)) {
+    spread(ordered_.size(), config_.fit_samples, thinned_);
+    for (std::size_t k = 0; k < thinned_.size(); ++k) ordered_[k] = ordered_[thinned_[k]];
+    ordered_.resize(thinned_.size());
+  }
   const std::size_t total = ordered_.size();
-  report.samples = static_cast<int>(total);
   if (report.samples < kMinFitSamples) return report;
   const auto split =
       static_cast<std::size_t>(static_cast<double>(total) * (1.0 - config_.holdout_share));

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
@@ -58,8 +59,12 @@ struct ReflectorModelConfig {
   int discovery_samples = 1000;
   // A reflector's position is refined (the simplex, each evaluation a least squares over the
   // training window) on at most this many of the window's samples, spread; the
-  // coefficients are then fitted on all of them.
+  // coefficients are then fitted on the fit's samples (fit_samples).
   int refine_samples = 2000;
+  // A fit's window, and a check's new samples, are used at most so many at a time, spread (its
+  // least squares, Gauss–Newton passes and shares are each a pass over them): the cost of a fit
+  // bounded whatever the window and the decimation.
+  int fit_samples = 4000;
   // The coarse stage's coherent segments: a satellite pass's consecutive samples, at most this
   // many (80 at 30 s: 40 min, over which the line of sight turns about 0.35 rad).
   int segment_samples = 80;
@@ -304,6 +309,14 @@ class ReflectorFitter {
     int count = 0;
   };
   void flush(Accumulator& a);
+  // The ring's samples in the order they came, as its two contiguous spans (not an index modulo
+  // the ring's size per sample: a division each, 20,000 of them at LEO's settings).
+  template <class Visit>
+  void each_sample(const Visit& visit) const {
+    const std::size_t first = std::min(ring_count_, ring_.size() - ring_start_);
+    for (std::size_t i = 0; i < first; ++i) visit(ring_[ring_start_ + i]);
+    for (std::size_t i = 0; i < ring_count_ - first; ++i) visit(ring_[i]);
+  }
   using Bases = BasisBatch::Bases;
   // The bases of the samples ordered_[first … first + count − 1] (count ≤
   // BasisBatch::kDirections) into batch_.
@@ -363,7 +376,8 @@ class ReflectorFitter {
   // The refinement's held regressor rows (each sample and antenna), e^{−γ s_z} per sample.
   std::vector<double> held_rows_;
   std::vector<double> point_weight_;
-  std::vector<std::size_t> refine_index_;  // the samples it uses
+  std::vector<std::size_t> refine_index_;     // the samples it uses
+  mutable std::vector<std::size_t> thinned_;  // a fit's or a check's samples (fit_samples)
   // The bases of a chunk of samples (scratch: const members fill it too).
   mutable BasisBatch batch_;
   // The last fit's held-out samples in ordered_ (empty: none).

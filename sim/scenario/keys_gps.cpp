@@ -379,7 +379,10 @@ std::vector<KeySpec> snr_keys() {
                    "the search's samples at most (spread over the window)"),
       key::integer(q + "refine_samples", "samples", r.refine_samples, Bounds::closed(100, 100000),
                    "a reflector's position is refined on at most so many samples (spread "
-                   "over the window; its coefficients are then fitted on all)"),
+                   "over the window; its coefficients are then fitted on the fit's samples)"),
+      key::integer(q + "fit_samples", "samples", r.fit_samples, Bounds::closed(500, 100000),
+                   "a fit uses at most so many of its window's samples, a check of its new "
+                   "ones (spread)"),
       key::integer(q + "segment_samples", "samples", r.segment_samples, Bounds::closed(5, 10000),
                    "the search's coarse stage sums a satellite pass coherently over at most so "
                    "many consecutive samples"),

@@ -378,6 +378,7 @@ void read_gps_sections(MapReader& top, GpsConfig& g) {
                   "grid_step_m + 1)");
         f.discovery_samples = static_cast<int>(rm.integer("discovery_samples"));
         f.refine_samples = static_cast<int>(rm.integer("refine_samples"));
+        f.fit_samples = static_cast<int>(rm.integer("fit_samples"));
         f.segment_samples = static_cast<int>(rm.integer("segment_samples"));
         f.candidates = static_cast<int>(rm.integer("candidates"));
         f.attitude_smoothing_s = rm.number("attitude_smoothing_s");
