@@ -591,8 +591,9 @@ void ReflectorFitter::matched_filter(std::size_t a, const Eigen::Vector3d& cente
 
 // The best candidate on two antennas' power grids: a point at p scores P_1(p − r_1) +
 // P_2(p − r_2), a plane with antenna 1's image d_1 = −2 h_1 n scores P_1(d_1) + P_2(d_2),
-// d_2 = d_1 + 2 (b·n) n. `kinds`: 1 points, 2 planes, 3 both. The `count` best, in order,
-// each more than two steps from those before it (so many separate peaks, not one peak's cells).
+// d_2 = d_1 + 2 (b·n) n. `kinds`: 1 points, 2 planes, 3 both. Of each kind the `count` best, in
+// order, each more than two steps from those before it (so many separate peaks, not one peak's
+// cells); the points first.
 std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
     const ReflectorModel& fitted, const std::array<Eigen::Vector3d, 2>& center, double step,
     const std::array<int, 2>& n_side, int kinds, std::size_t count) {
@@ -609,58 +610,86 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
     out = power_[a][cell];
     return true;
   };
-  scored_.clear();
   const auto n = static_cast<std::size_t>(n_side[0]);
   const double half = 0.5 * static_cast<double>(n_side[0] - 1);
-  // Antenna 1's cube cell → v_1.
-  const auto at = [&](std::size_t cell) {
-    const std::size_t ix = cell / (n * n), iy = cell / n % n, iz = cell % n;
-    return Eigen::Vector3d(center[0] + step * Eigen::Vector3d(static_cast<double>(ix) - half,
-                                                              static_cast<double>(iy) - half,
-                                                              static_cast<double>(iz) - half));
+  // Antenna 1's cube cell (ix, iy, iz) → v_1, each coordinate from its own index.
+  const auto coordinate = [&](Eigen::Index i, std::size_t index) {
+    return center[0](i) + step * (static_cast<double>(index) - half);
   };
-  const auto reflector = [&](const Scored& c) {
-    const Eigen::Vector3d v1 = at(c.cell);
-    return c.kind == Reflector::Kind::point
-               ? Reflector{Reflector::Kind::point, v1 + fitted.antennas()[0], {0.0, 0.0}}
-               : Reflector{Reflector::Kind::plane, v1, {0.0, 0.0}};
-  };
-  for (std::size_t cell = 0; cell < n * n * n; ++cell) {
-    const Eigen::Vector3d v1 = at(cell);
-    const double length = v1.norm();
-    // Nearer than a quarter metre the fringe is as slow as the trend.
-    if (length < 0.25) continue;
-    const double p1 = power_[0][cell];
-    double p2 = 0.0;
-    if (!std::isfinite(p1)) continue;
-    const auto index = static_cast<std::uint32_t>(cell);
-    if ((kinds & 1) != 0 && lookup(1, v1 + b, p2) && std::isfinite(p2))
-      scored_.push_back({p1 + p2, index, Reflector::Kind::point});
-    if ((kinds & 2) == 0) continue;
-    const Eigen::Vector3d normal = -v1 / length;
-    const double bn = b.dot(normal);
-    if (0.5 * length - bn <= 0.0) continue;  // antenna 2 behind the plane
-    if (lookup(1, v1 + 2.0 * bn * normal, p2) && std::isfinite(p2))
-      scored_.push_back({p1 + p2, index, Reflector::Kind::plane});
+  // A point's cell in antenna 2's cube, v_1 + b, is the same lookup axis by axis: each axis's
+  // index from its own coordinate (the same operations as lookup(), once an axis and index
+  // instead of three divisions a cell; −1: outside).
+  std::array<std::vector<long>, 3>& shifted = point_cells_;
+  if ((kinds & 1) != 0) {
+    const double half_2 = 0.5 * static_cast<double>(n_side[1] - 1);
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      auto& axis = shifted[static_cast<std::size_t>(i)];
+      axis.resize(n);
+      for (std::size_t m = 0; m < n; ++m) {
+        const long c = std::lround((coordinate(i, m) + b(i) - center[1](i)) / step + half_2);
+        axis[m] = c < 0 || c >= n_side[1] ? -1 : c;
+      }
+    }
   }
-  // The best in order of score: the first few hundred sorted (a peak's neighbours come first),
-  // more only if those hold too few separate peaks.
+  const auto n_2 = static_cast<std::size_t>(n_side[1]);
+  // Both kinds in one pass over the cells, each kind's list in the cells' order.
+  for (auto& list : scored_) list.clear();
+  std::size_t cell = 0;
+  for (std::size_t ix = 0; ix < n; ++ix) {
+    for (std::size_t iy = 0; iy < n; ++iy) {
+      for (std::size_t iz = 0; iz < n; ++iz, ++cell) {
+        const Eigen::Vector3d v1(coordinate(0, ix), coordinate(1, iy), coordinate(2, iz));
+        const double length = v1.norm();
+        // Nearer than a quarter metre the fringe is as slow as the trend.
+        if (length < 0.25) continue;
+        const double p1 = power_[0][cell];
+        if (!std::isfinite(p1)) continue;
+        const auto index = static_cast<std::uint32_t>(cell);
+        if ((kinds & 1) != 0 && shifted[0][ix] >= 0 && shifted[1][iy] >= 0 && shifted[2][iz] >= 0) {
+          const double p2 = power_[1][(static_cast<std::size_t>(shifted[0][ix]) * n_2 +
+                                       static_cast<std::size_t>(shifted[1][iy])) *
+                                          n_2 +
+                                      static_cast<std::size_t>(shifted[2][iz])];
+          if (std::isfinite(p2)) scored_[0].push_back({p1 + p2, index});
+        }
+        if ((kinds & 2) == 0) continue;
+        const Eigen::Vector3d normal = -v1 / length;
+        const double bn = b.dot(normal);
+        if (0.5 * length - bn <= 0.0) continue;  // antenna 2 behind the plane
+        double p2 = 0.0;
+        if (lookup(1, v1 + 2.0 * bn * normal, p2) && std::isfinite(p2))
+          scored_[1].push_back({p1 + p2, index});
+      }
+    }
+  }
+  // Each kind's best in order of score: the first few hundred sorted (a peak's neighbours come
+  // first), more only if those hold too few separate peaks.
   const auto higher = [](const Scored& x, const Scored& y) { return x.score > y.score; };
   std::vector<Candidate> best;
-  std::size_t sorted = 0;
-  for (std::size_t k = 0; k < scored_.size() && best.size() < count; ++k) {
-    if (k == sorted) {
-      sorted = std::min(scored_.size(), std::max<std::size_t>(256, 4 * sorted));
-      std::partial_sort(scored_.begin() + static_cast<std::ptrdiff_t>(k),
-                        scored_.begin() + static_cast<std::ptrdiff_t>(sorted), scored_.end(),
-                        higher);
+  for (std::size_t kind = 0; kind < 2; ++kind) {
+    if ((kinds & (1 << kind)) == 0) continue;
+    std::vector<Scored>& list = scored_[kind];
+    const std::size_t first = best.size();
+    std::size_t sorted = 0;
+    for (std::size_t k = 0; k < list.size() && best.size() - first < count; ++k) {
+      if (k == sorted) {
+        sorted = std::min(list.size(), std::max<std::size_t>(256, 4 * sorted));
+        std::partial_sort(list.begin() + static_cast<std::ptrdiff_t>(k),
+                          list.begin() + static_cast<std::ptrdiff_t>(sorted), list.end(), higher);
+      }
+      const std::size_t c = list[k].cell;
+      const Eigen::Vector3d v1(coordinate(0, c / (n * n)), coordinate(1, c / n % n),
+                               coordinate(2, c % n));
+      const Candidate candidate{
+          true, list[k].score,
+          kind == 0 ? Reflector{Reflector::Kind::point, v1 + fitted.antennas()[0], {0.0, 0.0}}
+                    : Reflector{Reflector::Kind::plane, v1, {0.0, 0.0}}};
+      bool separate = true;
+      for (std::size_t j = first; j < best.size(); ++j)
+        separate =
+            separate && (best[j].reflector.vector - candidate.reflector.vector).norm() > 2.0 * step;
+      if (separate) best.push_back(candidate);
     }
-    const Candidate c{true, scored_[k].score, reflector(scored_[k])};
-    bool separate = true;
-    for (const Candidate& kept : best)
-      separate = separate && (kept.reflector.kind != c.reflector.kind ||
-                              (kept.reflector.vector - c.reflector.vector).norm() > 2.0 * step);
-    if (separate) best.push_back(c);
   }
   return best;
 }
@@ -699,13 +728,9 @@ bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
   const int coarse = 2 * static_cast<int>(std::lround(config_.extent_m / config_.grid_step_m)) + 1;
   for (std::size_t a = 0; a < 2; ++a)
     matched_filter(a, Eigen::Vector3d::Zero(), config_.grid_step_m, coarse, segments, power_[a]);
-  std::vector<Candidate> coarse_best = best_candidates(
+  const std::vector<Candidate> coarse_best = best_candidates(
       fitted, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, config_.grid_step_m,
-      {coarse, coarse}, 1, static_cast<std::size_t>(config_.candidates));
-  for (const Candidate& c : best_candidates(
-           fitted, {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, config_.grid_step_m,
-           {coarse, coarse}, 2, static_cast<std::size_t>(config_.candidates)))
-    coarse_best.push_back(c);
+      {coarse, coarse}, 3, static_cast<std::size_t>(config_.candidates));
   // The fine stage: ±1.6 coarse steps at a fifth of one, coherent over the window; antenna 2's
   // cube centred where the candidate puts it: a point's d_2 is d_1 + b, antenna 1's cube
   // shifted, a plane's is not d_1 shifted, so its cube is a little larger.

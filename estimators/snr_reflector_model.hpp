@@ -364,15 +364,15 @@ class ReflectorFitter {
   // The matched filter's samples added to the cube a block at a time (add_to_cube()).
   static constexpr std::size_t kCubeBlock = 8;
   std::vector<float> block_ax_re_, block_ax_im_, block_yz_re_, block_yz_im_;
-  // Every cell's score as best_candidates() ranks them, the reflector kept as its cell of
-  // antenna 1's cube (a record a sixth the size of a candidate's: 31,000 of them at the coarse
-  // stage, whose first touch was the first search's largest cost).
+  // Every cell's score as best_candidates() ranks them, by kind (points, planes), the reflector
+  // kept as its cell of antenna 1's cube (a record a quarter the size of a candidate's: 31,000
+  // of them at the coarse stage, whose first touch was the first search's largest cost).
   struct Scored {
     double score;
     std::uint32_t cell;
-    Reflector::Kind kind;
   };
-  std::vector<Scored> scored_;
+  std::array<std::vector<Scored>, 2> scored_;
+  std::array<std::vector<long>, 3> point_cells_;  // best_candidates()' antenna-2 point lookups
   // The refinement's held regressor rows (each sample and antenna), e^{−γ s_z} per sample.
   std::vector<double> held_rows_;
   std::vector<double> point_weight_;
