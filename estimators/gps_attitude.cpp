@@ -433,7 +433,7 @@ void GpsAttitudeSolver::begin_epoch(const GpsMeasurements& gps, double t_s) {
   if (snr_) snr_->observe(t_s, gps, solution_.snr);
   if (reflector_) {
     // Filled by compensate_snr(), for the epoch's observations only: the entries that the
-    // epochs before may have filled are reset, not all of them (each is 200 bytes).
+    // epochs before may have filled are reset, not all of them (each over 200 bytes).
     const auto count = static_cast<std::size_t>(std::clamp(gps.count, 0, kMaxTrackedSatellites));
     std::fill_n(solution_.snr.begin(), std::max(count, snr_filled_), SnrObservation{});
     snr_filled_ = count;

@@ -255,6 +255,8 @@ ReflectorFitter::ReflectorFitter(const ReflectorModelConfig& config,
   if (config.max_reflectors < 1 ||
       config.max_reflectors > static_cast<int>(BasisBatch::kReflectors))
     throw std::invalid_argument("reflector model: max_reflectors outside 1 … 8");
+  if (config.fit_samples < kMinFitSamples)
+    throw std::invalid_argument("reflector model: fit_samples below a fit's least samples");
   const auto capacity = static_cast<std::size_t>(
       std::ceil(config.window_s / config.decimation_s) * kMaxTrackedSatellites + 16);
   ring_.resize(capacity);
@@ -1013,9 +1015,9 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
   }
   report.reflectors = static_cast<int>(chosen + 1);
   report.training_explained = 1.0 - nested_training[chosen] / rss_trend;
-  // The chosen geometry with its coefficients from the whole window, refined on the exact
-  // model where that lowers the window's sum of squares; published when no coefficient is out
-  // of bounds and the result still explains the held-out share.
+  // The chosen geometry with its coefficients from the fit's samples (the held-out ones
+  // included), refined on the exact model where that lowers their sum of squares; published when no
+  // coefficient is out of bounds and the result still explains the held-out share.
   std::vector<Reflector> geometry(nested[chosen].begin(), nested[chosen].end());
   std::array<Eigen::Vector3d, 2> whole_trend{};
   if (!solve(geometry, 0, total, &fitted_coefficients, &whole_trend, nullptr)) {
@@ -1097,12 +1099,12 @@ ReflectorCompensator::ReflectorCompensator(const ReflectorModelConfig& config,
 // or check (a held-out test of its own: none of them was fitted; at least as many as a fit
 // needs): the model kept when it explains them as well as its fit's held-out samples, less the
 // margin, and at least `min_validation`. (A published model's coefficients were refitted on the
-// whole window, the held-out samples included, so that reference is an in-sample share: checks
+// fit's samples, the held-out ones included, so that reference is an in-sample share: checks
 // fail sooner, not later.) Only after a fit on a full window: the fits before it, on fewer
 // samples, may not yet have found or validated every reflector that more of the sky would show.
 // A refit with fewer than max_reflectors searches the ±extent_m cube for one more (the matched
 // filter; not while a search found none and the model explains as much: search_margin); a
-// check evaluates the model once per sample.
+// check evaluates the model once per sample, on at most fit_samples of them.
 // A fit's or check's report, with the model in use after it, into the list.
 void ReflectorCompensator::record(ReflectorFitReport report) {
   const auto& r = model_.reflectors();

@@ -52,18 +52,19 @@ struct ReflectorModelConfig {
   // antenna, ±extent_m in steps, on at most discovery_samples of the window. A segment's power
   // (below) has lobes about λ over its line of sight's turn wide, half a metre for 0.35 rad:
   // steps of 0.15, 0.2, 0.25 and 0.3 m remove 88.9, 89.6, 89.2, 89.8 % of the multipath with
-  // one reflector, 60.2, 60.6, 61.2, 59.7 % at the facility and 78.9–79.0 % at LEO (20 seeds × 24 h
+  // one reflector, 60.2, 60.6, 61.2, 59.7 % at the facility and 78.9 % at LEO (20 seeds × 24 h
   // each), the fine stage resolving the peak; 0.25 has 4.4 times fewer cells than 0.15.
   double extent_m = 3.0;
   double grid_step_m = 0.25;
   int discovery_samples = 1000;
   // A reflector's position is refined (the simplex, each evaluation a least squares over the
-  // training window) on at most this many of the window's samples, spread; the
-  // coefficients are then fitted on the fit's samples (fit_samples).
+  // training window) on at most this many of the fit's training samples, spread; the
+  // coefficients are then fitted on all the fit's samples (fit_samples).
   int refine_samples = 2000;
-  // A fit's window, and a check's new samples, are used at most so many at a time, spread (its
-  // least squares, Gauss–Newton passes and shares are each a pass over them): the cost of a fit
-  // bounded whatever the window and the decimation.
+  // A fit's window, and a check's new samples, are used at most so many, spread: every
+  // ⌈N / fit_samples⌉-th of N (between half of fit_samples and all of it; LEO's 9,900 at 5 s
+  // → 3,300). A fit's least squares, Gauss–Newton passes and shares are each a pass over them:
+  // its cost bounded whatever the window and the decimation.
   int fit_samples = 4000;
   // The coarse stage's coherent segments: a satellite pass's consecutive samples, at most this
   // many (80 at 30 s: 40 min, over which the line of sight turns about 0.35 rad).
@@ -259,7 +260,7 @@ class ReflectorModel {
 // What a fit found, for the summary.
 struct ReflectorFitReport {
   double t_s = 0.0;
-  int samples = 0;
+  int samples = 0;  // the window's (a check: the new ones), before fit_samples thins them
   int reflectors = 0;
   double training_explained = 0.0;
   double validation_explained = 0.0;
@@ -285,9 +286,9 @@ class ReflectorFitter {
   // Fits the window; the model is set only when the gate passes.
   ReflectorFitReport fit(double t_s, ReflectorModel& model);
   // The share of the de-trended C/N0 variance (the model's own trend) the model explains,
-  // 1 − Σ(y − trend − ln|1 + w|)² / Σ(y − trend)² (NaN when Σ(y − trend)² is zero): on the
-  // kept samples after t_s, and how many they are; on the last fit's held-out samples (NaN
-  // when the last fit had none).
+  // 1 − Σ(y − trend − ln|1 + w|)² / Σ(y − trend)² (NaN when Σ(y − trend)² is zero): on at
+  // most fit_samples of the kept samples after t_s (spread), and how many they are, all of them;
+  // on the last fit's held-out samples (NaN when the last fit had none).
   double explained_after(const ReflectorModel& model, double t_s, int* samples) const;
   double held_out_explained(const ReflectorModel& model) const;
 

@@ -147,10 +147,11 @@ struct Fitted {
 // `duration_s` of 1 Hz samples into the fitter, one fit, and the model's differential phase
 // against the truth's over the hour after it.
 Fitted fit_synthetic(const std::vector<Truth>& truths, double duration_s, unsigned seed,
-                     double step_db = 0.25) {
+                     double step_db = 0.25, int fit_samples = ReflectorModelConfig{}.fit_samples) {
   Receiver rx(seed);
   rx.step_db = step_db;
   ReflectorModelConfig config;
+  config.fit_samples = fit_samples;
   Fitted out;
   out.model = ReflectorModel(rx.baseline, config.gain_roll_off_db);
   ReflectorFitter fitter(config, out.model);
@@ -230,6 +231,46 @@ TEST_CASE("reflector model: one tilted ground plane is found and its phase predi
   CHECK(std::abs(std::abs(r.coefficient) - 0.4) < 0.02);
   // At least 80 % of the differential phase's RMS removed over the next hour (measured 96 %).
   CHECK(f.phase_after_rms < 0.2 * f.phase_before_rms);
+}
+
+TEST_CASE("reflector model: a fit on a quarter of its window (fit_samples) finds the same plane",
+          "[snr][reflector]") {
+  // The window's samples (3 h at 30 s, 1,359) thinned to every fourth by fit_samples = 400:
+  // the same plane, its image and coefficient within the tolerances of the whole window's fit
+  // above, its phase as well predicted; the report counts the window's samples.
+  const Truth ground = tilted_ground();
+  const Fitted whole = fit_synthetic({ground}, 3.0 * 3600.0, 1);
+  const Fitted thinned = fit_synthetic({ground}, 3.0 * 3600.0, 1, 0.25, 400);
+  INFO("samples " << whole.report.samples << ", image error "
+                  << (thinned.model.reflectors().empty() ? -1.0
+                                                         : (thinned.model.reflectors()[0].vector +
+                                                            2.0 * ground.height[0] * ground.normal)
+                                                               .norm())
+                  << " m, phase RMS " << thinned.phase_before_rms << " -> "
+                  << thinned.phase_after_rms << " rad (whole window: " << whole.phase_after_rms
+                  << ")");
+  REQUIRE(whole.report.samples > 1200);  // thinned: every ⌈N / 400⌉-th, 300 … 400 of them
+  CHECK(thinned.report.samples == whole.report.samples);
+  CHECK(thinned.report.published);
+  REQUIRE(thinned.model.reflectors().size() >= 1);
+  const Reflector& r = thinned.model.reflectors()[0];
+  CHECK(r.kind == Reflector::Kind::plane);
+  CHECK((r.vector + 2.0 * ground.height[0] * ground.normal).norm() < 0.01);
+  CHECK(std::abs(std::abs(r.coefficient) - 0.4) < 0.02);
+  CHECK(thinned.phase_after_rms < 0.2 * thinned.phase_before_rms);
+  // Measured: the image 3.3 mm off, |c| 0.001 off, 95 % of the phase RMS removed; not the
+  // whole window's fit (which would give its bits).
+  CHECK(thinned.phase_after_rms != whole.phase_after_rms);
+}
+
+TEST_CASE("reflector compensator: fit_samples below a fit's least samples is refused",
+          "[snr][reflector]") {
+  const Eigen::Vector3d baseline(1.0, 0.0, 0.0);
+  ReflectorModelConfig config;
+  config.fit_samples = 99;
+  CHECK_THROWS_AS(gpsatt::ReflectorCompensator(config, baseline), std::invalid_argument);
+  config.fit_samples = 100;
+  CHECK_NOTHROW(gpsatt::ReflectorCompensator(config, baseline));
 }
 
 TEST_CASE("reflector model: two scatterers and a plane, in 1 dB steps too", "[snr][reflector]") {

@@ -37,8 +37,8 @@ TEST_CASE("reflector model, reduced: one reflector, the facility, LEO") {
   // 76 % on the 3 whose second does):
   //   one reflector, 6 h: 82.6 % mean, sd 2.8, 76.0 … 84.0 (seed 1: 83.8; regions 67.2);
   //   facility, 6 h: 52.2 %, sd 0.25, 51.6 … 52.8 (seed 1: 52.3; regions 7.1 over 8 h);
-  //   LEO, 3 h: 68.4 %, sd 0.06, 68.33 … 68.56 (seed 1: 68.34; regions 24.5).
-  // The 24 h figures over 20 seeds (scripts/figures): 89.2, 61.2, 79.0 % against the targets
+  //   LEO, 3 h: 68.4 %, sd 0.07, 68.31 … 68.55 (seed 1: 68.38; regions 24.5).
+  // The 24 h figures over 20 seeds (scripts/figures): 89.2, 61.2, 78.9 % against the targets
   // 80, 50, 50.
   struct Expected {
     const char* scenario;
