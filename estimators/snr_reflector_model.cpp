@@ -901,7 +901,8 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
     ordered_.resize(thinned_.size());
   }
   const std::size_t total = ordered_.size();
-  if (report.samples < kMinFitSamples) return report;
+  if (report.samples < kMinFitSamples || total < static_cast<std::size_t>(kMinFitSamples))
+    return report;
   const auto split =
       static_cast<std::size_t>(static_cast<double>(total) * (1.0 - config_.holdout_share));
   if (split >= total) return report;
