@@ -901,8 +901,7 @@ ReflectorFitReport ReflectorFitter::fit(double t_s, ReflectorModel& model) {
     ordered_.resize(thinned_.size());
   }
   const std::size_t total = ordered_.size();
-  if (report.samples < kMinFitSamples || total < static_cast<std::size_t>(kMinFitSamples))
-    return report;
+  if (total < static_cast<std::size_t>(kMinFitSamples)) return report;  // thinned or not
   const auto split =
       static_cast<std::size_t>(static_cast<double>(total) * (1.0 - config_.holdout_share));
   if (split >= total) return report;

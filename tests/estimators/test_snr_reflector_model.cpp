@@ -212,54 +212,43 @@ std::vector<Truth> facility_like() {
   return {parapet, rod, casing};
 }
 
-}  // namespace
-
-TEST_CASE("reflector model: one tilted ground plane is found and its phase predicted",
-          "[snr][reflector]") {
-  const Truth ground = tilted_ground();
-  const Fitted f = fit_synthetic({ground}, 3.0 * 3600.0, 1);
-  INFO("explained " << f.report.validation_explained << ", phase RMS " << f.phase_before_rms
-                    << " -> " << f.phase_after_rms << " rad");
+// The tilted ground's fit: published, a plane, its image of antenna 1, −2 h_1 n, to a
+// centimetre, its coefficient, and at least 80 % of the differential phase's RMS removed over the
+// next hour.
+void check_ground_plane(const Fitted& f, const Truth& ground) {
   CHECK(f.report.published);
-  // Measured 0.993 explained with one reflector (noise 0.3 dB in 0.25 dB steps, 30 s samples).
-  CHECK(f.report.validation_explained > 0.9);
   REQUIRE(f.model.reflectors().size() >= 1);
   const Reflector& r = f.model.reflectors()[0];
+  INFO("image error " << (r.vector + 2.0 * ground.height[0] * ground.normal).norm() << " m");
   CHECK(r.kind == Reflector::Kind::plane);
-  // Its image of antenna 1, −2 h_1 n, to a centimetre (measured 3 mm), and the coefficient.
   CHECK((r.vector + 2.0 * ground.height[0] * ground.normal).norm() < 0.01);
   CHECK(std::abs(std::abs(r.coefficient) - 0.4) < 0.02);
-  // At least 80 % of the differential phase's RMS removed over the next hour (measured 96 %).
   CHECK(f.phase_after_rms < 0.2 * f.phase_before_rms);
 }
 
-TEST_CASE("reflector model: a fit on a quarter of its window (fit_samples) finds the same plane",
-          "[snr][reflector]") {
-  // The window's samples (3 h at 30 s, 1,359) thinned to every fourth by fit_samples = 400:
-  // the same plane, its image and coefficient within the tolerances of the whole window's fit
-  // above, its phase as well predicted; the report counts the window's samples.
+}  // namespace
+
+TEST_CASE(
+    "reflector model: one tilted ground plane is found and its phase predicted, on its "
+    "window and on a quarter of it (fit_samples)",
+    "[snr][reflector]") {
   const Truth ground = tilted_ground();
   const Fitted whole = fit_synthetic({ground}, 3.0 * 3600.0, 1);
+  INFO("explained " << whole.report.validation_explained << ", phase RMS " << whole.phase_before_rms
+                    << " -> " << whole.phase_after_rms << " rad");
+  // Measured: 0.993 explained with one reflector (noise 0.3 dB in 0.25 dB steps, 30 s samples),
+  // the image 3 mm off, 96 % of the phase RMS removed.
+  CHECK(whole.report.validation_explained > 0.9);
+  check_ground_plane(whole, ground);
+  // The window's samples (3 h at 30 s, 1,359) thinned to every fourth by fit_samples = 400:
+  // the same checks (measured: the image 3.3 mm off, |c| 0.001 off, 95 % removed), the report
+  // counting the window's samples, and not the whole window's fit (which would give its bits).
   const Fitted thinned = fit_synthetic({ground}, 3.0 * 3600.0, 1, 0.25, 400);
-  INFO("samples " << whole.report.samples << ", image error "
-                  << (thinned.model.reflectors().empty() ? -1.0
-                                                         : (thinned.model.reflectors()[0].vector +
-                                                            2.0 * ground.height[0] * ground.normal)
-                                                               .norm())
-                  << " m, phase RMS " << thinned.phase_before_rms << " -> "
-                  << thinned.phase_after_rms << " rad (whole window: " << whole.phase_after_rms
-                  << ")");
+  INFO("thinned: phase RMS " << thinned.phase_before_rms << " -> " << thinned.phase_after_rms
+                             << " rad");
   REQUIRE(whole.report.samples > 1200);  // thinned: every ⌈N / 400⌉-th, 300 … 400 of them
   CHECK(thinned.report.samples == whole.report.samples);
-  CHECK(thinned.report.published);
-  REQUIRE(thinned.model.reflectors().size() >= 1);
-  const Reflector& r = thinned.model.reflectors()[0];
-  CHECK(r.kind == Reflector::Kind::plane);
-  CHECK((r.vector + 2.0 * ground.height[0] * ground.normal).norm() < 0.01);
-  CHECK(std::abs(std::abs(r.coefficient) - 0.4) < 0.02);
-  CHECK(thinned.phase_after_rms < 0.2 * thinned.phase_before_rms);
-  // Measured: the image 3.3 mm off, |c| 0.001 off, 95 % of the phase RMS removed; not the
-  // whole window's fit (which would give its bits).
+  check_ground_plane(thinned, ground);
   CHECK(thinned.phase_after_rms != whole.phase_after_rms);
 }
 
