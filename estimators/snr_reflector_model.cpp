@@ -32,6 +32,16 @@ std::complex<double> phasor(double magnitude, double delta_m) {
   return {magnitude * e.cos, -magnitude * e.sin};
 }
 
+// std::lround's value, half away from zero, without its call (a plane's cell in antenna 2's
+// cube takes three a cell): trunc(x) and x − trunc(x) are exact; −1, outside every cube, where
+// lround's would not fit a cube's index or x is NaN (lround's LONG_MIN is outside too).
+long nearest_index(double x) {
+  if (!(std::abs(x) < 1e9)) return -1;
+  const double t = std::trunc(x);
+  const double f = x - t;
+  return static_cast<long>(t) + (f >= 0.5 ? 1 : 0) - (f <= -0.5 ? 1 : 0);
+}
+
 // A bounded Nelder–Mead simplex in three dimensions. Written here rather than taken from a
 // library (NLopt has one) because the fit needs a fixed evaluation budget per call, so that a
 // refit's cost is bounded and the same on every machine, and it is 40 lines.
@@ -142,6 +152,21 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void add_to_cube(
         gr[f] += ar * pr[f] - ai * pi[f];
         gi[f] += ar * pi[f] + ai * pr[f];
       }
+    }
+  }
+}
+
+// A sample's y and z phasors' products in the cube's (y, z) order, p_yz(y, z) = p_y(y) p_z(z):
+// n² a sample against its n³ additions to the cube, but left to the build's SSE vectors
+// (matched_filter() is not cloned). Cloned like add_to_cube() (the same bits).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void outer_product(
+    const float* __restrict y_re, const float* __restrict y_im, const float* __restrict z_re,
+    const float* __restrict z_im, std::size_t n, float* __restrict out_re,
+    float* __restrict out_im) {
+  for (std::size_t iy = 0; iy < n; ++iy) {
+    for (std::size_t iz = 0; iz < n; ++iz) {
+      out_re[iy * n + iz] = y_re[iy] * z_re[iz] - y_im[iy] * z_im[iz];
+      out_im[iy * n + iz] = y_re[iy] * z_im[iz] + y_im[iy] * z_re[iz];
     }
   }
 }
@@ -263,47 +288,26 @@ ReflectorFitter::ReflectorFitter(const ReflectorModelConfig& config,
   ordered_.reserve(capacity);
 }
 
+// The ring's next slot without a modulo (ring_start_ < size, ring_count_ ≤ size: at most one
+// subtraction, where the modulo was a 64-bit division, two once the ring is full).
 void ReflectorFitter::flush(Accumulator& a) {
   if (a.count == 0) return;
   const double n = a.count;
-  Sample& s = ring_[(ring_start_ + ring_count_) % ring_.size()];
+  const std::size_t size = ring_.size();
+  const std::size_t next = ring_start_ + ring_count_;
+  Sample& s = ring_[next >= size ? next - size : next];
   s.t_s = a.t_sum / n;
   s.s = a.s.normalized();
   s.y = {a.y[0] / n, a.y[1] / n};
   s.prn = a.prn;
   s.pass = a.pass;
-  if (ring_count_ < ring_.size()) {
+  if (ring_count_ < size) {
     ++ring_count_;
   } else {
-    ring_start_ = (ring_start_ + 1) % ring_.size();
+    ring_start_ = ring_start_ + 1 == size ? 0 : ring_start_ + 1;
   }
   a.count = 0;
   a.active = false;
-}
-
-void ReflectorFitter::add(double t_s, int prn, std::uint32_t pass, const Eigen::Vector3d& s_body,
-                          const std::array<double, 2>& y) {
-  if (prn < 0 || static_cast<std::size_t>(prn) >= kPrnSlots) return;
-  if (!std::isfinite(y[0]) || !std::isfinite(y[1]) || !s_body.allFinite()) return;
-  Accumulator& a = accumulators_[static_cast<std::size_t>(prn)];
-  // A new pass drops the part-filled sample (its C/N0 may have jumped with the new lock).
-  if (a.active && a.pass != pass) {
-    a.count = 0;
-    a.active = false;
-  }
-  if (a.active && t_s - a.t0 >= config_.decimation_s - 1e-6) flush(a);
-  if (!a.active) {
-    a = Accumulator{};
-    a.active = true;
-    a.pass = pass;
-    a.prn = prn;
-    a.t0 = t_s;
-  }
-  a.t_sum += t_s;
-  a.s += s_body;
-  a.y[0] += y[0];
-  a.y[1] += y[1];
-  ++a.count;
 }
 
 // A chunk of samples' bases, every reflector's at both antennas (a point's e^{−γ s_z} computed
@@ -531,8 +535,10 @@ void ReflectorFitter::matched_filter(std::size_t a, const Eigen::Vector3d& cente
   const bool mirrored = center.isZero(0.0) && n_side % 2 == 1;
   const std::size_t slabs = mirrored ? n / 2 + 1 : n;  // the x ≤ 0 slabs, the centre's included
   power.assign(cells, 0.0F);
-  grid_re_.resize(cells);
-  grid_im_.resize(cells);
+  // The sums only where they are computed (on a mirrored cube a little over half of it).
+  const std::size_t summed = slabs * n * n;
+  grid_re_.resize(summed);
+  grid_im_.resize(summed);
   for (std::size_t i = 0; i < 3; ++i) {
     axis_re_[i].resize(n);
     axis_im_[i].resize(n);
@@ -541,19 +547,35 @@ void ReflectorFitter::matched_filter(std::size_t a, const Eigen::Vector3d& cente
   block_ax_im_.resize(kCubeBlock * n);
   block_yz_re_.resize(kCubeBlock * n * n);
   block_yz_im_.resize(kCubeBlock * n * n);
+  // e^{−j2π x s_i / λ} at x = c_i + (m − half) h: each sample's phasor at the first cell, m = 0,
+  // and its turn per step, axis by axis; kept for the calls after it with the same corner or
+  // step (both antennas' coarse cubes, every fine cube's step), which find them the same bits.
+  const auto count = selected_.size();
+  const Eigen::Vector3d corner = center.array() - half * step;
+  if (!(corner == first_corner_) || first_.size() != 3 * count) {
+    first_corner_ = corner;
+    first_.resize(3 * count);
+    for (std::size_t q = 0; q < count; ++q)
+      for (Eigen::Index i = 0; i < 3; ++i)
+        first_[3 * q + static_cast<std::size_t>(i)] =
+            std::polar(1.0, -kTwoPiOverLambda * corner(i) * ordered_[selected_[q]].s(i));
+  }
+  if (!(step == turn_step_) || turn_.size() != 3 * count) {
+    turn_step_ = step;
+    turn_.resize(3 * count);
+    for (std::size_t q = 0; q < count; ++q)
+      for (Eigen::Index i = 0; i < 3; ++i)
+        turn_[3 * q + static_cast<std::size_t>(i)] =
+            std::polar(1.0, -kTwoPiOverLambda * step * ordered_[selected_[q]].s(i));
+  }
   for (std::size_t g = 0; g + 1 < segment_starts.size(); ++g) {
     std::fill(grid_re_.begin(), grid_re_.end(), 0.0F);
     std::fill(grid_im_.begin(), grid_im_.end(), 0.0F);
     std::size_t held = 0;  // samples in the block
     for (std::size_t q = segment_starts[g]; q < segment_starts[g + 1]; ++q) {
-      const Sample& s = ordered_[selected_[q]];
       for (std::size_t i = 0; i < 3; ++i) {
-        const auto ii = static_cast<Eigen::Index>(i);
-        // e^{−j2π x s_i / λ} at x = c_i + (m − half) h.
-        const double first = -kTwoPiOverLambda * (center(ii) - half * step) * s.s(ii);
-        const double turn = -kTwoPiOverLambda * step * s.s(ii);
-        std::complex<double> p = std::polar(1.0, first);
-        const std::complex<double> r = std::polar(1.0, turn);
+        std::complex<double> p = first_[3 * q + i];
+        const std::complex<double> r = turn_[3 * q + i];
         for (std::size_t m = 0; m < n; ++m) {
           axis_re_[i][m] = static_cast<float>(p.real());
           axis_im_[i][m] = static_cast<float>(p.imag());
@@ -569,21 +591,15 @@ void ReflectorFitter::matched_filter(std::size_t a, const Eigen::Vector3d& cente
       }
       float* yz_re = block_yz_re_.data() + held * n * n;
       float* yz_im = block_yz_im_.data() + held * n * n;
-      for (std::size_t iy = 0; iy < n; ++iy) {
-        for (std::size_t iz = 0; iz < n; ++iz) {
-          yz_re[iy * n + iz] =
-              axis_re_[1][iy] * axis_re_[2][iz] - axis_im_[1][iy] * axis_im_[2][iz];
-          yz_im[iy * n + iz] =
-              axis_re_[1][iy] * axis_im_[2][iz] + axis_im_[1][iy] * axis_re_[2][iz];
-        }
-      }
+      outer_product(axis_re_[1].data(), axis_im_[1].data(), axis_re_[2].data(), axis_im_[2].data(),
+                    n, yz_re, yz_im);
       if (++held == kCubeBlock || q + 1 == segment_starts[g + 1]) {
         add_to_cube(block_ax_re_.data(), block_ax_im_.data(), block_yz_re_.data(),
                     block_yz_im_.data(), held, slabs, n, grid_re_.data(), grid_im_.data());
         held = 0;
       }
     }
-    for (std::size_t c = 0; c < slabs * n * n; ++c)
+    for (std::size_t c = 0; c < summed; ++c)
       power[c] += grid_re_[c] * grid_re_[c] + grid_im_[c] * grid_im_[c];
   }
   if (mirrored) {
@@ -605,7 +621,7 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
     const auto n = static_cast<std::size_t>(n_side[a]);
     std::size_t cell = 0;
     for (Eigen::Index i = 0; i < 3; ++i) {
-      const long m = std::lround((v(i) - center[a](i)) / step + half);
+      const long m = nearest_index((v(i) - center[a](i)) / step + half);
       if (m < 0 || m >= n_side[a]) return false;
       cell = cell * n + static_cast<std::size_t>(m);
     }
@@ -634,64 +650,104 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
     }
   }
   const auto n_2 = static_cast<std::size_t>(n_side[1]);
-  // Both kinds in one pass over the cells, each kind's list in the cells' order.
-  for (auto& list : scored_) list.clear();
-  std::size_t cell = 0;
-  for (std::size_t ix = 0; ix < n; ++ix) {
-    for (std::size_t iy = 0; iy < n; ++iy) {
-      for (std::size_t iz = 0; iz < n; ++iz, ++cell) {
-        const Eigen::Vector3d v1(coordinate(0, ix), coordinate(1, iy), coordinate(2, iz));
-        const double length = v1.norm();
-        // Nearer than a quarter metre the fringe is as slow as the trend.
-        if (length < 0.25) continue;
-        const double p1 = power_[0][cell];
-        if (!std::isfinite(p1)) continue;
-        const auto index = static_cast<std::uint32_t>(cell);
-        if ((kinds & 1) != 0 && shifted[0][ix] >= 0 && shifted[1][iy] >= 0 && shifted[2][iz] >= 0) {
-          const double p2 = power_[1][(static_cast<std::size_t>(shifted[0][ix]) * n_2 +
-                                       static_cast<std::size_t>(shifted[1][iy])) *
-                                          n_2 +
-                                      static_cast<std::size_t>(shifted[2][iz])];
-          if (std::isfinite(p2)) scored_[0].push_back({p1 + p2, index});
+  // Both kinds in one pass over the cells. Each kind's list keeps its best kKeep once it has
+  // reached 4 kKeep cells (nth_element; the lowest kept is then the cutoff no later cell below
+  // enters by): the same best kKeep, in the same order once sorted, as the whole cube's, in
+  // 64 kB a kind instead of 250 kB at the coarse stage (whose first touch took 1.8 ms of the
+  // day's first search). `prune` false: every cell.
+  // Equal scores (they occur, among planes) in the cells' order: the order std::partial_sort's
+  // or std::nth_element's algorithm leaves them in is the library's, not the standard's, and
+  // not the same for a pruned list and the whole cube.
+  const auto higher = [](const Scored& x, const Scored& y) {
+    return x.score > y.score || (x.score == y.score && x.cell < y.cell);
+  };
+  constexpr std::size_t kKeep = 1024;
+  std::array<bool, 2> pruned{};
+  const auto score_cells = [&](bool prune) {
+    constexpr Scored none{-std::numeric_limits<double>::infinity(), 0};
+    std::array<Scored, 2> cutoff = {none, none};
+    pruned = {false, false};
+    const auto keep = [&](std::size_t kind, double score, std::uint32_t index) {
+      const Scored scored{score, index};
+      if (pruned[kind] && !higher(scored, cutoff[kind])) return;
+      std::vector<Scored>& list = scored_[kind];
+      list.push_back(scored);
+      if (prune && list.size() == 4 * kKeep) {
+        std::nth_element(list.begin(), list.begin() + static_cast<std::ptrdiff_t>(kKeep - 1),
+                         list.end(), higher);
+        list.resize(kKeep);
+        cutoff[kind] = list.back();
+        pruned[kind] = true;
+      }
+    };
+    for (auto& list : scored_) list.clear();
+    std::size_t cell = 0;
+    for (std::size_t ix = 0; ix < n; ++ix) {
+      for (std::size_t iy = 0; iy < n; ++iy) {
+        for (std::size_t iz = 0; iz < n; ++iz, ++cell) {
+          const Eigen::Vector3d v1(coordinate(0, ix), coordinate(1, iy), coordinate(2, iz));
+          const double length = v1.norm();
+          // Nearer than a quarter metre the fringe is as slow as the trend.
+          if (length < 0.25) continue;
+          const double p1 = power_[0][cell];
+          if (!std::isfinite(p1)) continue;
+          const auto index = static_cast<std::uint32_t>(cell);
+          if ((kinds & 1) != 0 && shifted[0][ix] >= 0 && shifted[1][iy] >= 0 &&
+              shifted[2][iz] >= 0) {
+            const double p2 = power_[1][(static_cast<std::size_t>(shifted[0][ix]) * n_2 +
+                                         static_cast<std::size_t>(shifted[1][iy])) *
+                                            n_2 +
+                                        static_cast<std::size_t>(shifted[2][iz])];
+            if (std::isfinite(p2)) keep(0, p1 + p2, index);
+          }
+          if ((kinds & 2) == 0) continue;
+          const Eigen::Vector3d normal = -v1 / length;
+          const double bn = b.dot(normal);
+          if (0.5 * length - bn <= 0.0) continue;  // antenna 2 behind the plane
+          double p2 = 0.0;
+          if (lookup(1, v1 + 2.0 * bn * normal, p2) && std::isfinite(p2)) keep(1, p1 + p2, index);
         }
-        if ((kinds & 2) == 0) continue;
-        const Eigen::Vector3d normal = -v1 / length;
-        const double bn = b.dot(normal);
-        if (0.5 * length - bn <= 0.0) continue;  // antenna 2 behind the plane
-        double p2 = 0.0;
-        if (lookup(1, v1 + 2.0 * bn * normal, p2) && std::isfinite(p2))
-          scored_[1].push_back({p1 + p2, index});
       }
     }
-  }
+  };
   // Each kind's best in order of score: the first few hundred sorted (a peak's neighbours come
-  // first), more only if those hold too few separate peaks.
-  const auto higher = [](const Scored& x, const Scored& y) { return x.score > y.score; };
+  // first), more only if those hold too few separate peaks; when a pruned list's best kKeep hold
+  // too few, every cell is scored again and kept.
   std::vector<Candidate> best;
-  for (std::size_t kind = 0; kind < 2; ++kind) {
-    if ((kinds & (1 << kind)) == 0) continue;
-    std::vector<Scored>& list = scored_[kind];
-    const std::size_t first = best.size();
-    std::size_t sorted = 0;
-    for (std::size_t k = 0; k < list.size() && best.size() - first < count; ++k) {
-      if (k == sorted) {
-        sorted = std::min(list.size(), std::max<std::size_t>(256, 4 * sorted));
-        std::partial_sort(list.begin() + static_cast<std::ptrdiff_t>(k),
-                          list.begin() + static_cast<std::ptrdiff_t>(sorted), list.end(), higher);
+  for (const bool prune : {true, false}) {
+    score_cells(prune);
+    best.clear();
+    bool enough = true;
+    for (std::size_t kind = 0; kind < 2; ++kind) {
+      if ((kinds & (1 << kind)) == 0) continue;
+      std::vector<Scored>& list = scored_[kind];
+      const std::size_t first = best.size();
+      // Past its best kKeep a pruned list is not the cube's order (cells below a cutoff
+      // dropped, others kept).
+      const std::size_t usable = pruned[kind] ? kKeep : list.size();
+      std::size_t sorted = 0;
+      for (std::size_t k = 0; k < usable && best.size() - first < count; ++k) {
+        if (k == sorted) {
+          sorted = std::min(usable, std::max<std::size_t>(256, 4 * sorted));
+          std::partial_sort(list.begin() + static_cast<std::ptrdiff_t>(k),
+                            list.begin() + static_cast<std::ptrdiff_t>(sorted), list.end(), higher);
+        }
+        const std::size_t c = list[k].cell;
+        const Eigen::Vector3d v1(coordinate(0, c / (n * n)), coordinate(1, c / n % n),
+                                 coordinate(2, c % n));
+        const Candidate candidate{
+            true, list[k].score,
+            kind == 0 ? Reflector{Reflector::Kind::point, v1 + fitted.antennas()[0], {0.0, 0.0}}
+                      : Reflector{Reflector::Kind::plane, v1, {0.0, 0.0}}};
+        bool separate = true;
+        for (std::size_t j = first; j < best.size(); ++j)
+          separate = separate &&
+                     (best[j].reflector.vector - candidate.reflector.vector).norm() > 2.0 * step;
+        if (separate) best.push_back(candidate);
       }
-      const std::size_t c = list[k].cell;
-      const Eigen::Vector3d v1(coordinate(0, c / (n * n)), coordinate(1, c / n % n),
-                               coordinate(2, c % n));
-      const Candidate candidate{
-          true, list[k].score,
-          kind == 0 ? Reflector{Reflector::Kind::point, v1 + fitted.antennas()[0], {0.0, 0.0}}
-                    : Reflector{Reflector::Kind::plane, v1, {0.0, 0.0}}};
-      bool separate = true;
-      for (std::size_t j = first; j < best.size(); ++j)
-        separate =
-            separate && (best[j].reflector.vector - candidate.reflector.vector).norm() > 2.0 * step;
-      if (separate) best.push_back(candidate);
+      enough = enough && (best.size() - first >= count || !pruned[kind]);
     }
+    if (enough) break;
   }
   return best;
 }
@@ -705,6 +761,9 @@ bool ReflectorFitter::discover(const ReflectorModel& fitted, std::size_t end,
   // The samples: at most discovery_samples, spread, grouped by satellite pass in time order,
   // cut into segments.
   spread(end, config_.discovery_samples, selected_);
+  // The matched filter's phasors are the previous search's samples' until it computes them anew.
+  first_corner_.setConstant(std::numeric_limits<double>::quiet_NaN());
+  turn_step_ = std::numeric_limits<double>::quiet_NaN();
   std::stable_sort(selected_.begin(), selected_.end(), [&](std::size_t x, std::size_t y) {
     const Sample& a = ordered_[x];
     const Sample& b = ordered_[y];

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -281,6 +282,7 @@ class ReflectorFitter {
  public:
   ReflectorFitter(const ReflectorModelConfig& config, const ReflectorModel& prototype);
   // One epoch's observation: C/N0 in ln amplitude (ln 10 / 20 · dB) at each antenna.
+  // (Inline, below: the compensator calls it for every satellite and epoch.)
   void add(double t_s, int prn, std::uint32_t pass, const Eigen::Vector3d& s_body,
            const std::array<double, 2>& ln_amplitude);
   // Fits the window; the model is set only when the gate passes.
@@ -362,12 +364,18 @@ class ReflectorFitter {
   std::vector<float> grid_re_, grid_im_;
   std::array<std::vector<float>, 2> power_;
   std::array<std::vector<float>, 3> axis_re_, axis_im_;
+  // The selected samples' axis phasors at a cube's first cell and their turn per step (three
+  // each, by sample), for the corner and the step they were computed at (NaN: none).
+  std::vector<std::complex<double>> first_, turn_;
+  Eigen::Vector3d first_corner_ =
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double turn_step_ = std::numeric_limits<double>::quiet_NaN();
   // The matched filter's samples added to the cube a block at a time (add_to_cube()).
   static constexpr std::size_t kCubeBlock = 8;
   std::vector<float> block_ax_re_, block_ax_im_, block_yz_re_, block_yz_im_;
-  // Every cell's score as best_candidates() ranks them, by kind (points, planes), the reflector
-  // kept as its cell of antenna 1's cube (a record a quarter the size of a candidate's: 31,000
-  // of them at the coarse stage, whose first touch was the first search's largest cost).
+  // The cells' scores best_candidates() ranks, by kind (points, planes), the reflector kept as
+  // its cell of antenna 1's cube (a record a quarter the size of a candidate's; at most 4,096 a
+  // kind, the best 1,024 kept each time a list reaches them).
   struct Scored {
     double score;
     std::uint32_t cell;
@@ -389,6 +397,36 @@ class ReflectorFitter {
   std::size_t searched_reflectors_ = 0;
   double searched_share_ = 0.0;
 };
+
+inline void ReflectorFitter::add(double t_s, int prn, std::uint32_t pass,
+                                 const Eigen::Vector3d& s_body, const std::array<double, 2>& y) {
+  if (prn < 0 || static_cast<std::size_t>(prn) >= accumulators_.size()) return;
+  if (!std::isfinite(y[0]) || !std::isfinite(y[1]) || !s_body.allFinite()) return;
+  Accumulator& a = accumulators_[static_cast<std::size_t>(prn)];
+  // A new pass drops the part-filled sample (its C/N0 may have jumped with the new lock).
+  if (a.active && a.pass != pass) {
+    a.count = 0;
+    a.active = false;
+  }
+  if (a.active && t_s - a.t0 >= config_.decimation_s - 1e-6) flush(a);
+  // A new sample, field by field (a whole-struct store read back at once field by field cost
+  // 0.7 % of the epoch between the fits).
+  if (!a.active) {
+    a.active = true;
+    a.pass = pass;
+    a.prn = prn;
+    a.t0 = t_s;
+    a.t_sum = 0.0;
+    a.s.setZero();
+    a.y = {0.0, 0.0};
+    a.count = 0;
+  }
+  a.t_sum += t_s;
+  a.s += s_body;
+  a.y[0] += y[0];
+  a.y[1] += y[1];
+  ++a.count;
+}
 
 // A fading-memory (discounted least squares) α-β tracker of an angle: α = 1 − ζ², β = (1 − ζ)²,
 // ζ = e^{−Δt/T}; no lag on a ramp. Restarts after a gap of more than 10 T.
