@@ -52,21 +52,29 @@ struct ReflectorModelConfig {
   // The search for a new reflector: a grid of its position (or image) relative to each
   // antenna, ±extent_m in steps, on at most discovery_samples of the window. A segment's power
   // (below) has lobes about λ over its line of sight's turn wide, half a metre for 0.35 rad:
-  // steps of 0.15, 0.2, 0.25 and 0.3 m remove 88.9, 89.6, 89.2, 89.8 % of the multipath with
-  // one reflector, 60.2, 60.6, 61.2, 59.7 % at the facility and 78.9 % at LEO (20 seeds × 24 h
-  // each), the fine stage resolving the peak; 0.25 has 4.4 times fewer cells than 0.15.
+  // steps of 0.15, 0.2, 0.25 and 0.3 m remove 89.7, 90.5, 90.1, 90.5 % of the multipath with
+  // one reflector, 59.8, 60.2, 61.0, 59.7 % at the facility and 78.9, 79.0, 78.9, 78.9 % at LEO
+  // (20 seeds × 24 h each), the fine stage resolving the peak; 0.25 has 4.4 times fewer cells
+  // than 0.15. The search costs a complex product per cell and sample: at 400 samples (LEO's
+  // first fit uses 350, every third of its 1,050) the facility's figures at each step are
+  // within 0.4 points of those at 1000 (60.2, 60.6, 61.2, 59.7 %); at 300, 61.0 % at 0.25 m but
+  // 56.1 and 57.2 % at 0.15 and 0.2 m; at 200, 60.0 % at 0.25 m (sd 0.9).
   double extent_m = 3.0;
   double grid_step_m = 0.25;
-  int discovery_samples = 1000;
+  int discovery_samples = 400;
   // A reflector's position is refined (the simplex, each evaluation a least squares over the
   // training window) on at most this many of the fit's training samples, spread; the
-  // coefficients are then fitted on all the fit's samples (fit_samples).
-  int refine_samples = 2000;
+  // coefficients are then fitted on all the fit's samples (fit_samples). (Halved from 2000,
+  // alone: 89.1, 60.9, 78.9 % over 20 seeds against 89.2, 61.2, 78.9; at 600, 60.4 % at the
+  // facility.)
+  int refine_samples = 1000;
   // A fit's window, and a check's new samples, are used at most so many, spread: every
   // ⌈N / fit_samples⌉-th of N (between half of fit_samples and all of it; LEO's 9,900 at 5 s
-  // → 3,300). A fit's least squares, Gauss–Newton passes and shares are each a pass over them:
-  // its cost bounded whatever the window and the decimation.
-  int fit_samples = 4000;
+  // → 1,980, the facility's 3,400 at 30 s → 1,700). A fit's least squares, Gauss–Newton passes
+  // and shares are each a pass over them: its cost bounded whatever the window and the
+  // decimation. (Halved from 4000, alone: 89.2, 61.1, 79.1 % over 20 seeds; at 1200, 60.7 % at
+  // the facility.)
+  int fit_samples = 2000;
   // The coarse stage's coherent segments: a satellite pass's consecutive samples, at most this
   // many (80 at 30 s: 40 min, over which the line of sight turns about 0.35 rad).
   int segment_samples = 80;
