@@ -551,22 +551,22 @@ void ReflectorFitter::matched_filter(std::size_t a, const Eigen::Vector3d& cente
   // and its turn per step, axis by axis; kept for the calls after it with the same corner or
   // step (both antennas' coarse cubes, every fine cube's step), which find them the same bits.
   const auto count = selected_.size();
+  // e^{−j2π x_i s_i / λ} for every sample and axis i.
+  const auto phasors = [&](const Eigen::Vector3d& x, std::vector<std::complex<double>>& out) {
+    out.resize(3 * count);
+    for (std::size_t q = 0; q < count; ++q)
+      for (Eigen::Index i = 0; i < 3; ++i)
+        out[3 * q + static_cast<std::size_t>(i)] =
+            std::polar(1.0, -kTwoPiOverLambda * x(i) * ordered_[selected_[q]].s(i));
+  };
   const Eigen::Vector3d corner = center.array() - half * step;
   if (!(corner == first_corner_) || first_.size() != 3 * count) {
     first_corner_ = corner;
-    first_.resize(3 * count);
-    for (std::size_t q = 0; q < count; ++q)
-      for (Eigen::Index i = 0; i < 3; ++i)
-        first_[3 * q + static_cast<std::size_t>(i)] =
-            std::polar(1.0, -kTwoPiOverLambda * corner(i) * ordered_[selected_[q]].s(i));
+    phasors(corner, first_);
   }
   if (!(step == turn_step_) || turn_.size() != 3 * count) {
     turn_step_ = step;
-    turn_.resize(3 * count);
-    for (std::size_t q = 0; q < count; ++q)
-      for (Eigen::Index i = 0; i < 3; ++i)
-        turn_[3 * q + static_cast<std::size_t>(i)] =
-            std::polar(1.0, -kTwoPiOverLambda * step * ordered_[selected_[q]].s(i));
+    phasors(Eigen::Vector3d::Constant(step), turn_);
   }
   for (std::size_t g = 0; g + 1 < segment_starts.size(); ++g) {
     std::fill(grid_re_.begin(), grid_re_.end(), 0.0F);
@@ -635,8 +635,9 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
     return center[0](i) + step * (static_cast<double>(index) - half);
   };
   // A point's cell in antenna 2's cube, v_1 + b, is the same lookup axis by axis: each axis's
-  // index from its own coordinate (the same operations as lookup(), once an axis and index
-  // instead of three divisions a cell; −1: outside).
+  // index from its own coordinate (lookup()'s operations, with std::lround, whose value its
+  // nearest_index() gives, once an axis and index instead of three divisions a cell; −1:
+  // outside).
   std::array<std::vector<long>, 3>& shifted = point_cells_;
   if ((kinds & 1) != 0) {
     const double half_2 = 0.5 * static_cast<double>(n_side[1] - 1);

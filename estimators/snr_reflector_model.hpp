@@ -55,10 +55,12 @@ struct ReflectorModelConfig {
   // steps of 0.15, 0.2, 0.25 and 0.3 m remove 89.7, 90.5, 90.1, 90.5 % of the multipath with
   // one reflector, 59.8, 60.2, 61.0, 59.7 % at the facility and 78.9, 79.0, 78.9, 78.9 % at LEO
   // (20 seeds × 24 h each), the fine stage resolving the peak; 0.25 has 4.4 times fewer cells
-  // than 0.15. The search costs a complex product per cell and sample: at 400 samples (LEO's
-  // first fit uses 350, every third of its 1,050) the facility's figures at each step are
-  // within 0.4 points of those at 1000 (60.2, 60.6, 61.2, 59.7 %); at 300, 61.0 % at 0.25 m but
-  // 56.1 and 57.2 % at 0.15 and 0.2 m; at 200, 60.0 % at 0.25 m (sd 0.9).
+  // than 0.15 (these with refine_samples and fit_samples as below). The search costs a complex
+  // product per cell and sample: at 400 samples (LEO's first fit uses 350, every third of its
+  // 1,050) the facility's figures at each step are within 0.4 points of those at 1000 with the
+  // other two counts doubled (60.2, 60.6, 61.2, 59.7 %); at 300, 61.0 % at 0.25 m but 56.1 and
+  // 57.2 % at 0.15 and 0.2 m; at 200, 60.0 % at 0.25 m (sd 0.9). 400 alone, the other two
+  // doubled: 89.2, 61.1, 78.9 % over 20 seeds against 1000's 89.2, 61.2, 78.9.
   double extent_m = 3.0;
   double grid_step_m = 0.25;
   int discovery_samples = 400;
@@ -382,8 +384,8 @@ class ReflectorFitter {
   static constexpr std::size_t kCubeBlock = 8;
   std::vector<float> block_ax_re_, block_ax_im_, block_yz_re_, block_yz_im_;
   // The cells' scores best_candidates() ranks, by kind (points, planes), the reflector kept as
-  // its cell of antenna 1's cube (a record a quarter the size of a candidate's; at most 4,096 a
-  // kind, the best 1,024 kept each time a list reaches them).
+  // its cell of antenna 1's cube (a record a quarter the size of a candidate's; the best 1,024
+  // kept each time a kind's list reaches 4,096, the whole cube on the rare rescore).
   struct Scored {
     double score;
     std::uint32_t cell;

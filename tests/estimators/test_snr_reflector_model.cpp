@@ -236,8 +236,8 @@ TEST_CASE(
   const Fitted whole = fit_synthetic({ground}, 3.0 * 3600.0, 1);
   INFO("explained " << whole.report.validation_explained << ", phase RMS " << whole.phase_before_rms
                     << " -> " << whole.phase_after_rms << " rad");
-  // Measured: 0.993 explained with one reflector (noise 0.3 dB in 0.25 dB steps, 30 s samples),
-  // the image 3 mm off, 96 % of the phase RMS removed.
+  // Measured: 0.994 explained with one reflector (noise 0.3 dB in 0.25 dB steps, 30 s samples),
+  // the image 2.2 mm off, 96 % of the phase RMS removed.
   CHECK(whole.report.validation_explained > 0.9);
   check_ground_plane(whole, ground);
   // The window's samples (3 h at 30 s, 1,359) thinned to every fourth by fit_samples = 400:
@@ -411,9 +411,9 @@ TEST_CASE("attitude tracker: no lag on a ramp, noise cut by the fading memory's 
 namespace {
 
 // The compensator on the synthetic sky, 0.5 Hz, the ground plane `before` until `change_s` and
-// `after` from then on; its fits' list at the end. The search and the simplex on fewer samples
-// than by default (400 and 600: the test is of the schedule, and its fits are the cost of a
-// sanitizer build).
+// `after` from then on; its fits' list at the end. The search at its default 400 samples, the
+// simplex on fewer than by default (600: the test is of the schedule, and its fits are the cost
+// of a sanitizer build).
 std::vector<gpsatt::ReflectorFitReport> run_compensator(ReflectorModelConfig config,
                                                         const Truth& before, const Truth& after,
                                                         double change_s, double duration_s) {
@@ -447,12 +447,12 @@ TEST_CASE("reflector compensator: a check replaces the refit while the model hol
   // The tilted ground plane, then from 24000 s the same plane 0.3 m lower (the fringes of every
   // satellite change). Default schedule: fits at 0.25, 0.5, 1, 2 h and at 4 h on the first full
   // window, then every 2 h a check of the model on the samples since the last fit or check.
-  // The check at 6 h holds it (the plane unchanged; measured 0.993 of the new samples' C/N0
+  // The check at 6 h holds it (the plane unchanged; measured 0.994 of the new samples' C/N0
   // explained); the one at 8 h, on samples two-thirds of which are from the lower plane, fails
   // and the refit is done: on a window two-thirds the plane as it was, it does not pass the
   // held-out gate (the held-out quarter is the lower plane) and the model in use, explaining
   // less of it than `min_validation`, is retracted; the fit at 10 h, on a window mostly the
-  // lower plane, publishes it (its image of antenna 1 measured 18 mm off, the old plane's 0.6 m:
+  // lower plane, publishes it (its image of antenna 1 measured 12 mm off, the old plane's 0.6 m:
   // a sixth of the window is still the plane as it was, and the search has few samples).
   const Truth ground = tilted_ground();
   Truth lower = ground;

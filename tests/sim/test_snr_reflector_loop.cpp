@@ -47,8 +47,8 @@ TEST_CASE("reflector model, reduced: one reflector, the facility, LEO") {
     double first_publish_s;
   };
   for (const Expected& x :
-       {Expected{"snr_single_reflector.yaml", "duration_s=21600", 73.2, 87.2, 900.0},
-        Expected{"snr_facility.yaml", "duration_s=21600", 48.4, 55.5, 1800.0},
+       {Expected{"snr_single_reflector.yaml", "duration_s=21600", 73.1, 87.2, 900.0},
+        Expected{"snr_facility.yaml", "duration_s=21600", 48.4, 55.6, 1800.0},
         Expected{"snr_leo.yaml", "duration_s=10800", 65.3, 71.6, 900.0}}) {
     const std::vector<std::string> base = {x.duration, "output.timeseries=false",
                                            "output.observations=false"};
@@ -149,8 +149,10 @@ TEST_CASE("reflector model: C/N0 jumps (the receiver's estimator) never make the
   // none passes the held-out gate after it: 0.1 % removed, the LS attitude 0.1748 against
   // 0.1744 deg without compensation; 1 dB every 2 h: retracted at 2 h, 4.0 % (0.1746 deg).
   // Over seeds 1 … 20 the three remove 19.7 % (0.0 … 50.9), 2.3 % (−0.46 … 13.8) and 20.3 %
-  // (0.5 … 44.3): what a seed's jumps leave depends on the passes they fall in, so each case
-  // is held to the promise alone. The margin: 1 point, and the LS attitude at most 1 % worse.
+  // (0.5 … 44.3): what a seed's jumps leave depends on the passes they fall in (seed 1's first
+  // case was 50.9 % with the search, simplex and fits on 1000, 2000 and 4000 samples, at the top
+  // of its 20 seeds' −0.9 … 51.1). Each case is held to the promise, a margin of 1 point and the
+  // LS attitude at most 1 % worse; the first, seed 1's, also to a floor 10 points below it, 15 %.
   const std::vector<std::string> base = {"duration_s=28800", "output.timeseries=false",
                                          "output.observations=false"};
   auto off_set = base;
@@ -161,7 +163,7 @@ TEST_CASE("reflector model: C/N0 jumps (the receiver's estimator) never make the
     double at_least;  // % removed
   };
   for (const Case& c :
-       {Case{"0.0000463", "2", -1.0}, Case{"0.000139", "2", -1.0}, Case{"0.000139", "1", -1.0}}) {
+       {Case{"0.0000463", "2", 15.0}, Case{"0.000139", "2", -1.0}, Case{"0.000139", "1", -1.0}}) {
     auto set = base;
     set.push_back(kMethod);
     set.push_back("receiver.cn0_jump_probability=" + c.probability);
