@@ -33,8 +33,9 @@ std::complex<double> phasor(double magnitude, double delta_m) {
 }
 
 // std::lround's value, half away from zero, without its call (a plane's cell in antenna 2's
-// cube takes three a cell): trunc(x) and x − trunc(x) are exact; −1, outside every cube, where
-// lround's would not fit a cube's index or x is NaN (lround's LONG_MIN is outside too).
+// cube takes three a cell; every cell index the ranking looks up comes from it): trunc(x) and x −
+// trunc(x) are exact; −1, outside every cube, where lround's would not fit a cube's index or x is
+// NaN (lround's LONG_MIN is outside too).
 long nearest_index(double x) {
   if (!(std::abs(x) < 1e9)) return -1;
   const double t = std::trunc(x);
@@ -548,10 +549,10 @@ void ReflectorFitter::matched_filter(std::size_t a, const Eigen::Vector3d& cente
   block_yz_re_.resize(kCubeBlock * n * n);
   block_yz_im_.resize(kCubeBlock * n * n);
   // e^{−j2π x s_i / λ} at x = c_i + (m − half) h: each sample's phasor at the first cell, m = 0,
-  // and its turn per step, axis by axis; kept for the calls after it with the same corner or
-  // step (both antennas' coarse cubes, every fine cube's step), which find them the same bits.
+  // and its turn per step, axis by axis (e^{−j2π x_i s_i / λ} at x the corner, then x = h);
+  // kept for the calls after it with the same corner or step (both antennas' coarse cubes,
+  // every fine cube's step), which find them the same bits.
   const auto count = selected_.size();
-  // e^{−j2π x_i s_i / λ} for every sample and axis i.
   const auto phasors = [&](const Eigen::Vector3d& x, std::vector<std::complex<double>>& out) {
     out.resize(3 * count);
     for (std::size_t q = 0; q < count; ++q)
@@ -635,9 +636,8 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
     return center[0](i) + step * (static_cast<double>(index) - half);
   };
   // A point's cell in antenna 2's cube, v_1 + b, is the same lookup axis by axis: each axis's
-  // index from its own coordinate (lookup()'s operations, with std::lround, whose value its
-  // nearest_index() gives, once an axis and index instead of three divisions a cell; −1:
-  // outside).
+  // index from its own coordinate (lookup()'s operations, once an axis and index instead of
+  // three divisions a cell; −1: outside).
   std::array<std::vector<long>, 3>& shifted = point_cells_;
   if ((kinds & 1) != 0) {
     const double half_2 = 0.5 * static_cast<double>(n_side[1] - 1);
@@ -645,7 +645,7 @@ std::vector<ReflectorFitter::Candidate> ReflectorFitter::best_candidates(
       auto& axis = shifted[static_cast<std::size_t>(i)];
       axis.resize(n);
       for (std::size_t m = 0; m < n; ++m) {
-        const long c = std::lround((coordinate(i, m) + b(i) - center[1](i)) / step + half_2);
+        const long c = nearest_index((coordinate(i, m) + b(i) - center[1](i)) / step + half_2);
         axis[m] = c < 0 || c >= n_side[1] ? -1 : c;
       }
     }
